@@ -1,0 +1,55 @@
+# Helpers shared by every folder: one library target per folder with a vantage:: alias, the
+# project's warning flags on our code only, and GoogleTest registration.
+
+set(VANTAGE_WARNINGS -Wall -Wextra -Werror -Wno-error=deprecated-declarations)
+
+# Records every library target so VantagePackage.cmake can install and export them.
+set_property(GLOBAL PROPERTY VANTAGE_LIBRARY_TARGETS "")
+
+# vantage_add_library(<name> [SOURCES ...] [PUBLIC_DEPS ...] [PRIVATE_DEPS ...] [HEADER_ONLY])
+# Creates target vantage_<name> with alias vantage::<name>; headers under
+# ${CMAKE_CURRENT_SOURCE_DIR}/include are installed.
+function(vantage_add_library name)
+  cmake_parse_arguments(ARG "HEADER_ONLY" "" "SOURCES;PUBLIC_DEPS;PRIVATE_DEPS" ${ARGN})
+  set(target vantage_${name})
+  if(ARG_HEADER_ONLY)
+    add_library(${target} INTERFACE)
+    target_include_directories(${target} INTERFACE
+      $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+      $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+    target_link_libraries(${target} INTERFACE ${ARG_PUBLIC_DEPS})
+    target_compile_features(${target} INTERFACE cxx_std_20)
+  else()
+    add_library(${target} STATIC ${ARG_SOURCES})
+    target_include_directories(${target} PUBLIC
+      $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+      $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+    target_link_libraries(${target} PUBLIC ${ARG_PUBLIC_DEPS} PRIVATE ${ARG_PRIVATE_DEPS})
+    target_compile_options(${target} PRIVATE ${VANTAGE_WARNINGS})
+    target_compile_features(${target} PUBLIC cxx_std_20)
+  endif()
+  set_target_properties(${target} PROPERTIES EXPORT_NAME ${name} OUTPUT_NAME vantage_${name})
+  add_library(vantage::${name} ALIAS ${target})
+  set_property(GLOBAL APPEND PROPERTY VANTAGE_LIBRARY_TARGETS ${target})
+  install(DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}
+          OPTIONAL)
+endfunction()
+
+# vantage_add_test(<name> SOURCES ... DEPS ... [LABELS ...])
+# One executable per unit test file; tests are discovered so each TEST() is a CTest test.
+function(vantage_add_test name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS;LABELS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE ${ARG_DEPS} GTest::gtest GTest::gmock GTest::gtest_main)
+  target_compile_options(${name} PRIVATE ${VANTAGE_WARNINGS})
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "${ARG_LABELS}"
+                       WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+endfunction()
+
+# vantage_add_executable(<name> SOURCES ... DEPS ...)
+function(vantage_add_executable name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE ${ARG_DEPS})
+  target_compile_options(${name} PRIVATE ${VANTAGE_WARNINGS})
+endfunction()
