@@ -1,13 +1,9 @@
-# One folder per unit of the tree; each test file is named after the unit it tests.
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/runtime/CMakeLists.txt)
-  add_subdirectory(runtime)
-endif()
+# One folder per tested library; runtime always (its concurrency tests are the TSan CI job), the
+# others only when they exist and the build is not the concurrency-only one.
+add_subdirectory(runtime)
 if(NOT VANTAGE_CONCURRENCY_TESTS_ONLY)
-  foreach(dir common sim mapping view_selection execution controller telemetry integration)
+  foreach(dir common mapping sim view_selection execution controller telemetry integration)
     if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
-      if(dir STREQUAL "telemetry" AND NOT VANTAGE_WITH_DDS)
-        continue()
-      endif()
       add_subdirectory(${dir})
     endif()
   endforeach()

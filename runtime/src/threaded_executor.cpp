@@ -1,0 +1,252 @@
+#include "vantage/runtime/threaded_executor.hpp"
+
+#include <pthread.h>
+#include <sched.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <exception>
+#include <memory>
+#include <stdexcept>
+
+#include "vantage/runtime/stop_signal.hpp"
+
+namespace vantage::runtime {
+
+using Clock = std::chrono::steady_clock;
+
+struct ThreadedExecutor::Worker {
+  Worker(Component& c, const ScheduleConfig& s, std::size_t samples)
+      : component(c), schedule(s), durations(samples) {}
+  Component& component;
+  ScheduleConfig schedule;
+  Context context;
+  DurationStats durations;  // written by the worker thread, read after join
+  std::uint64_t steps = 0;
+  std::uint64_t busy_steps = 0;
+  std::uint64_t overruns = 0;
+  std::thread thread;
+};
+
+ThreadedExecutor::ThreadedExecutor(Graph graph, ThreadedExecutorConfig config)
+    : graph_(std::move(graph)), config_(config) {
+  if (!std::isfinite(config_.max_duration_s) || config_.max_duration_s < 0.0) {
+    throw std::invalid_argument("ThreadedExecutor: max_duration_s must be finite and >= 0");
+  }
+  if (!std::isfinite(config_.poll_period_s) || config_.poll_period_s <= 0.0) {
+    throw std::invalid_argument("ThreadedExecutor: poll_period_s must be finite and > 0");
+  }
+  for (std::size_t i = 0; i < graph_.size(); ++i) {
+    workers_.push_back(std::make_unique<Worker>(graph_.component(i), graph_.schedule(i),
+                                                config_.duration_samples));
+  }
+}
+
+ThreadedExecutor::~ThreadedExecutor() {
+  for (auto& w : workers_) {
+    if (w->thread.joinable()) w->thread.join();  // only if run() itself threw
+  }
+}
+
+void ThreadedExecutor::request_stop() noexcept {
+  stop_requested_before_run_.store(true, std::memory_order_relaxed);
+  stop(RunStatus::kStopped);
+}
+
+void ThreadedExecutor::stop(RunStatus status, int signal) {
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (!status_set_ || (status == RunStatus::kFailed && status_ != RunStatus::kFailed)) {
+      status_ = status;
+      status_set_ = true;
+      if (status == RunStatus::kInterrupted) signal_ = signal;
+    }
+    stopping_.store(true, std::memory_order_release);
+  }
+  wake_cv_.notify_all();
+  for (auto& w : workers_) w->component.wake_signal().notify();
+}
+
+void ThreadedExecutor::fail(const std::string& component, const std::string& what,
+                            const char* where) {
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (failed_component_.empty()) {
+      failed_component_ = component;
+      error_ = "component '" + component + "' failed in " + where + ": " + what;
+    }
+  }
+  stop(RunStatus::kFailed);
+}
+
+bool ThreadedExecutor::wait_until_or_stopped(Clock::time_point deadline) {
+  std::unique_lock<std::mutex> lock(mutex_);
+  return wake_cv_.wait_until(lock, deadline,
+                             [&] { return stopping_.load(std::memory_order_acquire); });
+}
+
+void ThreadedExecutor::worker_main(Worker& w) {
+  Context& ctx = w.context;
+  ctx.name_ = &w.component.name();
+  ctx.virtual_time_ = false;
+  ctx.modeled_duration_s_ = w.schedule.modeled_duration_s;
+  const bool periodic = w.schedule.period_s > 0.0;
+  const auto period = std::chrono::duration_cast<Clock::duration>(
+      std::chrono::duration<double>(w.schedule.period_s));
+  std::uint64_t activation = 0;  // index k of the next periodic activation
+  WakeSignal& wake = w.component.wake_signal();
+
+  while (!stopping_.load(std::memory_order_acquire)) {
+    if (periodic) {
+      if (wait_until_or_stopped(start_ + period * activation)) break;
+    }
+    const std::uint32_t seen = wake.value();
+    const Clock::time_point begin = Clock::now();
+    ctx.now_s_ = std::chrono::duration<double>(begin - start_).count();
+    ctx.wall_start_ = begin;
+    ctx.reported_duration_s_ = -1.0;
+    ctx.step_index_ = w.steps;
+    bool did_work = false;
+    try {
+      did_work = w.component.step(ctx);
+    } catch (const std::exception& e) {
+      fail(w.component.name(), e.what(), "step()");
+      break;
+    } catch (...) {
+      fail(w.component.name(), "unknown exception", "step()");
+      break;
+    }
+    const Clock::time_point end = Clock::now();
+    ++w.steps;
+    if (did_work) ++w.busy_steps;
+    w.durations.add(std::chrono::duration<double>(end - begin).count());
+    if (ctx.stop_requested_) {
+      stop(RunStatus::kStopped);
+      break;
+    }
+    if (periodic) {
+      ++activation;
+      if (end > start_ + period * activation) {
+        ++w.overruns;
+        // Skip to the first activation after the step ended.
+        activation = static_cast<std::uint64_t>((end - start_) / period) + 1;
+      }
+    } else if (!did_work) {
+      while (wake.value() == seen && !stopping_.load(std::memory_order_acquire)) wake.wait(seen);
+    }
+  }
+}
+
+void ThreadedExecutor::apply_thread_settings() {
+  std::string refused;
+  for (auto& w : workers_) {
+    const pthread_t handle = w->thread.native_handle();
+    if (w->schedule.cpu >= 0) {
+      cpu_set_t set;
+      CPU_ZERO(&set);
+      CPU_SET(w->schedule.cpu, &set);
+      const int rc = pthread_setaffinity_np(handle, sizeof set, &set);
+      if (rc != 0) {
+        refused += (refused.empty() ? "" : "; ") + w->component.name() + ": cpu " +
+                   std::to_string(w->schedule.cpu) + " (" + std::strerror(rc) + ")";
+      }
+    }
+    if (w->schedule.fifo_priority > 0) {
+      sched_param param{};
+      param.sched_priority = w->schedule.fifo_priority;
+      const int rc = pthread_setschedparam(handle, SCHED_FIFO, &param);
+      if (rc != 0) {
+        refused += (refused.empty() ? "" : "; ") + w->component.name() + ": SCHED_FIFO " +
+                   std::to_string(w->schedule.fifo_priority) + " (" + std::strerror(rc) + ")";
+      }
+    }
+  }
+  if (!refused.empty()) {
+    std::fprintf(stderr,
+                 "vantage runtime: warning: the OS refused thread settings, continuing with "
+                 "defaults: %s\n",
+                 refused.c_str());
+  }
+}
+
+RunResult ThreadedExecutor::run(const StopPredicate& stop_when) {
+  if (ran_) throw std::logic_error("ThreadedExecutor::run() may be called only once");
+  ran_ = true;
+  start_ = Clock::now();
+  if (!stop_requested_before_run_.load(std::memory_order_relaxed)) {
+    for (auto& w : workers_)
+      w->thread = std::thread([this, worker = w.get()] { worker_main(*worker); });
+    if (config_.apply_realtime) apply_thread_settings();
+
+    const auto poll = std::chrono::duration_cast<Clock::duration>(
+        std::chrono::duration<double>(config_.poll_period_s));
+    const auto deadline = start_ + std::chrono::duration_cast<Clock::duration>(
+                                       std::chrono::duration<double>(config_.max_duration_s));
+    while (!stopping_.load(std::memory_order_acquire)) {
+      const Clock::time_point now = Clock::now();
+      const double elapsed_s = std::chrono::duration<double>(now - start_).count();
+      if (const int sig = stop_signal_received(); sig != 0) {
+        stop(RunStatus::kInterrupted, sig);
+        break;
+      }
+      if (config_.max_duration_s > 0.0 && now >= deadline) {
+        stop(RunStatus::kDeadline);
+        break;
+      }
+      if (stop_when) {
+        bool should_stop = false;
+        try {
+          should_stop = stop_when(elapsed_s);
+        } catch (const std::exception& e) {
+          fail("<stop predicate>", e.what(), "the stop predicate");
+          break;
+        }
+        if (should_stop) {
+          stop(RunStatus::kStopped);
+          break;
+        }
+      }
+      Clock::time_point next = now + poll;
+      if (config_.max_duration_s > 0.0 && deadline < next) next = deadline;
+      wait_until_or_stopped(next);
+    }
+    for (auto& w : workers_) w->thread.join();
+  }
+  const double elapsed_s = std::chrono::duration<double>(Clock::now() - start_).count();
+
+  for (auto& w : workers_) {
+    try {
+      w->component.shutdown();
+    } catch (const std::exception& e) {
+      fail(w->component.name(), e.what(), "shutdown()");
+    } catch (...) {
+      fail(w->component.name(), "unknown exception", "shutdown()");
+    }
+  }
+
+  RunResult result;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    result.status = status_;
+    result.signal = signal_;
+    result.failed_component = failed_component_;
+    result.error = error_;
+  }
+  result.elapsed_s = elapsed_s;
+  for (auto& w : workers_) {
+    ComponentStats s;
+    s.name = w->component.name();
+    s.steps = w->steps;
+    s.busy_steps = w->busy_steps;
+    s.mean_step_s = w->durations.mean_s();
+    s.p99_step_s = w->durations.percentile_s(0.99);
+    s.max_step_s = w->durations.max_s();
+    s.overruns = w->overruns;
+    s.queue_drops = w->component.input_drops();
+    result.stats.push_back(std::move(s));
+  }
+  return result;
+}
+
+}  // namespace vantage::runtime
