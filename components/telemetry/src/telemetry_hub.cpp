@@ -1,0 +1,239 @@
+#include "vantage/telemetry/telemetry_hub.hpp"
+
+#include <chrono>
+#include <map>
+#include <stdexcept>
+
+#include "dds_support.hpp"
+
+namespace vantage::telemetry {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+Clock::duration seconds_to_duration(double s) {
+  return std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(s));
+}
+
+dds_duration_t seconds_to_dds(double s) {
+  if (!(s > 0.0)) return 0;
+  if (s > 1e9) return DDS_INFINITY;
+  return static_cast<dds_duration_t>(s * 1e9);
+}
+
+// The ring topics, indexed like ReportItem's alternatives.
+constexpr Topic kRingTopics[4] = {Topic::kCameraPose, Topic::kMapStats, Topic::kViewSelectionStats,
+                                  Topic::kComponentTiming};
+
+}  // namespace
+
+// DDS entities plus the hub thread's pending state (touched by the hub thread only, except the
+// run-summary writer, which publish_run_summary uses from the caller's thread: DDS entities are
+// thread-safe).
+struct TelemetryHub::Dds {
+  detail::DdsEntity participant;
+  dds_entity_t writers[kTopicCount] = {};
+
+  struct Pending {
+    bool has = false;
+    ReportItem item;
+    Clock::time_point next_allowed{};
+  };
+  Pending pending[3];                                  // camera, map, view selection
+  std::map<std::string, Pending, std::less<>> timing;  // per component name
+  Clock::duration period[4] = {};                      // per ring topic
+};
+
+std::uint64_t TelemetryHub::participants_created() noexcept {
+  return detail::participants_created_count();
+}
+
+TelemetryHub::TelemetryHub(const TelemetryConfig& config) : config_(config) {
+  if (!config_.enabled) return;  // no DDS call at all
+  const double rates[4] = {config_.camera_pose_rate_hz, config_.map_stats_rate_hz,
+                           config_.view_selection_rate_hz, config_.timing_rate_hz};
+  for (double r : rates) {
+    if (!(r > 0.0)) throw std::invalid_argument("telemetry: publish rates must be > 0 Hz");
+  }
+  if (!(config_.drain_period_s > 0.0)) {
+    throw std::invalid_argument("telemetry: drain_period_s must be > 0");
+  }
+
+  auto dds = std::make_unique<Dds>();
+  for (int i = 0; i < 4; ++i) dds->period[i] = seconds_to_duration(1.0 / rates[i]);
+  dds->participant = detail::create_participant(config_.domain_id);
+  const dds_entity_t participant = dds->participant.get();
+  for (Topic topic : all_topics()) {
+    const dds_entity_t t = dds_create_topic(participant, detail::descriptor(topic),
+                                            topic_name(topic), nullptr, nullptr);
+    if (t < 0) {
+      detail::throw_start_error(config_.domain_id,
+                                std::string("dds_create_topic ") + topic_name(topic), t);
+    }
+    dds_qos_t* qos = detail::writer_qos(topic);
+    const dds_entity_t w = dds_create_writer(participant, t, qos, nullptr);
+    dds_delete_qos(qos);
+    if (w < 0) {
+      detail::throw_start_error(config_.domain_id,
+                                std::string("dds_create_writer ") + topic_name(topic), w);
+    }
+    dds->writers[static_cast<int>(topic)] = w;
+  }
+  dds_ = std::move(dds);
+  thread_ = std::thread([this] { run(); });
+}
+
+TelemetryHub::~TelemetryHub() {
+  if (thread_.joinable()) {
+    {
+      std::lock_guard lock(wake_mutex_);
+      stop_ = true;
+    }
+    wake_cv_.notify_all();
+    thread_.join();
+  }
+  dds_.reset();  // deletes the participant and everything under it
+}
+
+Reporter TelemetryHub::make_reporter(std::string name, std::size_t capacity) {
+  if (!config_.enabled) return Reporter();
+  auto channel = std::make_shared<detail::Channel>(std::move(name), capacity);
+  std::lock_guard lock(channels_mutex_);
+  channels_.push_back(channel);
+  return Reporter(std::move(channel));
+}
+
+bool TelemetryHub::flush(double timeout_s) {
+  if (!config_.enabled) return true;
+  std::unique_lock lock(wake_mutex_);
+  const std::uint64_t id = ++flush_requested_;
+  wake_cv_.notify_all();
+  return flushed_cv_.wait_for(lock, seconds_to_duration(timeout_s),
+                              [&] { return flush_done_ >= id; });
+}
+
+bool TelemetryHub::publish_run_summary(const RunSummarySample& summary, double timeout_s) {
+  if (!config_.enabled) return true;
+  const Clock::time_point start = Clock::now();
+  flush(timeout_s);
+  vantage_RunSummary d{};
+  detail::to_dds(summary, d);
+  const dds_entity_t writer = dds_->writers[static_cast<int>(Topic::kRunSummary)];
+  if (dds_write(writer, &d) < 0) {
+    write_errors_.fetch_add(1, std::memory_order_relaxed);
+    return false;
+  }
+  run_summaries_.fetch_add(1, std::memory_order_relaxed);
+  const double left_s = timeout_s - std::chrono::duration<double>(Clock::now() - start).count();
+  return dds_wait_for_acks(writer, seconds_to_dds(std::max(left_s, 1e-3))) == DDS_RETCODE_OK;
+}
+
+HubStats TelemetryHub::stats() const {
+  HubStats s;
+  for (int i = 0; i < 4; ++i) s.written[i] = written_[i].load(std::memory_order_relaxed);
+  s.superseded = superseded_.load(std::memory_order_relaxed);
+  s.write_errors = write_errors_.load(std::memory_order_relaxed);
+  s.run_summaries = run_summaries_.load(std::memory_order_relaxed);
+  s.dropped = dropped_retired_.load(std::memory_order_relaxed);
+  std::lock_guard lock(channels_mutex_);
+  for (const auto& c : channels_) s.dropped += c->ring.dropped();
+  return s;
+}
+
+void TelemetryHub::run() {
+  std::unique_lock lock(wake_mutex_);
+  const Clock::duration period = seconds_to_duration(config_.drain_period_s);
+  while (true) {
+    const bool stop = stop_;
+    const std::uint64_t flush_id = flush_requested_;
+    const bool flushing = flush_id > flush_done_;
+    lock.unlock();
+    drain_and_write(/*ignore_rate_limits=*/stop || flushing);
+    lock.lock();
+    if (flush_id > flush_done_) {
+      flush_done_ = flush_id;
+      flushed_cv_.notify_all();
+    }
+    if (stop) break;
+    wake_cv_.wait_for(lock, period, [&] { return stop_ || flush_requested_ > flush_done_; });
+  }
+  // Wake any flush() that raced with stop.
+  flush_done_ = flush_requested_;
+  flushed_cv_.notify_all();
+}
+
+void TelemetryHub::drain_and_write(bool ignore_rate_limits) {
+  Dds& d = *dds_;
+  {
+    std::lock_guard lock(channels_mutex_);
+    for (auto it = channels_.begin(); it != channels_.end();) {
+      detail::Channel& channel = **it;
+      ReportItem item;
+      while (channel.ring.try_pop(item)) {
+        if (const auto* timing = std::get_if<ComponentTimingSample>(&item)) {
+          const std::string_view name = timing->component.view();
+          auto found = d.timing.find(name);
+          if (found == d.timing.end())
+            found = d.timing.emplace(std::string(name), Dds::Pending{}).first;
+          if (found->second.has) superseded_.fetch_add(1, std::memory_order_relaxed);
+          found->second.has = true;
+          found->second.item = item;
+        } else {
+          Dds::Pending& p = d.pending[item.index()];
+          if (p.has) superseded_.fetch_add(1, std::memory_order_relaxed);
+          p.has = true;
+          p.item = item;
+        }
+      }
+      // A released reporter (only the hub holds its channel) that is drained goes away.
+      if (it->use_count() == 1 && channel.ring.empty_approx()) {
+        dropped_retired_.fetch_add(channel.ring.dropped(), std::memory_order_relaxed);
+        it = channels_.erase(it);
+      } else {
+        ++it;
+      }
+    }
+  }
+
+  const Clock::time_point now = Clock::now();
+  auto write = [&](Dds::Pending& p) {
+    if (!p.has || (!ignore_rate_limits && now < p.next_allowed)) return;
+    const std::size_t index = p.item.index();
+    const dds_entity_t writer = d.writers[static_cast<int>(kRingTopics[index])];
+    dds_return_t rc = DDS_RETCODE_OK;
+    std::visit(
+        [&](const auto& sample) {
+          using S = std::decay_t<decltype(sample)>;
+          if constexpr (std::is_same_v<S, CameraPoseSample>) {
+            vantage_CameraPose m{};
+            detail::to_dds(sample, m);
+            rc = dds_write(writer, &m);
+          } else if constexpr (std::is_same_v<S, MapStatsSample>) {
+            vantage_MapStats m{};
+            detail::to_dds(sample, m);
+            rc = dds_write(writer, &m);
+          } else if constexpr (std::is_same_v<S, ViewSelectionStatsSample>) {
+            vantage_ViewSelectionStats m{};
+            detail::to_dds(sample, m);
+            rc = dds_write(writer, &m);
+          } else {
+            vantage_ComponentTiming m{};
+            detail::to_dds(sample, m);
+            rc = dds_write(writer, &m);
+          }
+        },
+        p.item);
+    if (rc < 0) {
+      write_errors_.fetch_add(1, std::memory_order_relaxed);
+    } else {
+      written_[index].fetch_add(1, std::memory_order_relaxed);
+    }
+    p.has = false;
+    p.next_allowed = now + d.period[index];
+  };
+  for (Dds::Pending& p : d.pending) write(p);
+  for (auto& [name, p] : d.timing) write(p);
+}
+
+}  // namespace vantage::telemetry

@@ -1,0 +1,73 @@
+#include "vantage/telemetry/telemetry_config.hpp"
+
+#include <gtest/gtest.h>
+
+#include <string>
+
+namespace vantage::telemetry {
+namespace {
+
+TelemetryConfig read_config(const std::string& yaml) {
+  YamlReader root = YamlReader::from_string(yaml, "run.yaml");
+  YamlReader block = root.child("telemetry");
+  TelemetryConfig config;
+  config.read(block);
+  return config;
+}
+
+TEST(TelemetryConfig, DefaultsStandWhenKeysAreAbsent) {
+  const TelemetryConfig c = read_config("telemetry: {}\n");
+  EXPECT_TRUE(c.enabled);
+  EXPECT_EQ(c.domain_id, 0);
+  EXPECT_EQ(c.camera_pose_rate_hz, 30.0);
+  EXPECT_EQ(c.map_stats_rate_hz, 5.0);
+  EXPECT_EQ(c.view_selection_rate_hz, 5.0);
+  EXPECT_EQ(c.timing_rate_hz, 1.0);
+  EXPECT_EQ(c.drain_period_s, 0.0005);
+}
+
+TEST(TelemetryConfig, ReadsEveryKey) {
+  const TelemetryConfig c = read_config(
+      "telemetry:\n"
+      "  enabled: false\n"
+      "  domain_id: 17\n"
+      "  camera_pose_rate_hz: 100\n"
+      "  map_stats_rate_hz: 2.5\n"
+      "  view_selection_rate_hz: 1\n"
+      "  timing_rate_hz: 0.5\n"
+      "  drain_period_s: 0.002\n");
+  EXPECT_FALSE(c.enabled);
+  EXPECT_EQ(c.domain_id, 17);
+  EXPECT_EQ(c.camera_pose_rate_hz, 100.0);
+  EXPECT_EQ(c.map_stats_rate_hz, 2.5);
+  EXPECT_EQ(c.view_selection_rate_hz, 1.0);
+  EXPECT_EQ(c.timing_rate_hz, 0.5);
+  EXPECT_EQ(c.drain_period_s, 0.002);
+}
+
+void expect_error(const std::string& yaml, const std::string& key) {
+  try {
+    read_config(yaml);
+    ADD_FAILURE() << "no error for " << yaml;
+  } catch (const ConfigError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("run.yaml:"), std::string::npos) << what;
+    EXPECT_NE(what.find(key), std::string::npos) << what;
+    EXPECT_EQ(what.find('\n'), std::string::npos) << what;
+  }
+}
+
+TEST(TelemetryConfig, RejectsUnknownKeysAndOutOfRangeValues) {
+  expect_error("telemetry:\n  camera_rate_hz: 10\n", "telemetry.camera_rate_hz");
+  expect_error("telemetry:\n  domain_id: 233\n", "telemetry.domain_id");
+  expect_error("telemetry:\n  domain_id: -1\n", "telemetry.domain_id");
+  expect_error("telemetry:\n  camera_pose_rate_hz: 0\n", "telemetry.camera_pose_rate_hz");
+  expect_error("telemetry:\n  map_stats_rate_hz: -5\n", "telemetry.map_stats_rate_hz");
+  expect_error("telemetry:\n  timing_rate_hz: .nan\n", "telemetry.timing_rate_hz");
+  expect_error("telemetry:\n  view_selection_rate_hz: fast\n", "telemetry.view_selection_rate_hz");
+  expect_error("telemetry:\n  drain_period_s: 1\n", "telemetry.drain_period_s");
+  expect_error("telemetry:\n  enabled: maybe\n", "telemetry.enabled");
+}
+
+}  // namespace
+}  // namespace vantage::telemetry
