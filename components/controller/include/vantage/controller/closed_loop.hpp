@@ -1,0 +1,86 @@
+// The closed loop of `vantage run`: sim camera -> mapping -> view selection -> execution -> sim
+// camera, wired as one runtime graph that runs under the SteppedExecutor (experiments, tests:
+// virtual time, deterministic with modeled timing) or the ThreadedExecutor (real time).
+//
+//   execution (periodic, T_map) --state--> camera (renders at the new pose) --frames-->
+//   mapping (lasts T_map) --map--> view selection --plans (k)--> execution
+//                                  monitor (ground-truth figures, progress, limits)
+//
+// Thread safety: a ClosedLoop is built and run by one thread; the progress callback is called
+// from the monitor component's thread.
+#pragma once
+
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "vantage/controller/run_config.hpp"
+#include "vantage/mapping/mesh.hpp"
+#include "vantage/runtime/run_result.hpp"
+
+namespace vantage::controller {
+
+// One row of series.csv: the figures after a view-selection update (ground-truth figures are
+// refreshed every output.metrics_every_iterations mapping iterations).
+struct SeriesRow {
+  std::uint64_t iteration = 0;  // mapping iterations (frames integrated)
+  double virtual_time_s = 0.0;
+  double wall_time_s = 0.0;
+  double surface_coverage = 0.0;
+  double free_space_completeness = 0.0;
+  std::size_t frontier_triangles = 0;
+  double distance_traveled_m = 0.0;
+  double distance_traveled_me = 0.0;
+  std::uint64_t view_targets = 0;
+  double planning_success_rate = 1.0;
+  double update_time_s = 0.0;
+  std::uint64_t updates = 0;
+  Vec3 camera_position_m = Vec3::Zero();
+  Quat camera_orientation = Quat::Identity();  // body frame, world
+};
+
+// metrics.json.
+struct Metrics {
+  std::string config;
+  std::string scene;
+  std::string valuation;
+  std::string executor;
+  std::uint64_t seed = 0;
+  std::uint64_t iterations = 0;
+  double runtime_virtual_s = 0.0;
+  double runtime_wall_s = 0.0;
+  double distance_traveled_m = 0.0;
+  double distance_traveled_me = 0.0;
+  std::uint64_t view_targets = 0;
+  std::uint64_t updates = 0;
+  std::uint64_t plans_tried = 0;
+  std::uint64_t plans_succeeded = 0;
+  double planning_success_rate = 1.0;
+  double avg_update_time_s = 0.0;
+  double p99_update_time_s = 0.0;
+  double surface_coverage = 0.0;
+  double free_space_completeness = 0.0;
+  std::uint64_t frontier_triangles_remaining = 0;
+  std::uint64_t surface_triangles = 0;
+  std::string terminated_because;
+  std::uint64_t rejected_reachability = 0, rejected_collision = 0, rejected_visibility = 0,
+                rejected_measurability = 0;
+  std::uint64_t targets_seen = 0, targets_unmeasurable = 0;
+};
+
+struct RunOutcome {
+  runtime::RunResult run;
+  Metrics metrics;
+  std::vector<SeriesRow> series;
+  mapping::LabeledMesh final_mesh;
+  Aabb bounds;  // the scene's mapped volume
+};
+
+using ProgressCallback = std::function<void(const SeriesRow&)>;
+
+// Loads the scene, builds the camera, the ground truth and the graph, runs to termination.
+// Throws ConfigError / std::runtime_error for bad input (before anything runs).
+RunOutcome run_closed_loop(const RunConfig& config, const ProgressCallback& progress = {});
+
+}  // namespace vantage::controller

@@ -1,0 +1,69 @@
+// The configuration of one closed-loop run (`vantage run CONFIG.yaml`): every key, its unit,
+// default and range is listed in docs/config.md. Plain structs with in-class defaults; one
+// loader that validates every key and rejects unknown ones.
+// Thread safety: plain values.
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "vantage/common/camera.hpp"
+#include "vantage/mapping/map_config.hpp"
+#include "vantage/sim/depth_camera.hpp"
+#include "vantage/view_selection/view_selector.hpp"
+
+namespace vantage::controller {
+
+enum class ExecutorKind { kStepped, kThreaded };
+enum class TimingMode { kMeasured, kModeled };
+
+struct TimingConfig {
+  double t_map_s = 0.2;          // T_map: duration of one mapping iteration (virtual, stepped)
+  double t_plan_prior_s = 0.05;  // T_plan prior until updates are measured
+  double d_map_me = 0.02;        // D_map: camera motion per mapping iteration, meter-equiv.
+  int plan_queue_k = 2;          // k: plans pending at most (paper §5)
+  TimingMode mode = TimingMode::kMeasured;  // view-selection update durations
+  double modeled_update_s = 0.02;           // duration of an update when mode = modeled
+  double ewma_alpha = 0.2;                  // weight of a new measurement in the T_plan estimate
+};
+
+struct LimitsConfig {
+  std::uint64_t max_iterations = 0;  // mapping iterations; 0 = none
+  double max_virtual_time_s = 0.0;   // 0 = none
+  double max_wall_time_s = 0.0;      // 0 = none
+};
+
+struct OutputConfig {
+  int metrics_every_iterations = 5;        // ground-truth coverage is evaluated this often
+  double ground_truth_free_voxel_m = 0.0;  // 0: the map's voxel size
+};
+
+struct RunConfig {
+  std::filesystem::path file;        // the config file it came from
+  std::string name;                  // file stem, e.g. simenv1_free_flyer
+  std::filesystem::path scene;       // resolved relative to the config file
+  std::string robot = "free_flyer";  // free_flyer
+  double robot_radius_m = 0.1;       // free-flyer collision sphere
+  std::string valuation = "distance-to-cam";
+  ExecutorKind executor = ExecutorKind::kStepped;
+  std::uint64_t seed = 1;
+  double initial_free_cube_m = 0.4;  // side of the cube carved around the start pose
+  mapping::MapConfig map;            // bounds come from the scene
+  CameraIntrinsics camera;
+  sim::NoiseConfig noise;
+  view_selection::ViewSelectionConfig view_selection;
+  TimingConfig timing;
+  LimitsConfig limits;
+  OutputConfig output;
+  bool telemetry_enabled = false;
+  int telemetry_domain_id = 0;
+};
+
+// Loads a run config, applying `overrides` ("key=value", like --set) first. Throws ConfigError
+// with a one-line message naming the file, the line (or --set) and the key.
+RunConfig load_run_config(const std::filesystem::path& file,
+                          const std::vector<std::string>& overrides = {});
+
+}  // namespace vantage::controller

@@ -1,0 +1,312 @@
+#include "vantage/controller/closed_loop.hpp"
+
+#include <chrono>
+#include <stdexcept>
+
+#include "vantage/execution/execution.hpp"
+#include "vantage/mapping/completeness.hpp"
+#include "vantage/mapping/mapping_component.hpp"
+#include "vantage/runtime/graph.hpp"
+#include "vantage/runtime/stepped_executor.hpp"
+#include "vantage/runtime/threaded_executor.hpp"
+#include "vantage/sim/depth_camera.hpp"
+#include "vantage/sim/free_flyer.hpp"
+#include "vantage/sim/ground_truth.hpp"
+#include "vantage/sim/scene.hpp"
+#include "vantage/view_selection/view_selection_component.hpp"
+
+namespace vantage::controller {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+using view_selection::SnapshotPtr;
+
+// Renders a depth frame at the robot's camera pose whenever execution publishes a new state.
+class CameraComponent final : public runtime::Component {
+ public:
+  CameraComponent(std::shared_ptr<const sim::DepthCamera> camera, sim::RobotModelPtr robot,
+                  std::uint64_t seed)
+      : camera_(std::move(camera)), robot_(std::move(robot)), seed_(seed) {}
+
+  bool step(runtime::Context& context) override {
+    execution::RobotState state;
+    if (!robot_state.try_pop(state)) return false;
+    auto frame = std::make_shared<DepthFrame>();
+    camera_->render(robot_->camera_pose(state.configuration), *frame, seed_ + sequence_);
+    frame->stamp_s = context.now_s();
+    frame->sequence = sequence_++;
+    (void)frames.try_push(DepthFramePtr(std::move(frame)));
+    return true;
+  }
+
+  runtime::InputPort<execution::RobotState>& robot_state =
+      add_latest_input<execution::RobotState>("robot");
+  runtime::OutputPort<DepthFramePtr>& frames = add_output<DepthFramePtr>("frames");
+
+ private:
+  std::shared_ptr<const sim::DepthCamera> camera_;
+  sim::RobotModelPtr robot_;
+  std::uint64_t seed_;
+  std::uint64_t sequence_ = 0;
+};
+
+// Evaluates the ground-truth figures on new snapshots, records the series, reports progress,
+// and stops the run at the configured limits.
+class MonitorComponent final : public runtime::Component {
+ public:
+  MonitorComponent(const RunConfig& config, std::shared_ptr<const sim::GroundTruth> truth,
+                   sim::RobotModelPtr robot, ProgressCallback progress, Clock::time_point start)
+      : config_(config),
+        truth_(std::move(truth)),
+        robot_(std::move(robot)),
+        progress_(std::move(progress)),
+        start_(start) {}
+
+  bool step(runtime::Context& context) override {
+    bool work = false;
+    if (auto v = map.read(); v.value != nullptr && v.is_new) {
+      snapshot_ = *v.value;
+      work = true;
+    }
+    if (auto v = robot_state.read(); v.value != nullptr && v.is_new) {
+      state_ = *v.value;
+      work = true;
+    }
+    if (auto v = report.read(); v.value != nullptr && v.is_new) {
+      report_ = *v.value;
+      have_report_ = true;
+      work = true;
+    }
+    if (!work || snapshot_ == nullptr) return work;
+    const std::uint64_t iteration = snapshot_->integration_count();
+    const bool evaluate =
+        iteration != evaluated_iteration_ &&
+        (iteration % static_cast<std::uint64_t>(config_.output.metrics_every_iterations) == 0 ||
+         evaluated_iteration_ == 0);
+    if (evaluate) {
+      evaluate_figures(*snapshot_);
+      evaluated_iteration_ = iteration;
+    }
+    if (have_report_ && report_.stamp_s != last_report_stamp_) {
+      last_report_stamp_ = report_.stamp_s;
+      SeriesRow row = make_row(context.now_s());
+      series_.push_back(row);
+      if (progress_) progress_(row);
+    }
+    if (config_.limits.max_iterations > 0 && iteration >= config_.limits.max_iterations) {
+      limit_reason_ = "iteration limit";
+      context.request_stop();
+    }
+    if (config_.limits.max_wall_time_s > 0 &&
+        std::chrono::duration<double>(Clock::now() - start_).count() >=
+            config_.limits.max_wall_time_s) {
+      limit_reason_ = "wall-time limit";
+      context.request_stop();
+    }
+    context.report_duration_s(0.0);
+    return true;
+  }
+
+  void evaluate_figures(const mapping::MapSnapshot& s) {
+    coverage_ = truth_->surface_coverage(mapping::make_observed_predicate(s));
+    completeness_ = truth_->free_space_completeness(mapping::make_known_free_predicate(s));
+  }
+
+  SeriesRow make_row(double now_s) const {
+    SeriesRow row;
+    row.iteration = snapshot_ ? snapshot_->integration_count() : 0;
+    row.virtual_time_s = now_s;
+    row.wall_time_s = std::chrono::duration<double>(Clock::now() - start_).count();
+    row.surface_coverage = coverage_;
+    row.free_space_completeness = completeness_;
+    row.frontier_triangles = report_.frontier_triangles;
+    row.distance_traveled_m = state_.distance_traveled_m;
+    row.distance_traveled_me = state_.distance_traveled_me;
+    row.view_targets = report_.stats.view_targets;
+    row.planning_success_rate = report_.stats.planning_success_rate();
+    row.update_time_s = report_.timing.total_s + report_.mesh_s;
+    row.updates = report_.stats.updates;
+    if (state_.configuration.size() > 0) {
+      const Isometry3 T_W_B = robot_->camera_body_pose(state_.configuration);
+      row.camera_position_m = T_W_B.translation();
+      row.camera_orientation = Quat(T_W_B.linear());
+    }
+    return row;
+  }
+
+  runtime::InputPort<SnapshotPtr>& map = add_latest_input<SnapshotPtr>("map");
+  runtime::InputPort<execution::RobotState>& robot_state =
+      add_latest_input<execution::RobotState>("robot");
+  runtime::InputPort<view_selection::ViewSelectionReport>& report =
+      add_latest_input<view_selection::ViewSelectionReport>("report");
+
+  const std::vector<SeriesRow>& series() const { return series_; }
+  const std::string& limit_reason() const { return limit_reason_; }
+  const SnapshotPtr& snapshot() const { return snapshot_; }
+  const execution::RobotState& state() const { return state_; }
+  double coverage() const { return coverage_; }
+  double completeness() const { return completeness_; }
+
+ private:
+  const RunConfig& config_;
+  std::shared_ptr<const sim::GroundTruth> truth_;
+  sim::RobotModelPtr robot_;
+  ProgressCallback progress_;
+  Clock::time_point start_;
+  SnapshotPtr snapshot_;
+  execution::RobotState state_;
+  view_selection::ViewSelectionReport report_;
+  bool have_report_ = false;
+  double last_report_stamp_ = -1.0;
+  std::uint64_t evaluated_iteration_ = 0;
+  double coverage_ = 0.0;
+  double completeness_ = 0.0;
+  std::vector<SeriesRow> series_;
+  std::string limit_reason_;
+};
+
+}  // namespace
+
+RunOutcome run_closed_loop(const RunConfig& config, const ProgressCallback& progress) {
+  const auto wall_start = Clock::now();
+  const sim::Scene scene = sim::load_scene(config.scene);
+
+  mapping::MapConfig map_config = config.map;
+  map_config.bounds_m = scene.bounds;
+  map_config.validate();
+  config.camera.validate();
+
+  sim::FreeFlyerConfig ff;
+  ff.bounds = scene.bounds;
+  ff.radius_m = config.robot_radius_m;
+  auto robot = std::make_shared<const sim::FreeFlyer>(ff);
+  const sim::Configuration start = sim::FreeFlyer::configuration_from_pose(scene.start_pose);
+
+  auto camera = std::make_shared<const sim::DepthCamera>(scene, config.camera, config.noise);
+  sim::GroundTruthParams gt;
+  gt.voxel_size_m = config.output.ground_truth_free_voxel_m > 0
+                        ? config.output.ground_truth_free_voxel_m
+                        : map_config.voxel_size_m;
+  gt.robot_radius_m = config.robot_radius_m;
+  gt.min_range_m = config.camera.min_range_m;
+  gt.max_range_m = config.camera.max_range_m;
+  auto truth = std::make_shared<const sim::GroundTruth>(scene, gt);
+
+  view_selection::ViewSelectionComponentConfig vs;
+  vs.selection = config.view_selection;
+  vs.t_map_s = config.timing.t_map_s;
+  vs.t_plan_prior_s = config.timing.t_plan_prior_s;
+  vs.ewma_alpha = config.timing.ewma_alpha;
+  vs.d_map_me = config.timing.d_map_me;
+  vs.plan_queue_k = config.timing.plan_queue_k;
+  vs.modeled_timing = config.timing.mode == TimingMode::kModeled;
+  vs.modeled_update_s = config.timing.modeled_update_s;
+  auto valuation =
+      view_selection::ValuationRegistry::instance().create(config.valuation, {config.seed});
+
+  mapping::MappingComponentConfig mc;
+  mc.map = map_config;
+  mc.initial_free =
+      mapping::FreeRegion::cube(scene.start_pose.translation(), config.initial_free_cube_m);
+
+  const double t_map = config.timing.t_map_s;
+  runtime::GraphBuilder b;
+  auto& exec = b.add<execution::ExecutionComponent>(
+      "execution", runtime::ScheduleConfig{.period_s = t_map, .modeled_duration_s = 0.0},
+      execution::ExecutionConfig{config.timing.d_map_me}, robot, start);
+  b.add<CameraComponent>("camera", runtime::ScheduleConfig{.modeled_duration_s = 0.0}, camera,
+                         robot, config.seed);
+  b.add<mapping::MappingComponent>("mapping", runtime::ScheduleConfig{.modeled_duration_s = t_map},
+                                   mc);
+  auto& vsel = b.add<view_selection::ViewSelectionComponent>(
+      "view_selection", runtime::ScheduleConfig{}, vs, robot, std::move(valuation), start);
+  auto& monitor =
+      b.add<MonitorComponent>("monitor", runtime::ScheduleConfig{.modeled_duration_s = 0.0}, config,
+                              truth, robot, progress, wall_start);
+  b.connect("execution.state", "camera.robot");
+  b.connect("camera.frames", "mapping.frames",
+            {.capacity = 2, .policy = runtime::OverflowPolicy::kDropOldest});
+  b.connect("mapping.map", "view_selection.map");
+  b.connect("mapping.map", "monitor.map");
+  b.connect("execution.feedback", "view_selection.feedback");
+  b.connect("execution.state", "monitor.robot");
+  b.connect("view_selection.report", "monitor.report");
+  b.connect("view_selection.plans", "execution.plans",
+            {.capacity = static_cast<std::size_t>(config.timing.plan_queue_k),
+             .policy = runtime::OverflowPolicy::kReject});
+  runtime::Graph graph = b.build();
+
+  RunOutcome out;
+  out.bounds = scene.bounds;
+  // The components live in the executor's graph: collect the results before it goes away.
+  auto collect = [&](const runtime::RunResult& result, double virtual_s) {
+    out.run = result;
+    Metrics& m = out.metrics;
+    m.config = config.name;
+    m.scene = scene.name;
+    m.valuation = config.valuation;
+    m.executor = config.executor == ExecutorKind::kStepped ? "stepped" : "threaded";
+    m.seed = config.seed;
+    const SnapshotPtr& final_map = monitor.snapshot();
+    m.iterations = final_map ? final_map->integration_count() : 0;
+    m.runtime_virtual_s = virtual_s;
+    m.runtime_wall_s = std::chrono::duration<double>(Clock::now() - wall_start).count();
+    const execution::PlanFollower& follower = exec.follower();
+    m.distance_traveled_m = follower.distance_traveled_m();
+    m.distance_traveled_me = follower.distance_traveled_me();
+    const view_selection::ViewSelectionStats& st = vsel.selector().stats();
+    m.view_targets = st.view_targets;
+    m.updates = st.updates;
+    m.plans_tried = st.plans_tried;
+    m.plans_succeeded = st.plans_succeeded;
+    m.planning_success_rate = st.planning_success_rate();
+    m.avg_update_time_s = vsel.update_durations().mean_s();
+    m.p99_update_time_s = vsel.update_durations().percentile_s(0.99);
+    m.rejected_reachability = st.rejected.reachability;
+    m.rejected_collision = st.rejected.collision;
+    m.rejected_visibility = st.rejected.visibility;
+    m.rejected_measurability = st.rejected.measurability;
+    m.targets_seen = st.targets_seen;
+    m.targets_unmeasurable = st.targets_unmeasurable;
+    if (final_map) {
+      monitor.evaluate_figures(*final_map);
+      m.surface_coverage = monitor.coverage();
+      m.free_space_completeness = monitor.completeness();
+    }
+    out.final_mesh = vsel.mesh();
+    const std::size_t frontier = out.final_mesh.count(mapping::TriangleLabel::kFrontier);
+    m.frontier_triangles_remaining = frontier;
+    m.surface_triangles = out.final_mesh.size() - frontier;
+    if (!vsel.terminated_because().empty()) {
+      m.terminated_because = vsel.terminated_because();
+    } else if (!monitor.limit_reason().empty()) {
+      m.terminated_because = monitor.limit_reason();
+    } else if (result.status == runtime::RunStatus::kDeadline) {
+      m.terminated_because = "virtual-time limit";
+    } else if (result.status == runtime::RunStatus::kInterrupted) {
+      m.terminated_because = "interrupted";
+    } else if (result.status == runtime::RunStatus::kFailed) {
+      m.terminated_because = "failed: " + result.error;
+    } else {
+      m.terminated_because = runtime::to_string(result.status);
+    }
+    out.series = monitor.series();
+  };
+  if (config.executor == ExecutorKind::kStepped) {
+    runtime::SteppedExecutor executor(
+        std::move(graph),
+        runtime::SteppedExecutorConfig{.max_virtual_time_s = config.limits.max_virtual_time_s});
+    const runtime::RunResult result = executor.run();
+    collect(result, executor.now_s());
+  } else {
+    runtime::ThreadedExecutorConfig tc;
+    tc.max_duration_s = config.limits.max_virtual_time_s;
+    runtime::ThreadedExecutor executor(std::move(graph), tc);
+    const runtime::RunResult result = executor.run();
+    collect(result, result.elapsed_s);
+  }
+  return out;
+}
+
+}  // namespace vantage::controller

@@ -1,0 +1,46 @@
+// The `vantage` binary: the embedded robot controller's entry point.
+//   vantage run CONFIG.yaml [--set key=value]... [--out DIR] [--quiet | --jsonl]
+//   vantage render --scene FILE --pose x,y,z,roll,pitch,yaw --out DIR
+#include <CLI/CLI.hpp>
+
+#include <iostream>
+
+#include "vantage/controller/run_command.hpp"
+#include "vantage/sim/render_tool.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{"Vantage: active mapping and active object segmentation"};
+  app.require_subcommand(1);
+
+  vantage::controller::RunCommandOptions run;
+  bool quiet = false, jsonl = false;
+  std::string out_dir;
+  auto* run_cmd = app.add_subcommand("run", "run a closed loop to completion");
+  run_cmd->add_option("config", run.config, "run configuration (YAML)")->required();
+  run_cmd->add_option("--set", run.overrides, "override a config key: key=value (repeatable)");
+  run_cmd->add_option("--out", out_dir, "results directory (default results/<config>-<time>)");
+  auto* q = run_cmd->add_flag("--quiet", quiet, "print nothing while running");
+  run_cmd->add_flag("--jsonl", jsonl, "print one JSON object per update")->excludes(q);
+
+  std::string scene, pose, render_out;
+  auto* render_cmd = app.add_subcommand("render", "render a scene from a pose: depth, color, PNGs");
+  render_cmd->add_option("--scene", scene, "scene file (YAML)")->required();
+  render_cmd->add_option("--pose", pose, "camera body pose x,y,z,roll,pitch,yaw (m, rad)")
+      ->required();
+  render_cmd->add_option("--out", render_out, "output directory")->required();
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? 0 : 2;
+  }
+  if (*run_cmd) {
+    run.out_dir = out_dir;
+    run.progress = quiet   ? vantage::controller::ProgressStyle::kQuiet
+                   : jsonl ? vantage::controller::ProgressStyle::kJsonl
+                           : vantage::controller::ProgressStyle::kStatusLine;
+    return vantage::controller::run_command(run, std::cout, std::cerr);
+  }
+  if (*render_cmd) return vantage::sim::render_command(scene, pose, render_out, std::cerr);
+  return 2;
+}

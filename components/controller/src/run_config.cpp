@@ -1,0 +1,103 @@
+#include "vantage/controller/run_config.hpp"
+
+namespace vantage::controller {
+
+namespace {
+
+void read_camera(YamlReader& r, CameraIntrinsics& c, sim::NoiseConfig& noise) {
+  r.read("width_px", c.width_px, Range{1, 16384});
+  r.read("height_px", c.height_px, Range{1, 16384});
+  r.read("fx_px", c.fx_px, Range::positive());
+  r.read("fy_px", c.fy_px, Range::positive());
+  r.read("cx_px", c.cx_px);
+  r.read("cy_px", c.cy_px);
+  r.read("min_range_m", c.min_range_m, Range::non_negative());
+  r.read("max_range_m", c.max_range_m, Range::positive());
+  if (c.max_range_m <= c.min_range_m) r.fail("max_range_m", "a range greater than min_range_m");
+  r.read("noise", noise.enabled);
+  r.read("noise_sigma_base_m", noise.sigma_base_m, Range::non_negative());
+  r.read("noise_sigma_quadratic_per_m2", noise.sigma_quadratic_per_m2, Range::non_negative());
+  r.finish();
+}
+
+void read_timing(YamlReader& r, TimingConfig& t) {
+  r.read("t_map_s", t.t_map_s, Range::positive());
+  r.read("t_plan_prior_s", t.t_plan_prior_s, Range::positive());
+  r.read("d_map_me", t.d_map_me, Range::positive());
+  r.read("plan_queue_k", t.plan_queue_k, Range{1, 64});
+  std::string mode = t.mode == TimingMode::kModeled ? "modeled" : "measured";
+  r.read_choice("mode", mode, {"measured", "modeled"});
+  t.mode = mode == "modeled" ? TimingMode::kModeled : TimingMode::kMeasured;
+  r.read("modeled_update_s", t.modeled_update_s, Range::positive());
+  r.read("ewma_alpha", t.ewma_alpha, Range{0.0, 1.0, true});
+  r.finish();
+}
+
+void read_limits(YamlReader& r, LimitsConfig& l) {
+  r.read("max_iterations", l.max_iterations);
+  r.read("max_virtual_time_s", l.max_virtual_time_s, Range::non_negative());
+  r.read("max_wall_time_s", l.max_wall_time_s, Range::non_negative());
+  r.finish();
+}
+
+void read_output(YamlReader& r, OutputConfig& o) {
+  r.read("metrics_every_iterations", o.metrics_every_iterations, Range{1, 1000000});
+  r.read("ground_truth_free_voxel_m", o.ground_truth_free_voxel_m, Range::non_negative());
+  r.finish();
+}
+
+}  // namespace
+
+RunConfig load_run_config(const std::filesystem::path& file,
+                          const std::vector<std::string>& overrides) {
+  YamlReader parsed = YamlReader::from_file(file);
+  YAML::Node doc = parsed.node();
+  for (const std::string& o : overrides) apply_override(doc, o);
+  YamlReader r(doc, file.string());
+
+  RunConfig c;
+  c.file = file;
+  c.name = file.stem().string();
+  std::string scene;
+  r.require("scene", scene);
+  c.scene = r.resolve_path(scene);
+  r.read_choice("robot", c.robot, {"free_flyer"});
+  r.read("robot_radius_m", c.robot_radius_m, Range::positive());
+  r.read("valuation", c.valuation);
+  {
+    const auto names = view_selection::ValuationRegistry::instance().names();
+    bool known = false;
+    std::string list;
+    for (const auto& n : names) {
+      known = known || n == c.valuation;
+      list += (list.empty() ? "" : " | ") + n;
+    }
+    if (!known) r.fail("valuation", "one of " + list);
+  }
+  std::string executor = "stepped";
+  r.read_choice("executor", executor, {"stepped", "threaded"});
+  c.executor = executor == "threaded" ? ExecutorKind::kThreaded : ExecutorKind::kStepped;
+  r.read("seed", c.seed);
+  r.read("initial_free_cube_m", c.initial_free_cube_m, Range::positive());
+  if (auto m = r.optional_child("map")) c.map = mapping::read_map_config(*m);
+  if (auto cam = r.optional_child("camera")) read_camera(*cam, c.camera, c.noise);
+  if (auto vs = r.optional_child("view_selection")) c.view_selection.read(*vs);
+  if (auto t = r.optional_child("timing")) read_timing(*t, c.timing);
+  if (auto l = r.optional_child("limits")) read_limits(*l, c.limits);
+  if (auto o = r.optional_child("output")) read_output(*o, c.output);
+  if (auto t = r.optional_child("telemetry")) {
+    t->read("enabled", c.telemetry_enabled);
+    t->read("domain_id", c.telemetry_domain_id, Range{0, 232});
+    t->finish();
+  }
+  r.finish();
+  for (double s : c.view_selection.standoffs_m) {
+    if (s < c.camera.min_range_m || s > c.camera.max_range_m) {
+      YamlReader(doc, file.string(), "")
+          .fail("view_selection", "standoffs_m inside the camera's range");
+    }
+  }
+  return c;
+}
+
+}  // namespace vantage::controller

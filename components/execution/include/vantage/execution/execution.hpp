@@ -1,0 +1,101 @@
+// Execution (paper §4, §8): pops plans from the plan queue (k = 2) and moves the robot so that the
+// camera travels at most D_map meter-equivalents per mapping iteration; keeps the distance
+// traveled in metres (camera translation) and in meter-equivalents (eq. 1).
+//
+// PlanFollower is the logic (no threads); ExecutionComponent is the runtime component that
+// steps it once per mapping period and publishes the robot state.
+// Thread safety: PlanFollower is used by one thread; the component by its executor's thread.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+
+#include "vantage/runtime/component.hpp"
+#include "vantage/sim/robot_model.hpp"
+#include "vantage/view_selection/planner.hpp"
+
+namespace vantage::execution {
+
+// What execution tells the rest of the loop after each step.
+struct RobotState {
+  sim::Configuration configuration;  // where the robot is now
+  double stamp_s = 0.0;              // time of this state (virtual or real)
+  std::uint64_t plans_consumed = 0;  // plans finished so far (feedback for the plan queue)
+  bool idle = true;                  // no plan in progress and none queued
+  double distance_traveled_m = 0.0;
+  double distance_traveled_me = 0.0;
+  std::uint64_t iterations = 0;  // execution steps so far
+};
+
+class PlanFollower {
+ public:
+  // d_map_me: the most the camera may move per step (> 0). Throws std::invalid_argument for an
+  // invalid start configuration or step.
+  PlanFollower(sim::RobotModelPtr robot, sim::Configuration start, double d_map_me);
+
+  // Moves along the plans by at most d_map_me; when the current plan ends, `next_plan(plan)` is
+  // asked for the next one (returns false when none is queued). Plans start where the previous
+  // one ends. Returns the distance moved (me).
+  template <class NextPlan>
+  double advance(NextPlan&& next_plan) {
+    double budget = d_map_me_;
+    double moved = 0.0;
+    while (budget > 0.0) {
+      if (!current_) {
+        view_selection::Plan plan;
+        if (!next_plan(plan)) break;
+        current_ = std::move(plan);
+        progress_me_ = 0.0;
+      }
+      moved += advance_current(budget);
+    }
+    return moved;
+  }
+
+  const sim::Configuration& configuration() const { return q_; }
+  // True when no plan is in progress.
+  bool idle() const { return !current_.has_value(); }
+  std::uint64_t plans_consumed() const { return consumed_; }
+  double distance_traveled_m() const { return distance_m_; }
+  double distance_traveled_me() const { return distance_me_; }
+
+ private:
+  sim::RobotModelPtr robot_;
+  sim::Configuration q_;
+  double d_map_me_;
+  // Moves along current_ by at most `budget` (reduced by what was used).
+  double advance_current(double& budget);
+
+  std::optional<view_selection::Plan> current_;
+  double progress_me_ = 0.0;  // along current_
+  std::uint64_t consumed_ = 0;
+  double distance_m_ = 0.0;
+  double distance_me_ = 0.0;
+};
+
+struct ExecutionConfig {
+  double d_map_me = 0.02;  // D_map: camera motion per mapping iteration, meter-equivalents
+};
+
+// Ports: "plans" (queue input, the plan queue: connect with capacity k, reject policy),
+// "state" (RobotState output, for the camera and view selection). Step it periodically with
+// the mapping period T_map.
+class ExecutionComponent final : public runtime::Component {
+ public:
+  ExecutionComponent(const ExecutionConfig& config, sim::RobotModelPtr robot,
+                     sim::Configuration start);
+  bool step(runtime::Context& context) override;
+
+  runtime::InputPort<view_selection::Plan>& plans = add_input<view_selection::Plan>("plans");
+  runtime::OutputPort<RobotState>& state = add_output<RobotState>("state");
+  runtime::OutputPort<view_selection::PlanFeedback>& feedback =
+      add_output<view_selection::PlanFeedback>("feedback");
+
+  const PlanFollower& follower() const { return follower_; }
+
+ private:
+  PlanFollower follower_;
+  std::uint64_t iterations_ = 0;
+};
+
+}  // namespace vantage::execution

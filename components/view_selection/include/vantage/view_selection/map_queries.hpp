@@ -1,0 +1,28 @@
+// What view selection asks of the map. The closed loop adapts mapping::MapSnapshot to it
+// (components/controller); tests can use analytic maps. Keeping view selection on this narrow
+// interface is what lets a user plug in a different map (an OctoMap, a real robot's map server).
+//
+// Frames: world W, metres. Thread safety: implementations are immutable snapshots; every method
+// is const and may be called concurrently.
+#pragma once
+
+#include "vantage/common/geometry.hpp"
+
+namespace vantage::view_selection {
+
+class MapQueries {
+ public:
+  virtual ~MapQueries() = default;
+  // Edge length of a map voxel: the resolution that collision steps and bins use.
+  virtual double voxel_size_m() const = 0;
+  // True when the map has no observation of the voxel containing p (or p is outside the map).
+  virtual bool is_unseen(const Vec3& p_W) const = 0;
+  // True when every voxel overlapping the ball is known free. Unseen counts as occupied, so a
+  // robot never plans into space it has not seen.
+  virtual bool is_ball_free(const Vec3& center_W, double radius_m) const = 0;
+  // True when the segment from `from_W` to `to_W` crosses only known-free voxels: nothing seen
+  // and nothing unseen blocks the line of sight.
+  virtual bool is_segment_free(const Vec3& from_W, const Vec3& to_W) const = 0;
+};
+
+}  // namespace vantage::view_selection

@@ -1,0 +1,36 @@
+// MapQueries over a mapping::MapSnapshot: how the closed loop's view selection reads the map.
+// Thread safety: immutable; holds the snapshot alive for as long as it exists.
+#pragma once
+
+#include <memory>
+
+#include "vantage/mapping/map_snapshot.hpp"
+#include "vantage/view_selection/map_queries.hpp"
+
+namespace vantage::view_selection {
+
+class SnapshotQueries final : public MapQueries {
+ public:
+  explicit SnapshotQueries(std::shared_ptr<const mapping::MapSnapshot> snapshot)
+      : snapshot_(std::move(snapshot)) {}
+
+  double voxel_size_m() const override { return snapshot_->voxel_size_m(); }
+  bool is_unseen(const Vec3& p_W) const override {
+    return snapshot_->state_at(p_W) == mapping::VoxelState::kUnseen;
+  }
+  bool is_ball_free(const Vec3& center_W, double radius_m) const override {
+    return snapshot_->is_ball_free(center_W, radius_m);
+  }
+  bool is_segment_free(const Vec3& from_W, const Vec3& to_W) const override {
+    const Vec3 d = to_W - from_W;
+    const double length = d.norm();
+    if (length <= 0.0) return snapshot_->state_at(from_W) == mapping::VoxelState::kFree;
+    return snapshot_->cast_ray(from_W, d, length).hit == mapping::RayHit::kReachedEnd;
+  }
+  const mapping::MapSnapshot& snapshot() const { return *snapshot_; }
+
+ private:
+  std::shared_ptr<const mapping::MapSnapshot> snapshot_;
+};
+
+}  // namespace vantage::view_selection

@@ -1,0 +1,97 @@
+// The view-selection component of the closed loop (paper §4: its own thread). Each update takes
+// the newest map snapshot, re-meshes what changed (incremental marching cubes: surface +
+// frontier), runs one ViewSelector update and pushes the plan into the plan queue, keeping at
+// most k plans pending (the one being executed included). Plan length is limited by eq. 6,
+// D_planmax = T_plan * D_map / T_map, with T_plan estimated from measured update durations, and is
+// never below D_map (a plan covers at least one mapping iteration's motion).
+//
+// Ports: "map" (latest MapSnapshot), "feedback" (latest PlanFeedback from execution),
+// "plans" (output into the plan queue: connect with capacity k, reject policy),
+// "report" (latest ViewSelectionReport, for monitoring and telemetry).
+// Virtual time (SteppedExecutor): an update lasts its measured wall time (timing mode measured) or
+// modeled_update_s (modeled, deterministic); reported through Context::report_duration_s().
+// Termination (reported by name): no frontier left, no frontier that can be planned to (while the
+// robot is idle and the map has seen where it stands), no target above the minimum value.
+// Thread safety: stepped by one executor thread; the accessors are for after the run.
+#pragma once
+
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "vantage/mapping/map_snapshot.hpp"
+#include "vantage/mapping/mesh.hpp"
+#include "vantage/runtime/component.hpp"
+#include "vantage/runtime/run_result.hpp"
+#include "vantage/runtime/timing.hpp"
+#include "vantage/view_selection/view_selector.hpp"
+
+namespace vantage::view_selection {
+
+using SnapshotPtr = std::shared_ptr<const mapping::MapSnapshot>;
+
+struct ViewSelectionComponentConfig {
+  ViewSelectionConfig selection;
+  double t_map_s = 0.2;          // T_map, seconds
+  double t_plan_prior_s = 0.05;  // T_plan prior, seconds
+  double ewma_alpha = 0.2;
+  double d_map_me = 0.02;       // D_map, meter-equivalents per mapping iteration
+  int plan_queue_k = 2;         // plans pending at most
+  bool modeled_timing = false;  // report modeled_update_s instead of the measured time
+  double modeled_update_s = 0.02;
+};
+
+// What the component publishes after each update.
+struct ViewSelectionReport {
+  double stamp_s = 0.0;
+  std::uint64_t map_integrations = 0;  // frames in the snapshot the update used
+  UpdateStatus status = UpdateStatus::kNoFrontier;
+  ViewSelectionStats stats;
+  UpdateTiming timing;
+  double mesh_s = 0.0;  // wall time of the incremental re-mesh
+  std::size_t surface_triangles = 0;
+  std::size_t frontier_triangles = 0;
+  std::size_t view_target_candidates = 0;
+  std::optional<Vec3> target_W;
+  double plan_length_limit_me = 0.0;
+};
+
+class ViewSelectionComponent final : public runtime::Component {
+ public:
+  ViewSelectionComponent(const ViewSelectionComponentConfig& config, sim::RobotModelPtr robot,
+                         std::unique_ptr<Valuation> valuation, sim::Configuration start);
+
+  bool step(runtime::Context& context) override;
+
+  runtime::InputPort<SnapshotPtr>& map = add_latest_input<SnapshotPtr>("map");
+  runtime::InputPort<PlanFeedback>& feedback = add_latest_input<PlanFeedback>("feedback");
+  runtime::OutputPort<Plan>& plans = add_output<Plan>("plans");
+  runtime::OutputPort<ViewSelectionReport>& report = add_output<ViewSelectionReport>("report");
+
+  // After (or between) runs, on the stepping thread.
+  const ViewSelector& selector() const { return selector_; }
+  const std::string& terminated_because() const { return terminated_because_; }
+  const runtime::DurationStats& update_durations() const { return update_durations_; }
+  const mapping::LabeledMesh& mesh() const { return mesher_.mesh(); }
+  const ViewSelectionReport& last_report() const { return last_report_; }
+
+ private:
+  ViewSelectionComponentConfig config_;
+  sim::RobotModelPtr robot_;
+  ViewSelector selector_;
+  mapping::IncrementalMesher mesher_;
+  runtime::DurationEstimator t_plan_;
+  sim::Configuration plan_end_;  // where the robot will be when every pushed plan is done
+  std::uint64_t plans_pushed_ = 0;
+  SnapshotPtr snapshot_;
+  std::uint64_t last_integrations_ = 0;
+  bool map_changed_ = true;
+  bool last_update_planned_ = false;
+  std::vector<FrontierTriangle> frontier_;
+  std::string terminated_because_;
+  runtime::DurationStats update_durations_;
+  ViewSelectionReport last_report_;
+};
+
+}  // namespace vantage::view_selection

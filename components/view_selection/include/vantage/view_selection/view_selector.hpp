@@ -1,0 +1,145 @@
+// One view-selection update (paper alg. 1 with rechecking, §5): keep the current target while it
+// is valid and extend the plan toward it; otherwise rank frontier targets by the valuation,
+// suggest viewing poses, filter them in the paper's order (static reachability, collision,
+// non-visibility, non-measurability) and plan to the first pose that works.
+//
+// Structure vs state: ViewSelectionConfig and the valuation are fixed at construction; the
+// selector keeps the per-run state (current target, measurability bins, counters).
+// Thread safety: one thread calls update(); stats() may be copied out by that thread only.
+#pragma once
+
+#include <chrono>
+#include <cstdint>
+#include <map>
+#include <memory>
+#include <optional>
+#include <span>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "vantage/common/yaml_reader.hpp"
+#include "vantage/sim/robot_model.hpp"
+#include "vantage/view_selection/map_queries.hpp"
+#include "vantage/view_selection/planner.hpp"
+#include "vantage/view_selection/valuation.hpp"
+#include "vantage/view_selection/view_target.hpp"
+
+namespace vantage::view_selection {
+
+struct ViewSelectionConfig {
+  double target_min_spacing_m = 0.05;              // subsampling cell of frontier targets
+  double target_min_area_m2 = 0.0;                 // cells with less frontier area are ignored
+  std::vector<double> standoffs_m{0.7, 1.0, 1.4};  // camera distances along the target normal
+  std::vector<double> tilts_rad{0.0, 0.5};         // angles between the view ray and the normal
+  int tilt_azimuths = 4;                           // directions per non-zero tilt
+  int max_selections_per_bin = 2;                  // paper §8: n = 2
+  double min_target_value = 0.0;                   // targets valued below this end the run
+  // Reads the `view_selection.*` keys; throws ConfigError for bad ones.
+  void read(YamlReader& reader);
+  // Throws std::invalid_argument naming the field when a value is out of range.
+  void validate() const;
+};
+
+enum class UpdateStatus {
+  kContinued,            // kept the current target and extended the plan toward it
+  kSelected,             // chose a new target and planned toward it
+  kNoFrontier,           // the map has no frontier left (termination)
+  kNoPlannableFrontier,  // every target failed a filter or planning (termination if idle)
+  kNoValuableTarget,     // the best target is below min_target_value (termination)
+};
+std::string_view to_string(UpdateStatus status);
+
+struct FilterCounts {
+  std::uint64_t reachability = 0;
+  std::uint64_t collision = 0;
+  std::uint64_t visibility = 0;
+  std::uint64_t measurability = 0;
+};
+
+// Cumulative counters of a run (the paper's table columns come from these).
+struct ViewSelectionStats {
+  std::uint64_t updates = 0;
+  std::uint64_t view_targets = 0;  // targets selected (each successful selection counts)
+  std::uint64_t targets_tried = 0;
+  std::uint64_t candidates_suggested = 0;
+  FilterCounts rejected;
+  std::uint64_t plans_tried = 0;
+  std::uint64_t plans_succeeded = 0;
+  std::uint64_t targets_seen = 0;          // dropped because they became free (rechecking)
+  std::uint64_t targets_unmeasurable = 0;  // reached but never measured
+  double planning_success_rate() const {
+    return plans_tried == 0 ? 1.0 : static_cast<double>(plans_succeeded) / plans_tried;
+  }
+};
+
+// Wall-clock breakdown of one update, seconds.
+struct UpdateTiming {
+  double targets_s = 0, suggestion_s = 0, valuation_s = 0, reachability_s = 0, collision_s = 0,
+         visibility_s = 0, measurability_s = 0, planning_s = 0, total_s = 0;
+};
+
+struct CurrentTarget {
+  ViewTarget target;
+  sim::Configuration goal;  // configuration of the chosen viewing pose
+  std::uint64_t bin = 0;
+};
+
+struct UpdateInput {
+  const MapQueries& map;
+  std::span<const FrontierTriangle> frontier;
+  const sim::RobotModel& robot;
+  const sim::Configuration& plan_start;  // where the robot will be when queued plans end
+  double max_plan_length_me;             // D_planmax for this update
+};
+
+struct UpdateResult {
+  UpdateStatus status = UpdateStatus::kNoFrontier;
+  std::optional<Plan> plan;
+  std::size_t view_target_count = 0;  // candidates after subsampling
+  UpdateTiming timing;
+};
+
+class ViewSelector {
+ public:
+  // Throws std::invalid_argument for an invalid config or a null valuation.
+  ViewSelector(ViewSelectionConfig config, std::unique_ptr<Valuation> valuation);
+
+  UpdateResult update(const UpdateInput& input);
+
+  const ViewSelectionStats& stats() const { return stats_; }
+  const std::optional<CurrentTarget>& current_target() const { return target_; }
+  const ViewSelectionConfig& config() const { return config_; }
+  std::string_view valuation_name() const { return valuation_->name(); }
+
+  // Suggested camera poses for a target (SUGGESTVIEWINGPOSES): along the normal and tilted
+  // around it at each standoff, looking at the target. Appends to `out`.
+  void suggest_viewing_poses(const ViewTarget& target, std::uint32_t target_index,
+                             std::vector<CandidatePose>& out) const;
+  // Has the target moved off the frontier (TARGETINFREESPACE)? True when the voxel just behind
+  // the frontier point is no longer unseen.
+  static bool target_seen(const MapQueries& map, const ViewTarget& target);
+  // Measurability bin of a target: position cell (target spacing) x 6 normal directions.
+  std::uint64_t bin_of(const ViewTarget& target) const;
+
+ private:
+  std::optional<Plan> try_plan(const UpdateInput& input, const sim::Configuration& goal,
+                               bool new_target, UpdateTiming& timing);
+  UpdateResult select(const UpdateInput& input, UpdateResult result);
+
+  ViewSelectionConfig config_;
+  std::unique_ptr<Valuation> valuation_;
+  InterpolationPlanner planner_;
+  std::optional<CurrentTarget> target_;
+  std::map<std::uint64_t, int> selections_per_bin_;
+  ViewSelectionStats stats_;
+  // Scratch buffers reused across updates (no allocation once warmed up).
+  std::vector<ViewTarget> targets_;
+  std::vector<CandidatePose> candidates_;
+  std::vector<std::uint32_t> candidate_begin_;
+  std::vector<double> values_;
+  std::vector<std::uint32_t> order_;
+  std::vector<sim::CollisionSphere> spheres_;
+};
+
+}  // namespace vantage::view_selection

@@ -1,0 +1,101 @@
+#include "vantage/view_selection/view_selection_component.hpp"
+
+#include "vantage/view_selection/snapshot_queries.hpp"
+
+#include <algorithm>
+#include <chrono>
+
+namespace vantage::view_selection {
+
+ViewSelectionComponent::ViewSelectionComponent(const ViewSelectionComponentConfig& config,
+                                               sim::RobotModelPtr robot,
+                                               std::unique_ptr<Valuation> valuation,
+                                               sim::Configuration start)
+    : config_(config),
+      robot_(std::move(robot)),
+      selector_(config.selection, std::move(valuation)),
+      t_plan_(config.t_plan_prior_s, config.ewma_alpha),
+      plan_end_(std::move(start)) {}
+
+bool ViewSelectionComponent::step(runtime::Context& context) {
+  if (const auto view = map.read(); view.value != nullptr && view.is_new) {
+    snapshot_ = *view.value;
+  }
+  if (snapshot_ == nullptr) return false;
+  if (snapshot_->integration_count() != last_integrations_) {
+    map_changed_ = true;
+    last_integrations_ = snapshot_->integration_count();
+  }
+  PlanFeedback fb;
+  if (const auto view = feedback.read(); view.value != nullptr) fb = *view.value;
+  const std::uint64_t pending = plans_pushed_ - fb.plans_finished;
+  if (pending >= static_cast<std::uint64_t>(config_.plan_queue_k)) return false;
+  // Without new map information, a failed update would fail again: wait for the next snapshot.
+  if (!map_changed_ && !last_update_planned_) return false;
+
+  const auto wall_start = std::chrono::steady_clock::now();
+  ViewSelectionReport rep;
+  {
+    const auto t0 = std::chrono::steady_clock::now();
+    mesher_.update(*snapshot_);
+    frontier_.clear();
+    const mapping::LabeledMesh& mesh = mesher_.mesh();
+    for (const mapping::TriangleInfo& info : mesh.info) {
+      if (info.label != mapping::TriangleLabel::kFrontier || info.normal.isZero()) continue;
+      frontier_.push_back(
+          {info.centroid_m.cast<double>(), info.normal.cast<double>(), info.area_m2});
+    }
+    rep.surface_triangles = mesh.size() - mesh.count(mapping::TriangleLabel::kFrontier);
+    rep.frontier_triangles = frontier_.size();
+    rep.mesh_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  }
+  const double d_planmax =
+      std::max(runtime::plan_length_limit(t_plan_.estimate_s(), config_.t_map_s, config_.d_map_me),
+               config_.d_map_me);
+  SnapshotQueries queries(snapshot_);
+  const UpdateResult result = selector_.update({queries, frontier_, *robot_, plan_end_, d_planmax});
+  map_changed_ = false;
+  last_update_planned_ = result.plan.has_value();
+  if (result.plan) {
+    plan_end_ = result.plan->end;
+    if (plans.try_push(*result.plan)) ++plans_pushed_;
+  }
+
+  const bool robot_settled = pending == 0 && fb.idle && snapshot_->stamp_s() >= fb.stamp_s;
+  switch (result.status) {
+    case UpdateStatus::kNoFrontier:
+    case UpdateStatus::kNoValuableTarget:
+      terminated_because_ = std::string(to_string(result.status));
+      context.request_stop();
+      break;
+    case UpdateStatus::kNoPlannableFrontier:
+      if (robot_settled) {
+        terminated_because_ = std::string(to_string(result.status));
+        context.request_stop();
+      }
+      break;
+    default:
+      break;
+  }
+
+  const double wall_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  t_plan_.add_measurement(config_.modeled_timing ? config_.modeled_update_s : wall_s);
+  const double duration_s = config_.modeled_timing ? config_.modeled_update_s : wall_s;
+  context.report_duration_s(duration_s);
+  update_durations_.add(duration_s);
+
+  rep.stamp_s = context.now_s();
+  rep.map_integrations = snapshot_->integration_count();
+  rep.status = result.status;
+  rep.stats = selector_.stats();
+  rep.timing = result.timing;
+  rep.view_target_candidates = result.view_target_count;
+  if (selector_.current_target()) rep.target_W = selector_.current_target()->target.position_W;
+  rep.plan_length_limit_me = d_planmax;
+  last_report_ = rep;
+  (void)report.try_push(std::move(rep));
+  return true;
+}
+
+}  // namespace vantage::view_selection

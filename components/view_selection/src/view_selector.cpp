@@ -1,0 +1,273 @@
+#include "vantage/view_selection/view_selector.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+#include <stdexcept>
+
+namespace vantage::view_selection {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double seconds_since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+// Accumulates the wall time of a scope into a field of UpdateTiming.
+class ScopedTimer {
+ public:
+  explicit ScopedTimer(double& sink) : sink_(sink), start_(Clock::now()) {}
+  ~ScopedTimer() { sink_ += seconds_since(start_); }
+  ScopedTimer(const ScopedTimer&) = delete;
+  ScopedTimer& operator=(const ScopedTimer&) = delete;
+
+ private:
+  double& sink_;
+  Clock::time_point start_;
+};
+
+// Index 0..5 of the dominant axis direction of a unit vector (+x, -x, +y, -y, +z, -z).
+int direction_bin(const Vec3& n) {
+  int axis = 0;
+  n.cwiseAbs().maxCoeff(&axis);
+  return 2 * axis + (n[axis] < 0.0 ? 1 : 0);
+}
+
+}  // namespace
+
+std::string_view to_string(UpdateStatus status) {
+  switch (status) {
+    case UpdateStatus::kContinued:
+      return "continued";
+    case UpdateStatus::kSelected:
+      return "selected";
+    case UpdateStatus::kNoFrontier:
+      return "no frontier left";
+    case UpdateStatus::kNoPlannableFrontier:
+      return "no frontier that can be planned to";
+    case UpdateStatus::kNoValuableTarget:
+      return "no target above the minimum value";
+  }
+  return "unknown";
+}
+
+void ViewSelectionConfig::read(YamlReader& r) {
+  r.read("target_min_spacing_m", target_min_spacing_m, Range::positive());
+  r.read("target_min_area_m2", target_min_area_m2, Range::non_negative());
+  r.read("standoffs_m", standoffs_m, Range::positive());
+  r.read("tilts_rad", tilts_rad, Range{0.0, 1.5});
+  r.read("tilt_azimuths", tilt_azimuths, Range{1, 64});
+  r.read("max_selections_per_bin", max_selections_per_bin, Range{1, 1000});
+  r.read("min_target_value", min_target_value, Range::non_negative());
+  if (standoffs_m.empty()) r.fail("standoffs_m", "at least one standoff distance");
+  if (tilts_rad.empty()) r.fail("tilts_rad", "at least one tilt (0 looks along the normal)");
+  r.finish();
+}
+
+void ViewSelectionConfig::validate() const {
+  auto check = [](bool ok, const char* field, const char* expected) {
+    if (!ok) {
+      throw std::invalid_argument(std::string("view_selection.") + field + ": expected " +
+                                  expected);
+    }
+  };
+  check(target_min_spacing_m > 0, "target_min_spacing_m", "a positive spacing in m");
+  check(target_min_area_m2 >= 0, "target_min_area_m2", "an area >= 0 m^2");
+  check(!standoffs_m.empty() &&
+            std::all_of(standoffs_m.begin(), standoffs_m.end(), [](double d) { return d > 0; }),
+        "standoffs_m", "a non-empty list of positive distances in m");
+  check(!tilts_rad.empty() && std::all_of(tilts_rad.begin(), tilts_rad.end(),
+                                          [](double t) { return t >= 0 && t <= 1.5; }),
+        "tilts_rad", "a non-empty list of angles in [0, 1.5] rad");
+  check(tilt_azimuths >= 1, "tilt_azimuths", "an integer >= 1");
+  check(max_selections_per_bin >= 1, "max_selections_per_bin", "an integer >= 1");
+  check(min_target_value >= 0, "min_target_value", "a value >= 0");
+}
+
+ViewSelector::ViewSelector(ViewSelectionConfig config, std::unique_ptr<Valuation> valuation)
+    : config_(std::move(config)), valuation_(std::move(valuation)) {
+  config_.validate();
+  if (!valuation_) throw std::invalid_argument("view selection: a valuation is required");
+}
+
+void ViewSelector::suggest_viewing_poses(const ViewTarget& target, std::uint32_t target_index,
+                                         std::vector<CandidatePose>& out) const {
+  const Vec3 n = target.normal_W.normalized();
+  // An orthonormal pair perpendicular to the normal, for tilted view directions.
+  const Vec3 helper = std::abs(n.z()) < 0.9 ? Vec3::UnitZ() : Vec3::UnitX();
+  const Vec3 u = n.cross(helper).normalized();
+  const Vec3 v = n.cross(u);
+  for (const double standoff : config_.standoffs_m) {
+    for (const double tilt : config_.tilts_rad) {
+      const int azimuths = tilt == 0.0 ? 1 : config_.tilt_azimuths;
+      for (int k = 0; k < azimuths; ++k) {
+        const double phi = 2.0 * M_PI * k / azimuths;
+        const Vec3 dir =
+            std::cos(tilt) * n + std::sin(tilt) * (std::cos(phi) * u + std::sin(phi) * v);
+        CandidatePose c;
+        c.target = target_index;
+        c.T_W_C.linear() = look_rotation_optical(-dir);
+        c.T_W_C.translation() = target.position_W + standoff * dir;
+        out.push_back(c);
+      }
+    }
+  }
+}
+
+bool ViewSelector::target_seen(const MapQueries& map, const ViewTarget& target) {
+  return !map.is_unseen(target.position_W - 0.5 * map.voxel_size_m() * target.normal_W);
+}
+
+std::uint64_t ViewSelector::bin_of(const ViewTarget& target) const {
+  const double inv = 1.0 / config_.target_min_spacing_m;
+  auto q = [&](double x) {
+    return static_cast<std::uint64_t>(static_cast<std::int64_t>(std::floor(x * inv)) + (1 << 20)) &
+           0x1FFFFF;
+  };
+  return (q(target.position_W.x()) << 43) ^ (q(target.position_W.y()) << 22) ^
+         (q(target.position_W.z()) << 1) ^
+         (static_cast<std::uint64_t>(direction_bin(target.normal_W)) << 61);
+}
+
+std::optional<Plan> ViewSelector::try_plan(const UpdateInput& input, const sim::Configuration& goal,
+                                           bool new_target, UpdateTiming& timing) {
+  ScopedTimer timer(timing.planning_s);
+  ++stats_.plans_tried;
+  const PlanResult r = planner_.plan({input.plan_start, goal, input.max_plan_length_me, new_target},
+                                     input.robot, input.map);
+  if (r.status != PlanStatus::kSuccess) return std::nullopt;
+  ++stats_.plans_succeeded;
+  return r.plan;
+}
+
+UpdateResult ViewSelector::update(const UpdateInput& input) {
+  const auto t0 = Clock::now();
+  ++stats_.updates;
+  UpdateResult result;
+  if (target_) {
+    // Rechecking (paper §5): drop a target that became seen, or that the robot reached without
+    // measuring it (a surface that returns no depth).
+    if (target_seen(input.map, target_->target)) {
+      ++stats_.targets_seen;
+      target_.reset();
+    } else if (input.robot.distance(input.plan_start, target_->goal) < 1e-9) {
+      ++stats_.targets_unmeasurable;
+      target_.reset();
+    } else if (auto plan = try_plan(input, target_->goal, false, result.timing)) {
+      result.status = UpdateStatus::kContinued;
+      result.plan = std::move(plan);
+    } else {
+      target_.reset();
+    }
+  }
+  if (!result.plan) result = select(input, std::move(result));
+  result.timing.total_s = seconds_since(t0);
+  return result;
+}
+
+UpdateResult ViewSelector::select(const UpdateInput& input, UpdateResult result) {
+  UpdateTiming& timing = result.timing;
+  {
+    ScopedTimer timer(timing.targets_s);
+    targets_ = extract_view_targets(input.frontier, config_.target_min_spacing_m,
+                                    config_.target_min_area_m2);
+  }
+  result.view_target_count = targets_.size();
+  if (targets_.empty()) {
+    result.status = UpdateStatus::kNoFrontier;
+    return result;
+  }
+  {
+    ScopedTimer timer(timing.suggestion_s);
+    candidates_.clear();
+    candidate_begin_.assign(1, 0);
+    for (std::uint32_t i = 0; i < targets_.size(); ++i) {
+      suggest_viewing_poses(targets_[i], i, candidates_);
+      candidate_begin_.push_back(static_cast<std::uint32_t>(candidates_.size()));
+    }
+    stats_.candidates_suggested += candidates_.size();
+  }
+  const Isometry3 T_W_C_start = input.robot.camera_pose(input.plan_start);
+  {
+    ScopedTimer timer(timing.valuation_s);
+    values_.assign(targets_.size(), 0.0);
+    valuation_->evaluate(
+        {input.map, targets_, candidates_, candidate_begin_, T_W_C_start, input.robot}, values_);
+    order_.resize(targets_.size());
+    std::iota(order_.begin(), order_.end(), 0u);
+    std::stable_sort(order_.begin(), order_.end(),
+                     [&](std::uint32_t a, std::uint32_t b) { return values_[a] > values_[b]; });
+  }
+  if (values_[order_.front()] < config_.min_target_value) {
+    result.status = UpdateStatus::kNoValuableTarget;
+    return result;
+  }
+
+  std::vector<std::pair<double, std::uint32_t>> poses;  // (distance to start, candidate)
+  for (const std::uint32_t ti : order_) {
+    if (values_[ti] < config_.min_target_value) break;
+    const ViewTarget& target = targets_[ti];
+    ++stats_.targets_tried;
+    const std::uint64_t bin = bin_of(target);
+    const auto bin_it = selections_per_bin_.find(bin);
+    const bool bin_exhausted =
+        bin_it != selections_per_bin_.end() && bin_it->second >= config_.max_selections_per_bin;
+    poses.clear();
+    for (std::uint32_t c = candidate_begin_[ti]; c < candidate_begin_[ti + 1]; ++c) {
+      poses.emplace_back(pose_distance_me(T_W_C_start, candidates_[c].T_W_C), c);
+    }
+    std::sort(poses.begin(), poses.end());
+    for (const auto& [distance, c] : poses) {
+      const CandidatePose& candidate = candidates_[c];
+      std::optional<sim::Configuration> q;
+      {
+        ScopedTimer timer(timing.reachability_s);
+        q = input.robot.configuration_for_camera_pose(candidate.T_W_C, input.plan_start);
+      }
+      if (!q) {
+        ++stats_.rejected.reachability;
+        continue;
+      }
+      bool free = false;
+      {
+        ScopedTimer timer(timing.collision_s);
+        free = InterpolationPlanner::is_collision_free(input.robot, input.map, *q, spheres_);
+      }
+      if (!free) {
+        ++stats_.rejected.collision;
+        continue;
+      }
+      bool visible = false;
+      {
+        ScopedTimer timer(timing.visibility_s);
+        // Line of sight up to the free side of the frontier point.
+        visible = input.map.is_segment_free(
+            candidate.T_W_C.translation(),
+            target.position_W + 0.5 * input.map.voxel_size_m() * target.normal_W);
+      }
+      if (!visible) {
+        ++stats_.rejected.visibility;
+        continue;
+      }
+      if (bin_exhausted) {
+        ScopedTimer timer(timing.measurability_s);
+        ++stats_.rejected.measurability;
+        continue;
+      }
+      if (auto plan = try_plan(input, *q, true, timing)) {
+        target_ = CurrentTarget{target, *q, bin};
+        ++selections_per_bin_[bin];
+        ++stats_.view_targets;
+        result.status = UpdateStatus::kSelected;
+        result.plan = std::move(plan);
+        return result;
+      }
+    }
+  }
+  result.status = UpdateStatus::kNoPlannableFrontier;
+  return result;
+}
+
+}  // namespace vantage::view_selection
