@@ -7,4 +7,7 @@ vantage_add_executable(bench_runtime
   DEPS vantage::runtime benchmark::benchmark Boost::headers)
 
 if(NOT VANTAGE_CONCURRENCY_TESTS_ONLY)
+  # Simulated depth camera: a 640 x 480 SIMENV2 frame on one and two threads; ground truth.
+  vantage_add_executable(bench_sim SOURCES bench_sim.cpp DEPS vantage::sim benchmark::benchmark)
+  target_compile_definitions(bench_sim PRIVATE VANTAGE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endif()

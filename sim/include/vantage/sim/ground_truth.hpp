@@ -1,0 +1,95 @@
+// Ground truth for a scene: the observable surface (for surface coverage) and the true free
+// space (for free-space completeness), both evaluated against predicates supplied by the
+// mapping side, so the map plugs in without changes here.
+//
+// Surface samples: every triangle of every object (room included) gets about
+// samples_per_m2 points, placed by a 2-D low-discrepancy sequence (R2) folded into the triangle;
+// fractional counts carry over between the triangles of an object, so small triangles are
+// sampled too. Deterministic: same scene and params give the same samples.
+//
+// Observability: a sample is observable when at least one candidate camera position c sees it:
+//   - candidates lie along directions within max_incidence_rad of the sample's normal (the
+//     normal itself, then rings of directions) at distances candidate_distances_m within the
+//     sensor range [min_range_m, max_range_m] (the camera looks straight at the sample, so its
+//     z-depth is the distance);
+//   - c is inside the bounds shrunk by the robot radius, and the robot sphere of
+//     robot_radius_m around c touches no scene triangle (Embree point query);
+//   - the segment from the sample (lifted 0.1 mm off the surface) to c hits nothing (Embree
+//     occlusion ray). Scene solids are closed, so a candidate inside an object or a sample on a
+//     face in contact (an object's bottom on a table, a leg's foot on the floor) is blocked.
+//   Candidates are not checked for connectivity to the start pose (the room's free space is one
+//   piece for a 0.1 m sphere in SIMENV0/1/2).
+//
+// Free space: centres of the voxel grid of edge voxel_size_m that tiles the bounds from
+// bounds.min (centre i: min + (i + 0.5) * voxel_size_m, for i < floor(extent / voxel)), inside
+// the room (when the scene has one), not inside any object (SceneObject::contains: analytic for
+// primitives, ray parity for meshes) and farther than free_clearance_voxels * voxel_size_m from
+// every surface (room walls included).
+//
+// Thread safety: immutable after construction; const methods may run concurrently (the
+// predicates are called from the calling thread only, in sample order).
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <vector>
+
+#include "vantage/common/geometry.hpp"
+#include "vantage/sim/scene.hpp"
+
+namespace vantage::sim {
+
+struct GroundTruthParams {
+  double samples_per_m2 = 1.0e4;  // about one per cm^2
+  double voxel_size_m = 0.05;     // free-space grid
+  double free_clearance_voxels = 0.5;
+  double robot_radius_m = 0.1;  // candidate camera positions keep this clearance
+  double min_range_m = 0.5;     // sensor range
+  double max_range_m = 4.0;
+  std::vector<double> candidate_distances_m = {1.0, 0.6, 1.6, 2.5};  // clipped to the range
+  double max_incidence_rad = 1.3;  // ~75 deg between view ray and normal
+  int incidence_rings = 3;         // rings of directions between the normal and the max angle
+  int ring_directions = 12;        // directions on the outermost ring (fewer further in)
+  bool compute_free_space = true;
+};
+
+struct SurfaceSample {
+  Vec3 point_W;
+  Vec3 normal_W;             // unit, outward (into the room for room parts)
+  std::int32_t object = -1;  // index into Scene::objects
+  bool observable = false;
+};
+
+class GroundTruth {
+ public:
+  // Samples, observability and free voxels; parallel with TBB. Throws std::invalid_argument
+  // for non-positive densities or voxel sizes.
+  GroundTruth(const Scene& scene, GroundTruthParams params = {});
+
+  const GroundTruthParams& params() const { return params_; }
+  const std::vector<SurfaceSample>& samples() const { return samples_; }
+  std::size_t observable_count() const { return observable_count_; }
+  // Observable samples only (the coverage denominator), compacted.
+  const std::vector<SurfaceSample>& observable_samples() const { return observable_; }
+  // Centres of the true free voxels (world metres).
+  const std::vector<Vec3>& free_voxels() const { return free_voxels_; }
+  // Total observable surface area estimate, m^2 (observable samples / density).
+  double observable_area_m2() const { return observable_count_ / params_.samples_per_m2; }
+
+  // Fraction of observable samples for which observed(point_W, normal_W) is true; O(samples)
+  // predicate calls. 1.0 for a scene with no observable sample.
+  double surface_coverage(
+      const std::function<bool(const Vec3& point_W, const Vec3& normal_W)>& observed) const;
+  // Fraction of true free voxel centres for which known_free(centre_W) is true; 1.0 when there
+  // are none.
+  double free_space_completeness(const std::function<bool(const Vec3& centre_W)>& known_free) const;
+
+ private:
+  GroundTruthParams params_;
+  std::vector<SurfaceSample> samples_;
+  std::vector<SurfaceSample> observable_;
+  std::size_t observable_count_ = 0;
+  std::vector<Vec3> free_voxels_;
+};
+
+}  // namespace vantage::sim

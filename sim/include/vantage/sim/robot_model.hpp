@@ -1,0 +1,84 @@
+// The robot model interface that every simulated (and later real) robot implements: the
+// free-flying camera now, the 7-DOF WAM arm later. View selection, planning and execution work
+// through it only.
+//
+// Frames: camera_body_pose() is the camera body frame B (x forward, y left, z up) in the world;
+// camera_pose() the optical frame C (x right, y down, z forward), derived in one place
+// (vantage::optical_from_body). Units: metres, radians; distances in meter-equivalents
+// (camera translation in m + 0.5 * rotation angle in rad, the paper's eq. 1).
+//
+// Thread safety: models are immutable after construction; every method is const and may be
+// called from any thread.
+#pragma once
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "vantage/common/geometry.hpp"
+
+namespace vantage::sim {
+
+// A robot configuration: the free-flyer's pose [x, y, z, qw, qx, qy, qz], the arm's joint
+// angles, ... Its meaning and size (dof()) are the model's.
+using Configuration = Eigen::VectorXd;
+
+// Collision geometry: a union of spheres in the world frame (capsules are sampled as spheres).
+struct CollisionSphere {
+  Vec3 center_W = Vec3::Zero();
+  double radius_m = 0.0;
+};
+
+class RobotModel {
+ public:
+  virtual ~RobotModel() = default;
+
+  virtual std::string name() const = 0;
+  // Number of coefficients of a configuration.
+  virtual int configuration_size() const = 0;
+  // True when q has the right size, finite entries and satisfies the model's own invariants
+  // (e.g. a unit quaternion).
+  virtual bool is_valid(const Configuration& q) const = 0;
+
+  // Forward kinematics: camera body pose T_W_B for q. Precondition: is_valid(q).
+  virtual Isometry3 camera_body_pose(const Configuration& q) const = 0;
+  // Camera optical pose T_W_C.
+  Isometry3 camera_pose(const Configuration& q) const {
+    return optical_from_body(camera_body_pose(q));
+  }
+
+  // Distance between configurations in meter-equivalents: by default the paper's eq. 1 on the
+  // camera poses. An override must stay symmetric, non-negative and zero for equal inputs.
+  virtual double distance(const Configuration& a, const Configuration& b) const {
+    return pose_distance_me(camera_body_pose(a), camera_body_pose(b), 0.5);
+  }
+  // Path from a (t = 0) to b (t = 1), t in [0, 1]: lerp + slerp for the free-flyer, joint-space
+  // lerp for the arm. Continuous in t.
+  virtual Configuration interpolate(const Configuration& a, const Configuration& b,
+                                    double t) const = 0;
+
+  // Static reachability: joint limits / workspace bounds (for the free-flyer, its sphere inside
+  // the scene bounds). Does not look at obstacles.
+  virtual bool within_bounds(const Configuration& q) const = 0;
+  // Inverse kinematics: a configuration whose camera optical pose is T_W_C within tolerance,
+  // starting the search at `seed` (ignored by models that need none); nullopt when the pose is
+  // unreachable (an expected outcome, not an error). The result is within_bounds.
+  virtual std::optional<Configuration> configuration_for_camera_pose(
+      const Isometry3& T_W_C, const Configuration& seed) const = 0;
+
+  // Collision geometry at q, world frame; `out` is cleared and refilled (no allocation once it
+  // has capacity).
+  virtual void collision_spheres(const Configuration& q,
+                                 std::vector<CollisionSphere>& out) const = 0;
+
+  // A uniformly random configuration within bounds (tests, sampling planners).
+  virtual Configuration random_configuration(std::mt19937_64& rng) const = 0;
+};
+
+using RobotModelPtr = std::shared_ptr<const RobotModel>;
+
+}  // namespace vantage::sim

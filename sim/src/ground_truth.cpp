@@ -1,0 +1,185 @@
+#include "vantage/sim/ground_truth.hpp"
+
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <stdexcept>
+
+#include "vantage/sim/ray_caster.hpp"
+
+namespace vantage::sim {
+
+namespace {
+
+// Roberts' R2 sequence constants (1/g, 1/g^2 with g the plastic number).
+constexpr double kR2a = 0.7548776662466927;
+constexpr double kR2b = 0.5698402909980532;
+
+void sample_object(const SceneObject& object, std::int32_t index, double density,
+                   std::vector<SurfaceSample>& out) {
+  const TriangleMesh& m = object.mesh_W;
+  double carry = 0.0;
+  for (std::size_t t = 0; t < m.triangles.size(); ++t) {
+    const double area = m.area(t);
+    if (!(area > 0.0)) continue;
+    const double wanted = area * density + carry;
+    const auto count = static_cast<long>(std::floor(wanted));
+    carry = wanted - static_cast<double>(count);
+    const Vec3 n = m.normal(t);
+    const Vec3& a = m.vertices[m.triangles[t][0]];
+    const Vec3 ab = m.vertices[m.triangles[t][1]] - a;
+    const Vec3 ac = m.vertices[m.triangles[t][2]] - a;
+    for (long k = 0; k < count; ++k) {
+      double u = std::fmod(0.5 + kR2a * static_cast<double>(k), 1.0);
+      double v = std::fmod(0.5 + kR2b * static_cast<double>(k), 1.0);
+      if (u + v > 1.0) {
+        u = 1.0 - u;
+        v = 1.0 - v;
+      }
+      out.push_back({a + u * ab + v * ac, n, index, false});
+    }
+  }
+}
+
+// Unit view directions in a frame whose z is the surface normal: the normal, then rings.
+std::vector<Vec3> local_directions(const GroundTruthParams& p) {
+  std::vector<Vec3> dirs{Vec3::UnitZ()};
+  for (int ring = 1; ring <= p.incidence_rings; ++ring) {
+    const double theta = p.max_incidence_rad * ring / p.incidence_rings;
+    const int count =
+        std::max(3, static_cast<int>(std::lround(static_cast<double>(p.ring_directions) * ring /
+                                                 p.incidence_rings)));
+    const double phase = 0.5 * ring;  // stagger rings
+    for (int k = 0; k < count; ++k) {
+      const double phi = phase + 2.0 * std::numbers::pi * k / count;
+      dirs.emplace_back(std::sin(theta) * std::cos(phi), std::sin(theta) * std::sin(phi),
+                        std::cos(theta));
+    }
+  }
+  return dirs;
+}
+
+}  // namespace
+
+GroundTruth::GroundTruth(const Scene& scene, GroundTruthParams params)
+    : params_(std::move(params)) {
+  if (!(params_.samples_per_m2 > 0.0)) {
+    throw std::invalid_argument("GroundTruth: samples_per_m2 must be > 0");
+  }
+  if (!(params_.voxel_size_m > 0.0)) {
+    throw std::invalid_argument("GroundTruth: voxel_size_m must be > 0");
+  }
+  if (!(params_.robot_radius_m >= 0.0) || !(params_.max_range_m > params_.min_range_m)) {
+    throw std::invalid_argument("GroundTruth: robot_radius_m >= 0 and max_range_m > min_range_m");
+  }
+  for (std::size_t i = 0; i < scene.objects.size(); ++i) {
+    sample_object(scene.objects[i], static_cast<std::int32_t>(i), params_.samples_per_m2, samples_);
+  }
+
+  const RayCaster caster(scene.triangles());
+  const std::vector<Vec3> dirs_local = local_directions(params_);
+  std::vector<double> distances;
+  for (double d : params_.candidate_distances_m) {
+    distances.push_back(std::clamp(d, params_.min_range_m + 1e-3, params_.max_range_m - 1e-3));
+  }
+  const double radius = params_.robot_radius_m;
+  const Aabb bounds = scene.bounds;
+  constexpr double kLift_m = 1e-4;  // start rays off the surface they leave
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, samples_.size(), 256),
+                    [&](const tbb::blocked_range<std::size_t>& r) {
+                      for (std::size_t i = r.begin(); i != r.end(); ++i) {
+                        SurfaceSample& s = samples_[i];
+                        const Vec3& n = s.normal_W;
+                        // Orthonormal frame (e1, e2, n).
+                        const Vec3 helper = std::abs(n.x()) < 0.9 ? Vec3::UnitX() : Vec3::UnitY();
+                        const Vec3 e1 = n.cross(helper).normalized();
+                        const Vec3 e2 = n.cross(e1);
+                        const Vec3 origin = s.point_W + kLift_m * n;
+                        bool seen = false;
+                        for (const Vec3& dl : dirs_local) {
+                          if (seen) break;
+                          const Vec3 dir = dl.x() * e1 + dl.y() * e2 + dl.z() * n;
+                          for (double d : distances) {
+                            const Vec3 c = s.point_W + d * dir;
+                            if (!bounds.contains(c, -radius)) continue;
+                            if (caster.occluded(origin, dir, 0.0, d)) continue;
+                            if (radius > 0.0 && caster.any_within(c, radius)) continue;
+                            seen = true;
+                            break;
+                          }
+                        }
+                        s.observable = seen;
+                      }
+                    });
+  for (const SurfaceSample& s : samples_) {
+    if (s.observable) observable_.push_back(s);
+  }
+  observable_count_ = observable_.size();
+
+  if (!params_.compute_free_space) return;
+  // Free space.
+  const double v = params_.voxel_size_m;
+  const double clearance = params_.free_clearance_voxels * v;
+  const Vec3 extent = bounds.size_m();
+  const int nx = static_cast<int>(std::floor(extent.x() / v + 1e-9));
+  const int ny = static_cast<int>(std::floor(extent.y() / v + 1e-9));
+  const int nz = static_cast<int>(std::floor(extent.z() / v + 1e-9));
+  bool has_room = false;
+  Aabb room;
+  std::vector<const SceneObject*> solids;
+  for (const SceneObject& o : scene.objects) {
+    if (o.is_room()) {
+      has_room = true;
+      room.min_m = o.T_W_O.translation() - 0.5 * o.size_m;
+      room.max_m = o.T_W_O.translation() + 0.5 * o.size_m;
+    } else {
+      solids.push_back(&o);
+    }
+  }
+  // Surfaces at exactly the clearance count as within it; 1 um absorbs float rounding in Embree.
+  constexpr double kEps = 1e-6;
+  std::vector<std::vector<Vec3>> slices(static_cast<std::size_t>(std::max(nz, 0)));
+  tbb::parallel_for(0, std::max(nz, 0), [&](int k) {
+    std::vector<Vec3>& slice = slices[static_cast<std::size_t>(k)];
+    for (int j = 0; j < ny; ++j) {
+      for (int i = 0; i < nx; ++i) {
+        const Vec3 p = bounds.min_m + v * Vec3(i + 0.5, j + 0.5, k + 0.5);
+        if (has_room && !room.contains(p, -(clearance + kEps))) continue;
+        bool near_object = false, inside = false;
+        for (const SceneObject* o : solids) {
+          if (!o->bounds_W.contains(p, clearance + kEps)) continue;
+          near_object = true;
+          if (o->contains(p, 0.0)) {
+            inside = true;
+            break;
+          }
+        }
+        if (inside) continue;
+        if (near_object && caster.any_within(p, clearance + kEps)) continue;
+        slice.push_back(p);
+      }
+    }
+  });
+  for (const auto& slice : slices)
+    free_voxels_.insert(free_voxels_.end(), slice.begin(), slice.end());
+}
+
+double GroundTruth::surface_coverage(
+    const std::function<bool(const Vec3&, const Vec3&)>& observed) const {
+  if (observable_.empty()) return 1.0;
+  std::size_t count = 0;
+  for (const SurfaceSample& s : observable_) count += observed(s.point_W, s.normal_W) ? 1 : 0;
+  return static_cast<double>(count) / static_cast<double>(observable_.size());
+}
+
+double GroundTruth::free_space_completeness(
+    const std::function<bool(const Vec3&)>& known_free) const {
+  if (free_voxels_.empty()) return 1.0;
+  std::size_t count = 0;
+  for (const Vec3& p : free_voxels_) count += known_free(p) ? 1 : 0;
+  return static_cast<double>(count) / static_cast<double>(free_voxels_.size());
+}
+
+}  // namespace vantage::sim
