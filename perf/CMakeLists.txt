@@ -11,3 +11,10 @@ if(NOT VANTAGE_CONCURRENCY_TESTS_ONLY)
   vantage_add_executable(bench_sim SOURCES bench_sim.cpp DEPS vantage::sim benchmark::benchmark)
   target_compile_definitions(bench_sim PRIVATE VANTAGE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endif()
+
+# Telemetry: report cost on the component's thread, and publish -> receive latency to a forked
+# subscriber process on the loopback DDS profile.
+if(NOT VANTAGE_CONCURRENCY_TESTS_ONLY AND VANTAGE_WITH_DDS)
+  vantage_add_executable(bench_telemetry SOURCES bench_telemetry.cpp DEPS vantage::telemetry)
+  target_compile_definitions(bench_telemetry PRIVATE VANTAGE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+endif()

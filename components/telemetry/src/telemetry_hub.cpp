@@ -6,6 +6,10 @@
 
 #include "dds_support.hpp"
 
+#if defined(__linux__)
+#include <sys/prctl.h>
+#endif
+
 namespace vantage::telemetry {
 
 namespace {
@@ -142,6 +146,10 @@ HubStats TelemetryHub::stats() const {
 }
 
 void TelemetryHub::run() {
+#if defined(__linux__)
+  // Wake-ups on time: the default 50 us timer slack would add to every sample's latency.
+  prctl(PR_SET_TIMERSLACK, 1UL, 0UL, 0UL, 0UL);
+#endif
   std::unique_lock lock(wake_mutex_);
   const Clock::duration period = seconds_to_duration(config_.drain_period_s);
   while (true) {
