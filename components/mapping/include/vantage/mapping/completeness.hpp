@@ -1,0 +1,25 @@
+// Predicates that connect a map to the simulation's ground truth (sim's surface_coverage and
+// free_space_completeness take predicates, so sim does not depend on mapping).
+// The returned predicates hold the snapshot (shared blocks) and are safe to call from any number
+// of threads at once.
+#pragma once
+
+#include <functional>
+
+#include "vantage/common/geometry.hpp"
+#include "vantage/mapping/map_snapshot.hpp"
+
+namespace vantage::mapping {
+
+// observed(p_W, n_W): the map has observed the surface point p (world, m) with outward unit normal
+// n: some near-surface voxel with |sdf| <= radius lies within radius of p, and the voxel just in
+// front of the surface (p + 1.5 voxels * n) is observed with positive signed distance (so the
+// back of a thin object seen only from the front does not count). radius_m <= 0 selects 1.5 voxels.
+std::function<bool(const Vec3&, const Vec3&)> make_observed_predicate(MapSnapshot snapshot,
+                                                                      double radius_m = 0.0);
+
+// known_free(p_W): the voxel at p is observed with positive signed distance (free, or near a
+// surface on its free side).
+std::function<bool(const Vec3&)> make_known_free_predicate(MapSnapshot snapshot);
+
+}  // namespace vantage::mapping

@@ -1,0 +1,373 @@
+#include "vantage/mapping/mesh.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cstring>
+#include <filesystem>
+#include <map>
+#include <random>
+#include <tuple>
+
+#include "synthetic_frames.hpp"
+#include "vantage/common/file_io.hpp"
+#include "vantage/mapping/tsdf_map.hpp"
+
+namespace vantage::mapping {
+namespace {
+
+using testing::render;
+using testing::small_camera;
+
+// Edge (sorted vertex pair) -> number of triangles using it.
+std::map<std::pair<std::uint32_t, std::uint32_t>, int> edge_use(const LabeledMesh& m,
+                                                                TriangleLabel only) {
+  std::map<std::pair<std::uint32_t, std::uint32_t>, int> use;
+  for (std::size_t t = 0; t < m.size(); ++t) {
+    if (m.info[t].label != only) continue;
+    const auto& tri = m.triangles[t];
+    for (int k = 0; k < 3; ++k) {
+      const std::uint32_t a = tri[k], b = tri[(k + 1) % 3];
+      ++use[{std::min(a, b), std::max(a, b)}];
+    }
+  }
+  return use;
+}
+
+// Triangles as sorted vertex-position triples (rounded to 1e-5 m) + label, order-independent.
+using TriKey = std::tuple<std::array<std::array<long, 3>, 3>, int>;
+std::vector<TriKey> canonical(const LabeledMesh& m) {
+  std::vector<TriKey> out;
+  for (std::size_t t = 0; t < m.size(); ++t) {
+    std::array<std::array<long, 3>, 3> v;
+    for (int k = 0; k < 3; ++k)
+      for (int a = 0; a < 3; ++a) v[k][a] = std::lround(m.vertices_m[m.triangles[t][k]][a] * 1e5);
+    // Rotate so that the smallest vertex comes first (keeps the winding).
+    const int first = static_cast<int>(std::min_element(v.begin(), v.end()) - v.begin());
+    std::rotate(v.begin(), v.begin() + first, v.end());
+    out.emplace_back(v, static_cast<int>(m.info[t].label));
+  }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+void expect_valid_indices(const LabeledMesh& m) {
+  ASSERT_EQ(m.info.size(), m.triangles.size());
+  ASSERT_EQ(m.vertex_colors.size(), m.vertices_m.size());
+  for (const auto& tri : m.triangles)
+    for (std::uint32_t i : tri) ASSERT_LT(i, m.vertices_m.size());
+}
+
+// --- flat wall ----------------------------------------------------------------------------------
+
+constexpr double kWallX = 2.013;
+
+TEST(Mesh, FlatWallSurfaceOnTheWallAndFrontierAlongTheSeenBoundary) {
+  MapConfig c;
+  c.voxel_size_m = 0.05;
+  c.bounds_m = {Vec3(-1.0, -2.5, -2.5), Vec3(3.0, 2.5, 2.5)};
+  c.threads = 2;
+  TsdfMap map(c);
+  const double hfov = 50.0;
+  const CameraIntrinsics K = small_camera(80, 60, hfov);
+  ASSERT_TRUE(map.integrate(render(K, testing::pose_looking(Vec3::Zero(), Vec3::UnitX()),
+                                   [](const Vec3& o, const Vec3& d) {
+                                     return testing::hit_plane(o, d, 0, kWallX);
+                                   }))
+                  .ok());
+  const MapSnapshot snap = map.snapshot();
+  IncrementalMesher mesher(2);
+  const LabeledMesh& mesh = mesher.update(snap);
+  expect_valid_indices(mesh);
+  const double vs = c.voxel_size_m;
+  // Seen rectangle on the wall.
+  const double half_y = kWallX * (0.5 * K.width_px) / K.fx_px;
+  const double half_z = kWallX * (0.5 * K.height_px) / K.fy_px;
+  std::size_t surface = 0, frontier_at_border = 0, frontier_on_wall_inside = 0;
+  for (std::size_t t = 0; t < mesh.size(); ++t) {
+    const TriangleInfo& info = mesh.info[t];
+    const Eigen::Vector3f& p = info.centroid_m;
+    if (info.label == TriangleLabel::kSurface) {
+      ++surface;
+      for (std::uint32_t i : mesh.triangles[t])
+        EXPECT_NEAR(mesh.vertices_m[i].x(), kWallX, 0.5 * vs);
+      EXPECT_LT(info.normal.x(), -0.9f);  // towards the camera (free space)
+      continue;
+    }
+    const double border_dist = std::min(half_y - std::abs(p.y()), half_z - std::abs(p.z()));
+    if (std::abs(p.x() - kWallX) < 2 * vs) {
+      if (std::abs(border_dist) < 2.5 * vs) ++frontier_at_border;
+      if (border_dist > 4 * vs) ++frontier_on_wall_inside;
+    }
+  }
+  EXPECT_GT(surface, 1000u);
+  EXPECT_GT(frontier_at_border, 50u);
+  EXPECT_EQ(frontier_on_wall_inside, 0u);
+  EXPECT_GT(mesh.count(TriangleLabel::kFrontier), 200u);
+}
+
+TEST(Mesh, FrontierNormalsPointIntoFreeSpaceAndSharedVerticesJoinTheLabels) {
+  MapConfig c;
+  c.voxel_size_m = 0.05;
+  c.bounds_m = {Vec3(-1.0, -2.5, -2.5), Vec3(3.0, 2.5, 2.5)};
+  TsdfMap map(c);
+  ASSERT_TRUE(map.integrate(render(small_camera(80, 60, 50.0),
+                                   testing::pose_looking(Vec3::Zero(), Vec3::UnitX()),
+                                   [](const Vec3& o, const Vec3& d) {
+                                     return testing::hit_plane(o, d, 0, kWallX);
+                                   }))
+                  .ok());
+  const MapSnapshot snap = map.snapshot();
+  const LabeledMesh mesh = mesh_whole_map(snap);
+  const double vs = c.voxel_size_m;
+  std::size_t checked = 0, into_free = 0;
+  std::vector<int> label_mask(mesh.vertices_m.size(), 0);
+  for (std::size_t t = 0; t < mesh.size(); ++t) {
+    for (std::uint32_t i : mesh.triangles[t])
+      label_mask[i] |= 1 << static_cast<int>(mesh.info[t].label);
+    const TriangleInfo& info = mesh.info[t];
+    if (info.label != TriangleLabel::kFrontier || info.area_m2 < 1e-4f) continue;
+    const Vec3 p = info.centroid_m.cast<double>();
+    const Vec3 n = info.normal.cast<double>();
+    ++checked;
+    const TsdfVoxel* front = snap.voxel(snap.voxel_index(p + 0.8 * vs * n));
+    const TsdfVoxel* back = snap.voxel(snap.voxel_index(p - 0.8 * vs * n));
+    if (front && front->weight > 0 && (!back || back->weight == 0)) ++into_free;
+  }
+  ASSERT_GT(checked, 100u);
+  EXPECT_GT(static_cast<double>(into_free) / checked, 0.9);
+  // Some vertices are shared by a surface and a frontier triangle.
+  EXPECT_GT(std::count(label_mask.begin(), label_mask.end(), 3), 20);
+}
+
+// --- closed box seen from inside ---------------------------------------------------------------
+
+TEST(Mesh, ClosedBoxFromInsideHasNoFrontierAndIsWatertight) {
+  MapConfig c;
+  c.voxel_size_m = 0.05;
+  c.bounds_m = {Vec3(-1.0, -1.0, -1.0), Vec3(1.0, 1.0, 1.0)};
+  c.threads = 2;
+  TsdfMap map(c);
+  const Vec3 lo(-0.613, -0.587, -0.552), hi(0.571, 0.606, 0.633);
+  const auto box = [&](const Vec3& o, const Vec3& d) {
+    return testing::hit_box_inside(o, d, lo, hi);
+  };
+  const CameraIntrinsics K = small_camera(96, 96, 100.0);
+  const Vec3 eye(0.01, -0.02, 0.03);
+  for (const Vec3& f : std::vector<Vec3>{Vec3(1, 0, 0), Vec3(-1, 0, 0), Vec3(0, 1, 0),
+                                         Vec3(0, -1, 0), Vec3(0, 0, 1), Vec3(0, 0, -1)})
+    ASSERT_TRUE(map.integrate(render(K, testing::pose_looking(eye, f), box)).ok());
+  const MapSnapshot snap = map.snapshot();
+  const LabeledMesh whole = mesh_whole_map(snap);
+  IncrementalMesher mesher(2);
+  const LabeledMesh& mesh = mesher.update(snap);
+  expect_valid_indices(mesh);
+  EXPECT_EQ(mesh.count(TriangleLabel::kFrontier), 0u);
+  ASSERT_GT(mesh.size(), 1000u);
+  const auto use = edge_use(mesh, TriangleLabel::kSurface);
+  std::size_t bad = 0;
+  for (const auto& [edge, n] : use) bad += n != 2;
+  EXPECT_EQ(bad, 0u) << "edges not shared by exactly two triangles, of " << use.size();
+  // Closed surface: V - E + F = 2 (a sphere), and every vertex is used.
+  std::vector<char> used(mesh.vertices_m.size(), 0);
+  for (const auto& tri : mesh.triangles)
+    for (std::uint32_t i : tri) used[i] = 1;
+  EXPECT_EQ(std::count(used.begin(), used.end(), 0), 0);
+  EXPECT_EQ(static_cast<long>(mesh.vertices_m.size()) - static_cast<long>(use.size()) +
+                static_cast<long>(mesh.size()),
+            2);
+  EXPECT_EQ(canonical(whole), canonical(mesh));
+  // Total area close to the box's.
+  double area = 0.0;
+  for (const TriangleInfo& i : mesh.info) area += i.area_m2;
+  const Vec3 s = hi - lo;
+  EXPECT_NEAR(area, 2 * (s.x() * s.y() + s.y() * s.z() + s.x() * s.z()), 0.5);
+}
+
+// --- table seen from above ---------------------------------------------------------------------
+
+TEST(Mesh, TableSeenFromAboveHasFrontierUnderItsEdge) {
+  MapConfig c;
+  c.voxel_size_m = 0.05;
+  c.bounds_m = {Vec3(-1.5, -1.5, -0.2), Vec3(1.5, 1.5, 2.3)};
+  c.threads = 2;
+  TsdfMap map(c);
+  const Vec3 top_lo(-0.4, -0.3, 0.70), top_hi(0.4, 0.3, 0.75);
+  const auto scene = [&](const Vec3& o, const Vec3& d) {
+    return std::min(testing::hit_box_outside(o, d, top_lo, top_hi),
+                    testing::hit_plane(o, d, 2, 0.0));
+  };
+  ASSERT_TRUE(
+      map.integrate(render(small_camera(120, 90, 62.0),
+                           testing::pose_looking(Vec3(0.0, 0.0, 2.0), -Vec3::UnitZ()), scene))
+          .ok());
+  const MapSnapshot snap = map.snapshot();
+  EXPECT_EQ(snap.state_at(Vec3(0.3, 0.0, 0.3)), VoxelState::kUnseen);  // under the table
+  EXPECT_EQ(snap.state_at(Vec3(0.7, 0.0, 0.3)), VoxelState::kFree);    // beside it
+  IncrementalMesher mesher;
+  const LabeledMesh& mesh = mesher.update(snap);
+  std::size_t under_edge = 0, pointing_out = 0;
+  for (const TriangleInfo& i : mesh.info) {
+    const Eigen::Vector3f& p = i.centroid_m;
+    if (i.label != TriangleLabel::kFrontier) continue;
+    if (p.z() > 0.1f && p.z() < 0.6f && std::abs(p.y()) < 0.2f && p.x() > 0.35f && p.x() < 0.7f) {
+      ++under_edge;
+      pointing_out += i.normal.x() > 0.3f;
+    }
+  }
+  EXPECT_GT(under_edge, 20u);
+  EXPECT_GT(pointing_out, under_edge * 8 / 10);
+  // The table top itself is surface.
+  std::size_t top = 0;
+  for (const TriangleInfo& i : mesh.info)
+    top += i.label == TriangleLabel::kSurface && std::abs(i.centroid_m.z() - 0.75f) < 0.03f &&
+           std::abs(i.centroid_m.x()) < 0.3f && i.normal.z() > 0.9f;
+  EXPECT_GT(top, 50u);
+}
+
+// --- bounds' faces are never frontier -----------------------------------------------------------
+
+TEST(Mesh, BoundsFacesAreNeverFrontier) {
+  MapConfig c;
+  c.voxel_size_m = 0.05;
+  c.bounds_m = {Vec3(-0.5, -0.6, -0.6), Vec3(1.0, 0.6, 0.6)};  // the frustum leaves the bounds
+  TsdfMap map(c);
+  // No wall at all within range: readings only from a far plane outside the bounds.
+  ASSERT_TRUE(
+      map.integrate(
+             render(small_camera(80, 60, 70.0), testing::pose_looking(Vec3::Zero(), Vec3::UnitX()),
+                    [](const Vec3& o, const Vec3& d) { return testing::hit_plane(o, d, 0, 3.0); }))
+          .ok());
+  const MapSnapshot snap = map.snapshot();
+  const LabeledMesh mesh = IncrementalMesher().update(snap);
+  const LabeledMesh whole = mesh_whole_map(snap);
+  EXPECT_EQ(canonical(whole), canonical(mesh));
+  const Aabb& b = c.bounds_m;
+  for (std::size_t t = 0; t < mesh.size(); ++t) {
+    ASSERT_EQ(mesh.info[t].label, TriangleLabel::kFrontier);
+    for (std::uint32_t i : mesh.triangles[t])
+      EXPECT_TRUE(b.contains(mesh.vertices_m[i].cast<double>(), 1e-6));
+  }
+  EXPECT_GT(mesh.size(), 0u);  // the frustum's sides inside the bounds remain
+}
+
+// --- incremental == whole ----------------------------------------------------------------------
+
+TEST(Mesh, IncrementalEqualsWholeAfterRandomFrames) {
+  MapConfig c;
+  c.voxel_size_m = 0.05;
+  c.bounds_m = {Vec3(-1.0, -1.0, 0.0), Vec3(1.0, 1.0, 1.8)};
+  c.threads = 2;
+  TsdfMap map(c);
+  map.carve_free(FreeRegion::cube(Vec3(0.0, 0.0, 1.0), 0.4));
+  const Vec3 room_lo(-0.95, -0.93, 0.02), room_hi(0.97, 0.91, 1.75);
+  const Vec3 box_lo(0.2, -0.4, 0.02), box_hi(0.6, 0.1, 0.53);
+  const auto scene = [&](const Vec3& o, const Vec3& d) {
+    return std::min(testing::hit_box_inside(o, d, room_lo, room_hi),
+                    testing::hit_box_outside(o, d, box_lo, box_hi));
+  };
+  const CameraIntrinsics K = small_camera(64, 48, 60.0);
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  IncrementalMesher incremental(2);
+  for (int frame = 0; frame < 12; ++frame) {
+    const Vec3 eye(0.5 * u(rng), 0.5 * u(rng), 1.0 + 0.3 * u(rng));
+    const Vec3 forward(u(rng), u(rng), 0.6 * u(rng));
+    DepthFrame f = render(K, testing::pose_looking(eye, forward), scene, frame % 2 == 0);
+    ASSERT_TRUE(map.integrate(f).ok());
+    const MapSnapshot snap = map.snapshot();
+    const LabeledMesh& inc = incremental.update(snap);
+    expect_valid_indices(inc);
+    if (frame > 0) {
+      EXPECT_LT(incremental.last_stats().remeshed_pieces, map.block_count() * 8);
+    }
+    if (frame % 3 == 2 || frame == 11) {
+      const LabeledMesh whole = mesh_whole_map(snap);
+      ASSERT_EQ(whole.size(), inc.size()) << "frame " << frame;
+      EXPECT_EQ(canonical(whole), canonical(inc)) << "frame " << frame;
+      // A fresh fast mesher gives the very same mesh, in the same order.
+      IncrementalMesher fresh(1);
+      const LabeledMesh& full = fresh.update(snap);
+      EXPECT_EQ(full.triangles, inc.triangles);
+      EXPECT_EQ(full.vertices_m, inc.vertices_m);
+    }
+  }
+  const LabeledMesh& m = incremental.mesh();
+  EXPECT_GT(m.count(TriangleLabel::kSurface), 500u);
+  EXPECT_GT(m.count(TriangleLabel::kFrontier), 100u);
+}
+
+TEST(Mesh, IncrementalWithDirtyBitsEqualsWhole) {
+  MapConfig c;
+  c.voxel_size_m = 0.05;
+  c.bounds_m = {Vec3(-1.0, -1.0, -1.0), Vec3(3.0, 1.5, 1.5)};
+  TsdfMap map(c);
+  IncrementalMesher mesher;
+  const CameraIntrinsics K = small_camera(48, 36, 60.0);
+  for (int i = 0; i < 4; ++i) {
+    ASSERT_TRUE(
+        map.integrate(render(K, testing::pose_looking(Vec3(0, 0.2 * i, 0), Vec3(1, 0.3 * i, 0)),
+                             [](const Vec3& o, const Vec3& d) {
+                               return testing::hit_plane(o, d, 0, kWallX);
+                             }))
+            .ok());
+    const std::vector<BlockIndex> dirty = map.take_dirty(MapConsumer::kMesh);
+    const MapSnapshot snap = map.snapshot();
+    EXPECT_EQ(canonical(mesher.update(snap, dirty)), canonical(mesh_whole_map(snap)));
+  }
+}
+
+// --- PLY -----------------------------------------------------------------------------------------
+
+TEST(Mesh, PlyExportIsBinaryWithLabelsAndGreenFrontiers) {
+  MapConfig c;
+  c.voxel_size_m = 0.05;
+  c.bounds_m = {Vec3(-1.0, -2.5, -2.5), Vec3(3.0, 2.5, 2.5)};
+  TsdfMap map(c);
+  ASSERT_TRUE(
+      map
+          .integrate(render(
+              small_camera(40, 30, 50.0), testing::pose_looking(Vec3::Zero(), Vec3::UnitX()),
+              [](const Vec3& o, const Vec3& d) { return testing::hit_plane(o, d, 0, kWallX); },
+              true))
+          .ok());
+  const LabeledMesh mesh = IncrementalMesher().update(map.snapshot());
+  const auto dir = std::filesystem::temp_directory_path() / "vantage_mesh_test";
+  std::filesystem::create_directories(dir);
+  const auto path = dir / "mesh.ply";
+  write_ply(path, mesh);
+  const std::string bytes = read_file(path);
+  const std::string header_end = "end_header\n";
+  const std::size_t h = bytes.find(header_end);
+  ASSERT_NE(h, std::string::npos);
+  const std::string header = bytes.substr(0, h);
+  EXPECT_NE(header.find("format binary_little_endian 1.0"), std::string::npos);
+  EXPECT_NE(header.find("element vertex " + std::to_string(mesh.vertices_m.size())),
+            std::string::npos);
+  EXPECT_NE(header.find("element face " + std::to_string(mesh.size())), std::string::npos);
+  EXPECT_NE(header.find("property uchar label"), std::string::npos);
+  const std::size_t body = h + header_end.size();
+  ASSERT_EQ(bytes.size(), body + mesh.vertices_m.size() * 15 + mesh.size() * 17);
+  // Check the faces: indices, color by label.
+  for (std::size_t t = 0; t < mesh.size(); ++t) {
+    const char* f = bytes.data() + body + mesh.vertices_m.size() * 15 + t * 17;
+    ASSERT_EQ(f[0], 3);
+    std::int32_t idx;
+    std::memcpy(&idx, f + 1, 4);
+    ASSERT_EQ(static_cast<std::uint32_t>(idx), mesh.triangles[t][0]);
+    const auto label = static_cast<std::uint8_t>(f[16]);
+    ASSERT_EQ(label, static_cast<std::uint8_t>(mesh.info[t].label));
+    if (mesh.info[t].label == TriangleLabel::kFrontier) {
+      EXPECT_EQ(static_cast<std::uint8_t>(f[13]), 0);
+      EXPECT_EQ(static_cast<std::uint8_t>(f[14]), 255);
+    }
+  }
+  // No temporary file left.
+  std::size_t files = 0;
+  for (const auto& e : std::filesystem::directory_iterator(dir)) files += e.is_regular_file();
+  EXPECT_EQ(files, 1u);
+  std::filesystem::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace vantage::mapping
