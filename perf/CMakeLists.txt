@@ -18,3 +18,13 @@ if(NOT VANTAGE_CONCURRENCY_TESTS_ONLY AND VANTAGE_WITH_DDS)
   vantage_add_executable(bench_telemetry SOURCES bench_telemetry.cpp DEPS vantage::telemetry)
   target_compile_definitions(bench_telemetry PRIVATE VANTAGE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endif()
+
+# Mapping: integration of recorded SIMENV1 frames at 2 cm vs OctoMap insertPointCloud on the same
+# frames; full and incremental meshing; map memory.
+if(NOT VANTAGE_CONCURRENCY_TESTS_ONLY)
+  find_package(octomap REQUIRED)
+  vantage_add_executable(bench_mapping SOURCES bench_mapping.cpp DEPS vantage::mapping vantage::sim
+                         ${OCTOMAP_LIBRARIES})
+  target_include_directories(bench_mapping SYSTEM PRIVATE ${OCTOMAP_INCLUDE_DIRS})
+  target_compile_definitions(bench_mapping PRIVATE VANTAGE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+endif()

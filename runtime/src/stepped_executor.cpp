@@ -87,6 +87,13 @@ RunResult SteppedExecutor::run(const StopPredicate& stop_when) {
       finish(RunStatus::kInterrupted);
       break;
     }
+    // Waiting components that were woken (e.g. a consumer made room in a full queue) are ready.
+    for (Slot& s : slots) {
+      if (s.waiting && s.component.wake_signal().value() != s.seen_wake) {
+        s.waiting = false;
+        s.ready_ns = now_ns_;
+      }
+    }
     std::int64_t t = kNever;
     for (const Slot& s : slots) {
       t = std::min(t, s.busy ? s.busy_until_ns : s.start_time());
@@ -153,6 +160,7 @@ RunResult SteppedExecutor::run(const StopPredicate& stop_when) {
         break;
       }
       double duration_s = ctx.reported_duration_s_;
+      if (duration_s < 0.0 && !did_work) duration_s = 0.0;  // looking for work is free
       if (duration_s < 0.0) duration_s = s.schedule.modeled_duration_s;
       if (duration_s < 0.0) duration_s = ctx.wall_elapsed_s();
       const std::int64_t duration_ns = to_ns(duration_s);

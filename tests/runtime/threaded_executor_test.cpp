@@ -1,1 +1,287 @@
+#include "vantage/runtime/threaded_executor.hpp"
+
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
+
+#include <atomic>
+#include <csignal>
+#include <cstdio>
+#include <stdexcept>
+#include <thread>
+
+#include "vantage/runtime/stop_signal.hpp"
+
+namespace vantage::runtime {
+namespace {
+
+using ::testing::HasSubstr;
+
+#if defined(__SANITIZE_THREAD__)
+constexpr int kPipelineItems = 20'000;
+#else
+constexpr int kPipelineItems = 200'000;
+#endif
+
+std::atomic<int> g_shutdowns{0};
+
+// Emits 0 .. count-1, retrying refused pushes on its next step.
+struct Counter final : Component {
+  explicit Counter(int count) : count(count) {}
+  bool step(Context&) override {
+    if (next >= count) return false;
+    if (!out.try_push(next)) return false;
+    ++next;
+    return true;
+  }
+  void shutdown() override { ++g_shutdowns; }
+  int count;
+  int next = 0;
+  OutputPort<int>& out = add_output<int>("out");
+};
+
+struct Doubler final : Component {
+  bool step(Context&) override {
+    if (pending) {
+      if (!out.try_push(held)) return false;
+      pending = false;
+      return true;
+    }
+    int v = 0;
+    if (!in.try_pop(v)) return false;
+    held = 2 * v;
+    pending = !out.try_push(held);
+    return true;
+  }
+  void shutdown() override { ++g_shutdowns; }
+  bool pending = false;
+  int held = 0;
+  InputPort<int>& in = add_input<int>("in");
+  OutputPort<int>& out = add_output<int>("out");
+};
+
+struct Summer final : Component {
+  bool step(Context&) override {
+    int v = 0;
+    if (!in.try_pop(v)) return false;
+    in_order &= (v == 2 * static_cast<int>(received.load(std::memory_order_relaxed)));
+    sum += v;
+    received.fetch_add(1, std::memory_order_release);
+    return true;
+  }
+  void shutdown() override { ++g_shutdowns; }
+  std::atomic<long long> received{0};
+  long long sum = 0;
+  bool in_order = true;
+  InputPort<int>& in = add_input<int>("in");
+};
+
+// Throws from step() after `fail_after` steps.
+struct Faulty final : Component {
+  explicit Faulty(int fail_after) : fail_after(fail_after) {}
+  bool step(Context&) override {
+    if (++steps > fail_after) throw std::runtime_error("sensor unplugged");
+    return true;
+  }
+  void shutdown() override { ++g_shutdowns; }
+  int fail_after;
+  int steps = 0;
+};
+
+// Data-driven with an optional, unconnected input: should be stepped once, then sleep.
+struct Idle final : Component {
+  bool step(Context&) override {
+    ++steps;
+    return false;
+  }
+  void shutdown() override { ++g_shutdowns; }
+  std::atomic<int> steps{0};
+  InputPort<int>& in = add_input<int>("in", kOptional);
+};
+
+struct Periodic final : Component {
+  bool step(Context& ctx) override {
+    if (steps == 0) first_s = ctx.now_s();
+    last_s = ctx.now_s();
+    ++steps;
+    return true;
+  }
+  void shutdown() override { ++g_shutdowns; }
+  int steps = 0;
+  double first_s = 0.0;
+  double last_s = 0.0;
+};
+
+struct Raiser final : Component {
+  explicit Raiser(int signal_number) : signal_number(signal_number) {}
+  bool step(Context&) override {
+    if (++steps == 3) std::raise(signal_number);
+    return true;
+  }
+  void shutdown() override { ++g_shutdowns; }
+  int signal_number;
+  int steps = 0;
+};
+
+TEST(ThreadedExecutor, PipelineDeliversEverythingInOrder) {
+  g_shutdowns = 0;
+  GraphBuilder b;
+  b.add<Counter>("source", {}, kPipelineItems);
+  b.add<Doubler>("doubler", {});
+  Summer& sink = b.add<Summer>("sink", {});
+  b.connect("source.out", "doubler.in", {.capacity = 64});
+  b.connect("doubler.out", "sink.in", {.capacity = 64});
+  ThreadedExecutor ex(b.build(), {.max_duration_s = 120.0});
+  const RunResult r = ex.run(
+      [&](double) { return sink.received.load(std::memory_order_acquire) == kPipelineItems; });
+  EXPECT_EQ(r.status, RunStatus::kStopped) << r.error;
+  EXPECT_TRUE(r.ok());
+  EXPECT_EQ(sink.received.load(), kPipelineItems);
+  EXPECT_TRUE(sink.in_order);
+  EXPECT_EQ(sink.sum, static_cast<long long>(kPipelineItems) * (kPipelineItems - 1));
+  EXPECT_EQ(g_shutdowns.load(), 3);
+  ASSERT_EQ(r.stats.size(), 3u);
+  EXPECT_EQ(r.stats[2].name, "sink");
+  EXPECT_EQ(r.stats[2].busy_steps, static_cast<std::uint64_t>(kPipelineItems));
+  EXPECT_GE(r.stats[0].max_step_s, r.stats[0].p99_step_s);
+  EXPECT_GE(r.stats[0].max_step_s, r.stats[0].mean_step_s);
+  std::printf("%s", format_stats(r).c_str());
+}
+
+TEST(ThreadedExecutor, FaultStopsRunAndEveryShutdownRunsOnce) {
+  g_shutdowns = 0;
+  GraphBuilder b;
+  b.add<Periodic>("clock", ScheduleConfig{.period_s = 0.001});
+  b.add<Faulty>("camera", {}, 100);
+  b.add<Idle>("idle", {});
+  ThreadedExecutor ex(b.build(), {.max_duration_s = 60.0});
+  const RunResult r = ex.run();
+  EXPECT_EQ(r.status, RunStatus::kFailed);
+  EXPECT_FALSE(r.ok());
+  EXPECT_EQ(exit_code(r), 1);
+  EXPECT_EQ(r.failed_component, "camera");
+  EXPECT_THAT(r.error, HasSubstr("camera"));
+  EXPECT_THAT(r.error, HasSubstr("sensor unplugged"));
+  EXPECT_EQ(g_shutdowns.load(), 3);
+  EXPECT_LT(r.elapsed_s, 30.0);
+  EXPECT_THROW(ex.run(), std::logic_error);
+}
+
+TEST(ThreadedExecutor, ShutdownFailureIsReported) {
+  struct BadShutdown final : Component {
+    bool step(Context& ctx) override {
+      ctx.request_stop();
+      return true;
+    }
+    void shutdown() override { throw std::runtime_error("could not save"); }
+  };
+  GraphBuilder b;
+  b.add<BadShutdown>("saver", {});
+  ThreadedExecutor ex(b.build());
+  const RunResult r = ex.run();
+  EXPECT_EQ(r.status, RunStatus::kFailed);
+  EXPECT_THAT(r.error, HasSubstr("saver"));
+  EXPECT_THAT(r.error, HasSubstr("shutdown"));
+  EXPECT_THAT(r.error, HasSubstr("could not save"));
+}
+
+TEST(ThreadedExecutor, IdleDataDrivenComponentSleeps) {
+  g_shutdowns = 0;
+  GraphBuilder b;
+  Idle& idle = b.add<Idle>("idle", {});
+  ThreadedExecutor ex(b.build(), {.max_duration_s = 0.2});
+  const RunResult r = ex.run();
+  EXPECT_EQ(r.status, RunStatus::kDeadline);
+  // Stepped once at the start, then asleep in atomic::wait: no busy waiting.
+  EXPECT_EQ(idle.steps.load(), 1);
+  EXPECT_GE(r.elapsed_s, 0.2);
+  EXPECT_EQ(g_shutdowns.load(), 1);
+}
+
+TEST(ThreadedExecutor, PeriodicActivationIsMeasured) {
+  g_shutdowns = 0;
+  GraphBuilder b;
+  Periodic& p = b.add<Periodic>("tick", ScheduleConfig{.period_s = 0.005});
+  ThreadedExecutor ex(b.build(), {.max_duration_s = 0.5});
+  const RunResult r = ex.run();
+  EXPECT_EQ(r.status, RunStatus::kDeadline);
+  ASSERT_GE(p.steps, 2);
+  const double measured_period_s = (p.last_s - p.first_s) / (p.steps - 1);
+  std::printf("periodic 5 ms: %d steps in %.3f s, measured period %.3f ms, overruns %llu\n",
+              p.steps, r.elapsed_s, measured_period_s * 1e3,
+              static_cast<unsigned long long>(r.stats[0].overruns));
+  RecordProperty("measured_period_ms", std::to_string(measured_period_s * 1e3));
+  // Loose sanity bounds only (shared, noisy machines): ~100 activations expected.
+  EXPECT_GE(p.steps, 10);
+  EXPECT_LE(p.steps, 102);
+  EXPECT_GE(measured_period_s, 0.004);
+}
+
+TEST(ThreadedExecutor, RequestStopFromAnotherThread) {
+  GraphBuilder b;
+  b.add<Idle>("idle", {});
+  ThreadedExecutor ex(b.build());
+  std::thread stopper([&] {
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    ex.request_stop();
+  });
+  const RunResult r = ex.run();
+  stopper.join();
+  EXPECT_EQ(r.status, RunStatus::kStopped);
+}
+
+TEST(ThreadedExecutor, SigintTakesTheCleanPath) {
+  for (int sig : {SIGINT, SIGTERM}) {
+    g_shutdowns = 0;
+    clear_stop_signal();
+    install_stop_signal_handlers();
+    GraphBuilder b;
+    b.add<Raiser>("raiser", ScheduleConfig{.period_s = 0.001}, sig);
+    b.add<Idle>("idle", {});
+    ThreadedExecutor ex(b.build(), {.max_duration_s = 60.0});
+    const RunResult r = ex.run();
+    EXPECT_EQ(r.status, RunStatus::kInterrupted);
+    EXPECT_EQ(r.signal, sig);
+    EXPECT_EQ(exit_code(r), 128 + sig);
+    EXPECT_EQ(g_shutdowns.load(), 2);
+    EXPECT_LT(r.elapsed_s, 30.0);
+    clear_stop_signal();
+    uninstall_stop_signal_handlers();
+  }
+}
+
+TEST(ThreadedExecutor, RefusedRealtimeSettingsFallBack) {
+  GraphBuilder b;
+  Periodic& p = b.add<Periodic>(
+      "rt", ScheduleConfig{.period_s = 0.002, .fifo_priority = 10, .cpu = 100000 % 1024});
+  ThreadedExecutor ex(b.build(), {.max_duration_s = 0.05});
+  const RunResult r = ex.run();  // CPU 672 does not exist: the OS refuses; one warning
+  EXPECT_EQ(r.status, RunStatus::kDeadline);
+  EXPECT_GE(p.steps, 1);
+}
+
+TEST(ThreadedExecutor, QueueDropsAreReported) {
+  struct Burst final : Component {
+    bool step(Context& ctx) override {
+      for (int i = 0; i < 10; ++i) (void)out.try_push(i);
+      ctx.request_stop();
+      return true;
+    }
+    OutputPort<int>& out = add_output<int>("out");
+  };
+  struct Never final : Component {
+    bool step(Context&) override { return false; }
+    InputPort<int>& in = add_input<int>("in");
+  };
+  GraphBuilder b;
+  b.add<Burst>("burst", {});
+  b.add<Never>("never", ScheduleConfig{.period_s = 10.0});
+  b.connect("burst.out", "never.in", {.capacity = 4});
+  ThreadedExecutor ex(b.build());
+  const RunResult r = ex.run();
+  EXPECT_EQ(r.status, RunStatus::kStopped);
+  EXPECT_EQ(r.stats[1].queue_drops, 6u);
+  EXPECT_LT(r.elapsed_s, 5.0) << "a long period must not delay the stop";
+}
+
+}  // namespace
+}  // namespace vantage::runtime

@@ -162,7 +162,16 @@ class InputPort final : public InputPortBase {
   // if it is new since the last read. False when there is nothing (new); always false when
   // unconnected. Never blocks or allocates (beyond T's assignment).
   [[nodiscard]] bool try_pop(T& out) {
-    if (ring_) return ring_->try_pop(out);
+    if (ring_) {
+      if (!ring_->try_pop(out)) return false;
+      // Wake a producer whose push was refused (pairs with the fence in OutputPort::deliver).
+      std::atomic_thread_fence(std::memory_order_seq_cst);
+      if (producer_blocked_.load(std::memory_order_relaxed) &&
+          producer_blocked_.exchange(false, std::memory_order_relaxed)) {
+        notify_producer();
+      }
+      return true;
+    }
     if (slot_ && slot_->update()) {
       out = slot_->value();
       return true;
@@ -205,8 +214,13 @@ class InputPort final : public InputPortBase {
     }
   }
 
+  void notify_producer() noexcept;
+
   std::unique_ptr<SpscRing<T>> ring_;
   std::unique_ptr<LatestSlot<T>> slot_;
+  // Set by the producer when a reject-policy push was refused; the consumer's next pop clears it
+  // and wakes the producer's component (so a data-driven producer need not poll a full queue).
+  std::atomic<bool> producer_blocked_{false};
 };
 
 template <class T>
@@ -250,6 +264,7 @@ class OutputPort final : public OutputPortBase {
       if (ring != nullptr && ring->policy() == OverflowPolicy::kReject &&
           ring->size_approx() + pending_for(sink) >= ring->capacity()) {
         ring->note_rejected();
+        sink->producer_blocked_.store(true, std::memory_order_relaxed);
         all = false;
         continue;
       }
@@ -365,12 +380,25 @@ template <class V>
 bool OutputPort<T>::deliver(InputPort<T>& sink, V&& value) {
   bool accepted = true;
   if (sink.ring_) {
-    accepted = sink.ring_->try_push(std::forward<V>(value));
+    accepted = sink.ring_->try_emplace_uncounted(std::forward<V>(value));
+    if (!accepted && sink.ring_->policy() == OverflowPolicy::kReject) {
+      // Announce the refusal, then look again: either this retry sees the consumer's pop or the
+      // consumer sees the flag and wakes us (seq_cst fences on both sides, Dekker style).
+      sink.producer_blocked_.store(true, std::memory_order_relaxed);
+      std::atomic_thread_fence(std::memory_order_seq_cst);
+      accepted = sink.ring_->try_emplace_uncounted(std::forward<V>(value));
+      if (!accepted) sink.ring_->note_rejected();
+    }
   } else if (sink.slot_) {
     sink.slot_->write(std::forward<V>(value));
   }
   if (accepted) sink.owner().wake_signal().notify();
   return accepted;
+}
+
+template <class T>
+void InputPort<T>::notify_producer() noexcept {
+  if (const OutputPortBase* p = producer()) p->owner().wake_signal().notify();
 }
 
 }  // namespace vantage::runtime

@@ -77,10 +77,13 @@ class GraphBuilder {
   template <class C, class... Args>
   C& add(std::string name, const ScheduleConfig& schedule, Args&&... args) {
     static_assert(std::is_base_of_v<Component, C>, "add<C>: C must derive from Component");
-    return add(std::move(name), std::make_unique<C>(std::forward<Args>(args)...), schedule);
+    return add_owned(std::move(name), std::make_unique<C>(std::forward<Args>(args)...), schedule);
   }
+  // Adds an already constructed component (non-null).
   template <class C>
-  C& add(std::string name, std::unique_ptr<C> component, const ScheduleConfig& schedule = {}) {
+  C& add_owned(std::string name, std::unique_ptr<C> component,
+               const ScheduleConfig& schedule = {}) {
+    if (!component) throw std::invalid_argument("add_owned: null component '" + name + "'");
     C& ref = *component;
     add_component(std::move(name), std::unique_ptr<Component>(std::move(component)), schedule);
     return ref;

@@ -106,6 +106,18 @@ class SpscRing {
   template <class... Args>
   [[nodiscard]] bool try_emplace(Args&&... args) noexcept(
       std::is_nothrow_constructible_v<T, Args&&...>) {
+    return emplace<true>(std::forward<Args>(args)...);
+  }
+  // Producer. Like try_emplace, but a refusal is not counted as a drop (for callers that retry).
+  template <class... Args>
+  [[nodiscard]] bool try_emplace_uncounted(Args&&... args) noexcept(
+      std::is_nothrow_constructible_v<T, Args&&...>) {
+    return emplace<false>(std::forward<Args>(args)...);
+  }
+
+ private:
+  template <bool kCountDrop, class... Args>
+  bool emplace(Args&&... args) noexcept(std::is_nothrow_constructible_v<T, Args&&...>) {
     if (policy_ == OverflowPolicy::kDropOldest) {
       emplace_overwriting(std::forward<Args>(args)...);
       return true;
@@ -116,7 +128,7 @@ class SpscRing {
     if (next == cached_head_) {
       cached_head_ = head_.load(std::memory_order_acquire);
       if (next == cached_head_) {
-        note_rejected();
+        if constexpr (kCountDrop) note_rejected();
         return false;
       }
     }
@@ -125,6 +137,7 @@ class SpscRing {
     return true;
   }
 
+ public:
   // Producer. Same contract as try_emplace.
   [[nodiscard]] bool try_push(const T& value) noexcept(std::is_nothrow_copy_constructible_v<T>) {
     return try_emplace(value);

@@ -6,7 +6,8 @@
 //    step() to completion (physically), and occupies C for a duration d. d is, in order of
 //    precedence: what the step passed to Context::report_duration_s(), the ScheduleConfig's
 //    modeled_duration_s (if >= 0), or the measured wall time of the call (only this last case
-//    is not deterministic).
+//    is not deterministic). A step that returns false (found no work) and reports nothing takes
+//    zero time.
 //  - Whatever C pushes during that step becomes visible to its consumers at t + d (outputs are
 //    staged and flushed when the step completes). A reject-policy push answers as it would at
 //    the time of the push; drop_oldest and latest pushes always succeed.
