@@ -1,23 +1,37 @@
 #include "vantage/mapping/mapping_component.hpp"
 
-#include <stdexcept>
-#include <string>
+#include <chrono>
 
 namespace vantage::mapping {
 
 MappingComponent::MappingComponent(const MappingComponentConfig& config) : map_(config.map) {
-  if (!config.initial_free.empty()) map_.carve_free(config.initial_free);
+  map_.carve_free(config.initial_free);
 }
 
-bool MappingComponent::step(runtime::Context&) {
+bool MappingComponent::step(runtime::Context& context) {
   DepthFramePtr frame;
-  if (!frames.try_pop(frame) || frame == nullptr) return false;
-  last_ = map_.integrate(*frame);
-  if (!last_.ok()) {
-    throw std::runtime_error("frame " + std::to_string(frame->sequence) + ": " +
-                             std::string(to_string(last_.status)));
+  if (!frames.try_pop(frame) || !frame) {
+    if (published_initial_) return false;
+    published_initial_ = true;
+    (void)snapshot.try_push(std::make_shared<const MapSnapshot>(map_.snapshot()));
+    ++stats_.snapshots_published;
+    return true;
   }
-  (void)map.try_push(std::make_shared<const MapSnapshot>(map_.snapshot()));
+  const auto t0 = std::chrono::steady_clock::now();
+  const IntegrationResult r = map_.integrate(*frame);
+  const double dt = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  stats_.last_result = r;
+  stats_.last_integrate_s = dt;
+  context.report_duration_s(dt);
+  if (!r.ok()) {
+    ++stats_.frames_rejected;
+    last_error_ = to_string(r.status);
+    return true;
+  }
+  ++stats_.frames_integrated;
+  published_initial_ = true;
+  (void)snapshot.try_push(std::make_shared<const MapSnapshot>(map_.snapshot()));
+  ++stats_.snapshots_published;
   return true;
 }
 

@@ -231,7 +231,24 @@ const LabeledMesh& IncrementalMesher::update(const MapSnapshot& snapshot) {
   if (!has_previous_ || !same_grid(previous_.config(), snapshot.config())) {
     remesh(snapshot, {}, true);
   } else {
-    const std::vector<BlockIndex> changed = snapshot.changed_blocks_since(previous_);
+    // Blocks whose pointer changed, less those whose meshed field did not (e.g. only the
+    // weights of free voxels grew): sdf, observed-ness and color decide the mesh.
+    std::vector<BlockIndex> changed;
+    snapshot.layer().for_each([&](const TsdfLayer::Entry& e) {
+      const TsdfBlock* old = previous_.layer().block(e.index);
+      if (old == e.block.get()) return;
+      if (old) {
+        bool same = true;
+        for (int i = 0; i < kBlockVoxels && same; ++i) {
+          const TsdfVoxel& a = old->voxels[i];
+          const TsdfVoxel& b = e.block->voxels[i];
+          same = (a.weight > 0.0f) == (b.weight > 0.0f) && a.sdf_m == b.sdf_m &&
+                 a.color == b.color && a.reserved == b.reserved;
+        }
+        if (same) return;
+      }
+      changed.push_back(e.index);
+    });
     remesh(snapshot, changed, false);
   }
   return mesh_;

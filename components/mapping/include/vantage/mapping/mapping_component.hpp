@@ -1,45 +1,67 @@
-// The mapping component (paper §4: mapping runs in its own thread). Takes depth frames from a
-// drop_oldest ring, integrates each into the TSDF map and publishes an immutable MapSnapshot
-// through a latest slot after every integration. Readers hold snapshots as long as they like;
-// mapping never waits for them.
+// MappingComponent: the runtime component that owns the TSDF map.
 //
-// Ports: "frames" (queue input of DepthFramePtr: connect with the drop_oldest policy, so a slow
-// mapper skips to the newest frames), "map" (output of std::shared_ptr<const MapSnapshot>).
-// A frame with an invalid pose or depth image is a fault: the step throws with the one-line
-// reason (the executor stops the run and names this component).
-// Thread safety: stepped by one executor thread.
+// Ports:
+//   frames   (queue input, DepthFramePtr): depth frames with their poses. Wire it with
+//            OverflowPolicy::kDropOldest (sensor frames: the newest matter; drops are counted by
+//            the port).
+//   snapshot (output, MapSnapshotPtr): after every integrated frame, an immutable MapSnapshot.
+//            Consumers connect latest inputs (LatestSlot): they always get the newest complete
+//            map and never make the mapper wait.
+// step() integrates one frame per call and returns false when no frame is queued. A frame with an
+// invalid pose or image is rejected (counted in stats(), reason in last_error()) and not
+// published; step never throws for bad frames. The initial free region is carved at construction
+// (and is part of the first snapshot, published by the first step even without a frame).
+// Thread safety: as every component, stepped by one thread at a time; stats() may be read from
+// the stepping thread only.
 #pragma once
 
+#include <cstdint>
 #include <memory>
+#include <string_view>
 
 #include "vantage/common/camera.hpp"
+#include "vantage/mapping/map_config.hpp"
 #include "vantage/mapping/map_snapshot.hpp"
 #include "vantage/mapping/tsdf_map.hpp"
 #include "vantage/runtime/component.hpp"
 
 namespace vantage::mapping {
 
+using MapSnapshotPtr = std::shared_ptr<const MapSnapshot>;
+
 struct MappingComponentConfig {
   MapConfig map;
-  FreeRegion initial_free;  // carved before the first frame (paper §7)
+  FreeRegion initial_free;  // carved before the first frame (e.g. FreeRegion::cube(start, 0.4))
+};
+
+struct MappingStats {
+  std::uint64_t frames_integrated = 0;
+  std::uint64_t frames_rejected = 0;
+  std::uint64_t snapshots_published = 0;
+  double last_integrate_s = 0.0;  // wall time of the last integration
+  IntegrationResult last_result;
 };
 
 class MappingComponent final : public runtime::Component {
  public:
+  // Throws std::invalid_argument for a bad MapConfig.
   explicit MappingComponent(const MappingComponentConfig& config);
 
   bool step(runtime::Context& context) override;
 
-  runtime::InputPort<DepthFramePtr>& frames = add_input<DepthFramePtr>("frames");
-  runtime::OutputPort<std::shared_ptr<const MapSnapshot>>& map =
-      add_output<std::shared_ptr<const MapSnapshot>>("map");
+  const MappingStats& stats() const { return stats_; }
+  std::string_view last_error() const { return last_error_; }
+  const TsdfMap& map() const { return map_; }
 
-  const TsdfMap& tsdf() const { return map_; }
-  const IntegrationResult& last_integration() const { return last_; }
+  runtime::InputPort<DepthFramePtr>& frames =
+      add_input<DepthFramePtr>("frames", runtime::kRequired);
+  runtime::OutputPort<MapSnapshotPtr>& snapshot = add_output<MapSnapshotPtr>("snapshot");
 
  private:
   TsdfMap map_;
-  IntegrationResult last_;
+  MappingStats stats_;
+  std::string_view last_error_;
+  bool published_initial_ = false;
 };
 
 }  // namespace vantage::mapping
