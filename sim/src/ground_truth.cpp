@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <stdexcept>
 
@@ -74,6 +75,10 @@ GroundTruth::GroundTruth(const Scene& scene, GroundTruthParams params)
   if (!(params_.robot_radius_m >= 0.0) || !(params_.max_range_m > params_.min_range_m)) {
     throw std::invalid_argument("GroundTruth: robot_radius_m >= 0 and max_range_m > min_range_m");
   }
+  double total_area = 0.0;
+  for (const SceneObject& o : scene.objects) total_area += o.mesh_W.total_area();
+  samples_.reserve(static_cast<std::size_t>(total_area * params_.samples_per_m2) +
+                   scene.objects.size() + 1);
   for (std::size_t i = 0; i < scene.objects.size(); ++i) {
     sample_object(scene.objects[i], static_cast<std::int32_t>(i), params_.samples_per_m2, samples_);
   }
@@ -87,32 +92,40 @@ GroundTruth::GroundTruth(const Scene& scene, GroundTruthParams params)
   const double radius = params_.robot_radius_m;
   const Aabb bounds = scene.bounds;
   constexpr double kLift_m = 1e-4;  // start rays off the surface they leave
+  const double max_distance = *std::max_element(distances.begin(), distances.end());
+  auto is_observable = [&](const SurfaceSample& s) {
+    const Vec3& n = s.normal_W;
+    // Orthonormal frame (e1, e2, n).
+    const Vec3 helper = std::abs(n.x()) < 0.9 ? Vec3::UnitX() : Vec3::UnitY();
+    const Vec3 e1 = n.cross(helper).normalized();
+    const Vec3 e2 = n.cross(e1);
+    const Vec3 origin = s.point_W + kLift_m * n;
+    for (const Vec3& dl : dirs_local) {
+      const Vec3 dir = dl.x() * e1 + dl.y() * e2 + dl.z() * n;
+      // One ray per direction: candidates at or beyond its first hit are blocked.
+      double blocked_at = -1.0;  // not cast yet
+      for (double d : distances) {
+        const Vec3 c = s.point_W + d * dir;
+        if (!bounds.contains(c, -radius)) continue;
+        if (blocked_at < 0.0) {
+          const RayHit hit = caster.intersect(origin, dir, 0.0, max_distance);
+          blocked_at = hit.hit() ? hit.t : std::numeric_limits<double>::infinity();
+        }
+        if (d >= blocked_at) continue;
+        if (radius > 0.0 && caster.any_within(c, radius)) continue;
+        return true;
+      }
+    }
+    return false;
+  };
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, samples_.size(), 256),
                     [&](const tbb::blocked_range<std::size_t>& r) {
                       for (std::size_t i = r.begin(); i != r.end(); ++i) {
-                        SurfaceSample& s = samples_[i];
-                        const Vec3& n = s.normal_W;
-                        // Orthonormal frame (e1, e2, n).
-                        const Vec3 helper = std::abs(n.x()) < 0.9 ? Vec3::UnitX() : Vec3::UnitY();
-                        const Vec3 e1 = n.cross(helper).normalized();
-                        const Vec3 e2 = n.cross(e1);
-                        const Vec3 origin = s.point_W + kLift_m * n;
-                        bool seen = false;
-                        for (const Vec3& dl : dirs_local) {
-                          if (seen) break;
-                          const Vec3 dir = dl.x() * e1 + dl.y() * e2 + dl.z() * n;
-                          for (double d : distances) {
-                            const Vec3 c = s.point_W + d * dir;
-                            if (!bounds.contains(c, -radius)) continue;
-                            if (caster.occluded(origin, dir, 0.0, d)) continue;
-                            if (radius > 0.0 && caster.any_within(c, radius)) continue;
-                            seen = true;
-                            break;
-                          }
-                        }
-                        s.observable = seen;
+                        samples_[i].observable = is_observable(samples_[i]);
                       }
                     });
+  observable_.reserve(static_cast<std::size_t>(
+      std::count_if(samples_.begin(), samples_.end(), [](const auto& s) { return s.observable; })));
   for (const SurfaceSample& s : samples_) {
     if (s.observable) observable_.push_back(s);
   }
@@ -143,6 +156,7 @@ GroundTruth::GroundTruth(const Scene& scene, GroundTruthParams params)
   std::vector<std::vector<Vec3>> slices(static_cast<std::size_t>(std::max(nz, 0)));
   tbb::parallel_for(0, std::max(nz, 0), [&](int k) {
     std::vector<Vec3>& slice = slices[static_cast<std::size_t>(k)];
+    slice.reserve(static_cast<std::size_t>(nx) * static_cast<std::size_t>(ny));
     for (int j = 0; j < ny; ++j) {
       for (int i = 0; i < nx; ++i) {
         const Vec3 p = bounds.min_m + v * Vec3(i + 0.5, j + 0.5, k + 0.5);
@@ -162,6 +176,9 @@ GroundTruth::GroundTruth(const Scene& scene, GroundTruthParams params)
       }
     }
   });
+  std::size_t free_count = 0;
+  for (const auto& slice : slices) free_count += slice.size();
+  free_voxels_.reserve(free_count);
   for (const auto& slice : slices)
     free_voxels_.insert(free_voxels_.end(), slice.begin(), slice.end());
 }
