@@ -58,34 +58,40 @@ void DepthCamera::render(const Isometry3& T_W_C, DepthFrame& out, std::uint64_t 
   // wall, still renders in color); depth is cut to the range.
   constexpr float kFarZ = 1.0e4f;
   const bool noisy = noise_.enabled;
+  // Raw pointers: the per-pixel body must not reload vector internals through `out`.
+  float* const depth = out.depth_m.data();
+  std::array<std::uint8_t, 3>* const color = out.color.data();
+  std::int32_t* const ids = out.object_id.data();
+  const std::int32_t* const triangle_object = triangle_object_.data();
+  const std::array<float, 3>* const object_color = object_color_.data();
+  const std::uint8_t* const returns_depth = object_returns_depth_.data();
   detail::for_each_pixel_hit(
       caster_, T_W_C, intrinsics_, kFarZ, /*parallel=*/true,
-      [&](std::size_t index, float z, std::uint32_t primitive, float nx, float ny, float nz,
-          float dx, float dy, float dz) {
+      [=, this](std::size_t index, float z, std::uint32_t primitive, float nx, float ny, float nz,
+                float dx, float dy, float dz) {
         if (primitive == kNoHit) {
-          out.depth_m[index] = 0.0f;
-          out.color[index] = {0, 0, 0};
-          out.object_id[index] = -1;
+          depth[index] = 0.0f;
+          color[index] = {0, 0, 0};
+          ids[index] = -1;
           return;
         }
-        const std::int32_t object = triangle_object_[primitive];
-        out.object_id[index] = object;
+        const std::int32_t object = triangle_object[primitive];
+        ids[index] = object;
         // Lambert shading with a headlight: |cos| between the view ray and the normal.
-        const float nn = std::sqrt(nx * nx + ny * ny + nz * nz);
-        const float dn = std::sqrt(dx * dx + dy * dy + dz * dz);
-        const float cosine = nn > 0.0f ? std::abs(nx * dx + ny * dy + nz * dz) / (nn * dn) : 1.0f;
+        const float nd = nx * dx + ny * dy + nz * dz;
+        const float norms = (nx * nx + ny * ny + nz * nz) * (dx * dx + dy * dy + dz * dz);
+        const float cosine = norms > 0.0f ? std::abs(nd) / std::sqrt(norms) : 1.0f;
         const float shade = 0.35f + 0.65f * cosine;
-        const auto& c = object_color_[static_cast<std::size_t>(object)];
-        out.color[index] = {static_cast<std::uint8_t>(c[0] * shade + 0.5f),
-                            static_cast<std::uint8_t>(c[1] * shade + 0.5f),
-                            static_cast<std::uint8_t>(c[2] * shade + 0.5f)};
-        float depth = z;
+        const std::array<float, 3>& c = object_color[object];
+        color[index] = {static_cast<std::uint8_t>(c[0] * shade + 0.5f),
+                        static_cast<std::uint8_t>(c[1] * shade + 0.5f),
+                        static_cast<std::uint8_t>(c[2] * shade + 0.5f)};
+        float d = z;
         if (noisy) {
-          depth += static_cast<float>(noise_.sigma_m(z) * gaussian_from_counter(noise_seed, index));
+          d += static_cast<float>(noise_.sigma_m(z) * gaussian_from_counter(noise_seed, index));
         }
-        const bool reading = object_returns_depth_[static_cast<std::size_t>(object)] &&
-                             z >= min_z && z <= max_z && depth > 0.0f;
-        out.depth_m[index] = reading ? depth : 0.0f;
+        const bool reading = returns_depth[object] && z >= min_z && z <= max_z && d > 0.0f;
+        depth[index] = reading ? d : 0.0f;
       });
 }
 

@@ -38,34 +38,39 @@ void for_each_pixel_hit(const RayCaster& caster, const Isometry3& T_W_C, const C
     context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
     alignas(64) RTCRayHit16 rh;
     alignas(64) int valid[16];
+    // Fields that Embree does not modify: set once.
+    for (int i = 0; i < 16; ++i) {
+      rh.ray.org_x[i] = o.x();
+      rh.ray.org_y[i] = o.y();
+      rh.ray.org_z[i] = o.z();
+      rh.ray.tnear[i] = 0.0f;
+      rh.ray.time[i] = 0.0f;
+      rh.ray.mask[i] = 0xFFFFFFFFu;
+      rh.ray.id[i] = static_cast<unsigned>(i);
+      rh.ray.flags[i] = 0;
+    }
     for (int ty = ty0; ty < ty1; ++ty) {
+      const int v0 = ty * kTile;
+      float yc[kTile];
+      for (int r = 0; r < kTile; ++r) yc[r] = (static_cast<float>(v0 + r) - cy) * fy_inv;
       for (int tx = tx0; tx < tx1; ++tx) {
+        const int u0 = tx * kTile;
+        float xc[kTile];
+        for (int c = 0; c < kTile; ++c) xc[c] = (static_cast<float>(u0 + c) - cx) * fx_inv;
+        const bool full = u0 + kTile <= W && v0 + kTile <= H;
         for (int i = 0; i < 16; ++i) {
-          const int u = tx * kTile + (i & 3), v = ty * kTile + (i >> 2);
-          valid[i] = (u < W && v < H) ? -1 : 0;
-          const float xc = (static_cast<float>(u) - cx) * fx_inv;
-          const float yc = (static_cast<float>(v) - cy) * fy_inv;
-          rh.ray.org_x[i] = o.x();
-          rh.ray.org_y[i] = o.y();
-          rh.ray.org_z[i] = o.z();
-          rh.ray.dir_x[i] = R(0, 0) * xc + R(0, 1) * yc + R(0, 2);
-          rh.ray.dir_y[i] = R(1, 0) * xc + R(1, 1) * yc + R(1, 2);
-          rh.ray.dir_z[i] = R(2, 0) * xc + R(2, 1) * yc + R(2, 2);
-          rh.ray.tnear[i] = 0.0f;
+          const float x = xc[i & 3], y = yc[i >> 2];
+          valid[i] = (full || (u0 + (i & 3) < W && v0 + (i >> 2) < H)) ? -1 : 0;
+          rh.ray.dir_x[i] = R(0, 0) * x + R(0, 1) * y + R(0, 2);
+          rh.ray.dir_y[i] = R(1, 0) * x + R(1, 1) * y + R(1, 2);
+          rh.ray.dir_z[i] = R(2, 0) * x + R(2, 1) * y + R(2, 2);
           rh.ray.tfar[i] = max_z;
-          rh.ray.time[i] = 0.0f;
-          rh.ray.mask[i] = 0xFFFFFFFFu;
-          rh.ray.id[i] = static_cast<unsigned>(i);
-          rh.ray.flags[i] = 0;
           rh.hit.geomID[i] = RTC_INVALID_GEOMETRY_ID;
-          rh.hit.primID[i] = RTC_INVALID_GEOMETRY_ID;
-          rh.hit.instID[0][i] = RTC_INVALID_GEOMETRY_ID;
         }
         rtcIntersect16(valid, scene, &context, &rh);
         for (int i = 0; i < 16; ++i) {
           if (!valid[i]) continue;
-          const int u = tx * kTile + (i & 3), v = ty * kTile + (i >> 2);
-          const std::size_t index = static_cast<std::size_t>(v) * W + u;
+          const std::size_t index = static_cast<std::size_t>(v0 + (i >> 2)) * W + u0 + (i & 3);
           const bool hit = rh.hit.geomID[i] != RTC_INVALID_GEOMETRY_ID;
           f(index, rh.ray.tfar[i], hit ? rh.hit.primID[i] : kNoHit, rh.hit.Ng_x[i], rh.hit.Ng_y[i],
             rh.hit.Ng_z[i], rh.ray.dir_x[i], rh.ray.dir_y[i], rh.ray.dir_z[i]);
