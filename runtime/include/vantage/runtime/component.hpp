@@ -164,12 +164,9 @@ class InputPort final : public InputPortBase {
   [[nodiscard]] bool try_pop(T& out) {
     if (ring_) {
       if (!ring_->try_pop(out)) return false;
-      // Wake a producer whose push was refused (pairs with the fence in OutputPort::deliver).
-      std::atomic_thread_fence(std::memory_order_seq_cst);
-      if (producer_blocked_.load(std::memory_order_relaxed) &&
-          producer_blocked_.exchange(false, std::memory_order_relaxed)) {
-        notify_producer();
-      }
+      // Wake a producer whose push was refused. Pairs with the exchange in OutputPort::deliver:
+      // whichever exchange comes second sees the other side's state (acq_rel RMWs on one flag).
+      if (producer_blocked_.exchange(false, std::memory_order_acq_rel)) notify_producer();
       return true;
     }
     if (slot_ && slot_->update()) {
@@ -382,10 +379,10 @@ bool OutputPort<T>::deliver(InputPort<T>& sink, V&& value) {
   if (sink.ring_) {
     accepted = sink.ring_->try_emplace_uncounted(std::forward<V>(value));
     if (!accepted && sink.ring_->policy() == OverflowPolicy::kReject) {
-      // Announce the refusal, then look again: either this retry sees the consumer's pop or the
-      // consumer sees the flag and wakes us (seq_cst fences on both sides, Dekker style).
-      sink.producer_blocked_.store(true, std::memory_order_relaxed);
-      std::atomic_thread_fence(std::memory_order_seq_cst);
+      // Announce the refusal, then look again: if the consumer's last flag exchange came first,
+      // ours synchronizes with it and the retry sees the room its pop made; otherwise the
+      // consumer's next pop sees the flag and wakes this component.
+      (void)sink.producer_blocked_.exchange(true, std::memory_order_acq_rel);
       accepted = sink.ring_->try_emplace_uncounted(std::forward<V>(value));
       if (!accepted) sink.ring_->note_rejected();
     }
