@@ -227,8 +227,8 @@ RunOutcome run_closed_loop(const RunConfig& config, const ProgressCallback& prog
   b.connect("execution.state", "camera.robot");
   b.connect("camera.frames", "mapping.frames",
             {.capacity = 2, .policy = runtime::OverflowPolicy::kDropOldest});
-  b.connect("mapping.map", "view_selection.map");
-  b.connect("mapping.map", "monitor.map");
+  b.connect("mapping.snapshot", "view_selection.map");
+  b.connect("mapping.snapshot", "monitor.map");
   b.connect("execution.feedback", "view_selection.feedback");
   b.connect("execution.state", "monitor.robot");
   b.connect("view_selection.report", "monitor.report");

@@ -21,7 +21,8 @@ bool ViewSelectionComponent::step(runtime::Context& context) {
   if (const auto view = map.read(); view.value != nullptr && view.is_new) {
     snapshot_ = *view.value;
   }
-  if (snapshot_ == nullptr) return false;
+  // The carved map before the first frame says nothing worth planning on.
+  if (snapshot_ == nullptr || snapshot_->integration_count() == 0) return false;
   if (snapshot_->integration_count() != last_integrations_) {
     map_changed_ = true;
     last_integrations_ = snapshot_->integration_count();
@@ -53,15 +54,27 @@ bool ViewSelectionComponent::step(runtime::Context& context) {
       std::max(runtime::plan_length_limit(t_plan_.estimate_s(), config_.t_map_s, config_.d_map_me),
                config_.d_map_me);
   SnapshotQueries queries(snapshot_);
-  const UpdateResult result = selector_.update({queries, frontier_, *robot_, plan_end_, d_planmax});
+  // The robot came to rest when it reported idle with every pushed plan finished; a frame
+  // stamped at or after that moment shows the map from where it rests.
+  if (pending == 0 && fb.idle) {
+    if (idle_since_plans_ != fb.plans_finished) {
+      idle_since_plans_ = fb.plans_finished;
+      idle_since_s_ = fb.stamp_s;
+    }
+  } else {
+    idle_since_plans_ = kNotIdle;
+  }
+  const bool robot_settled = idle_since_plans_ != kNotIdle && snapshot_->stamp_s() >= idle_since_s_;
+  const UpdateResult result =
+      selector_.update({queries, frontier_, *robot_, plan_end_, d_planmax, robot_settled});
   map_changed_ = false;
   last_update_planned_ = result.plan.has_value();
+  if (result.status == UpdateStatus::kWaiting) map_changed_ = true;
   if (result.plan) {
     plan_end_ = result.plan->end;
     if (plans.try_push(*result.plan)) ++plans_pushed_;
   }
 
-  const bool robot_settled = pending == 0 && fb.idle && snapshot_->stamp_s() >= fb.stamp_s;
   switch (result.status) {
     case UpdateStatus::kNoFrontier:
     case UpdateStatus::kNoValuableTarget:
@@ -74,7 +87,9 @@ bool ViewSelectionComponent::step(runtime::Context& context) {
         context.request_stop();
       }
       break;
-    default:
+    case UpdateStatus::kContinued:
+    case UpdateStatus::kSelected:
+    case UpdateStatus::kWaiting:
       break;
   }
 

@@ -43,6 +43,8 @@ std::string_view to_string(UpdateStatus status) {
       return "continued";
     case UpdateStatus::kSelected:
       return "selected";
+    case UpdateStatus::kWaiting:
+      return "waiting";
     case UpdateStatus::kNoFrontier:
       return "no frontier left";
     case UpdateStatus::kNoPlannableFrontier:
@@ -61,6 +63,9 @@ void ViewSelectionConfig::read(YamlReader& r) {
   r.read("tilt_azimuths", tilt_azimuths, Range{1, 64});
   r.read("max_selections_per_bin", max_selections_per_bin, Range{1, 1000});
   r.read("min_target_value", min_target_value, Range::non_negative());
+  r.read("look_from_here", look_from_here);
+  r.read("look_from_here_min_m", look_from_here_min_m, Range::non_negative());
+  r.read("look_from_here_max_m", look_from_here_max_m, Range::positive());
   if (standoffs_m.empty()) r.fail("standoffs_m", "at least one standoff distance");
   if (tilts_rad.empty()) r.fail("tilts_rad", "at least one tilt (0 looks along the normal)");
   r.finish();
@@ -93,8 +98,22 @@ ViewSelector::ViewSelector(ViewSelectionConfig config, std::unique_ptr<Valuation
 }
 
 void ViewSelector::suggest_viewing_poses(const ViewTarget& target, std::uint32_t target_index,
+                                         const Vec3& here_W,
                                          std::vector<CandidatePose>& out) const {
   const Vec3 n = target.normal_W.normalized();
+  if (config_.look_from_here) {
+    const Vec3 to_target = target.position_W - here_W;
+    const double d = to_target.norm();
+    // Only from the free side of the frontier.
+    if (d >= config_.look_from_here_min_m && d <= config_.look_from_here_max_m &&
+        to_target.dot(n) < 0.0) {
+      CandidatePose c;
+      c.target = target_index;
+      c.T_W_C.linear() = look_rotation_optical(to_target);
+      c.T_W_C.translation() = here_W;
+      out.push_back(c);
+    }
+  }
   // An orthonormal pair perpendicular to the normal, for tilted view directions.
   const Vec3 helper = std::abs(n.z()) < 0.9 ? Vec3::UnitZ() : Vec3::UnitX();
   const Vec3 u = n.cross(helper).normalized();
@@ -153,6 +172,11 @@ UpdateResult ViewSelector::update(const UpdateInput& input) {
       ++stats_.targets_seen;
       target_.reset();
     } else if (input.robot.distance(input.plan_start, target_->goal) < 1e-9) {
+      if (!input.settled_and_observed) {
+        result.status = UpdateStatus::kWaiting;
+        result.timing.total_s = seconds_since(t0);
+        return result;
+      }
       ++stats_.targets_unmeasurable;
       target_.reset();
     } else if (auto plan = try_plan(input, target_->goal, false, result.timing)) {
@@ -179,17 +203,18 @@ UpdateResult ViewSelector::select(const UpdateInput& input, UpdateResult result)
     result.status = UpdateStatus::kNoFrontier;
     return result;
   }
+  const Isometry3 T_W_C_start = input.robot.camera_pose(input.plan_start);
+  const Vec3 here_W = T_W_C_start.translation();
   {
     ScopedTimer timer(timing.suggestion_s);
     candidates_.clear();
     candidate_begin_.assign(1, 0);
     for (std::uint32_t i = 0; i < targets_.size(); ++i) {
-      suggest_viewing_poses(targets_[i], i, candidates_);
+      suggest_viewing_poses(targets_[i], i, here_W, candidates_);
       candidate_begin_.push_back(static_cast<std::uint32_t>(candidates_.size()));
     }
     stats_.candidates_suggested += candidates_.size();
   }
-  const Isometry3 T_W_C_start = input.robot.camera_pose(input.plan_start);
   {
     ScopedTimer timer(timing.valuation_s);
     values_.assign(targets_.size(), 0.0);

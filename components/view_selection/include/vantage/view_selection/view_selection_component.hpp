@@ -84,6 +84,9 @@ class ViewSelectionComponent final : public runtime::Component {
   runtime::DurationEstimator t_plan_;
   sim::Configuration plan_end_;  // where the robot will be when every pushed plan is done
   std::uint64_t plans_pushed_ = 0;
+  static constexpr std::uint64_t kNotIdle = ~std::uint64_t{0};
+  std::uint64_t idle_since_plans_ = kNotIdle;  // plans_finished when the robot came to rest
+  double idle_since_s_ = 0.0;
   SnapshotPtr snapshot_;
   std::uint64_t last_integrations_ = 0;
   bool map_changed_ = true;

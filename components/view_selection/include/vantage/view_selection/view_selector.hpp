@@ -34,7 +34,13 @@ struct ViewSelectionConfig {
   std::vector<double> tilts_rad{0.0, 0.5};         // angles between the view ray and the normal
   int tilt_azimuths = 4;                           // directions per non-zero tilt
   int max_selections_per_bin = 2;                  // paper §8: n = 2
-  double min_target_value = 0.0;                   // targets valued below this end the run
+  // Also suggest viewing the target from where the robot is (a pure rotation) when it lies at
+  // a distance in [look_from_here_min_m, look_from_here_max_m]: the cheapest way to see what
+  // surrounds the robot, and the only one while little free space is known.
+  bool look_from_here = true;
+  double look_from_here_min_m = 0.5;
+  double look_from_here_max_m = 2.5;
+  double min_target_value = 0.0;  // targets valued below this end the run
   // Reads the `view_selection.*` keys; throws ConfigError for bad ones.
   void read(YamlReader& reader);
   // Throws std::invalid_argument naming the field when a value is out of range.
@@ -43,6 +49,7 @@ struct ViewSelectionConfig {
 
 enum class UpdateStatus {
   kContinued,            // kept the current target and extended the plan toward it
+  kWaiting,              // at the target's pose, waiting for the map to see it from there
   kSelected,             // chose a new target and planned toward it
   kNoFrontier,           // the map has no frontier left (termination)
   kNoPlannableFrontier,  // every target failed a filter or planning (termination if idle)
@@ -91,6 +98,9 @@ struct UpdateInput {
   const sim::RobotModel& robot;
   const sim::Configuration& plan_start;  // where the robot will be when queued plans end
   double max_plan_length_me;             // D_planmax for this update
+  // True when the robot has finished every queued plan and the map holds a frame taken there:
+  // only then can a target that the robot reached be judged unmeasurable.
+  bool settled_and_observed = false;
 };
 
 struct UpdateResult {
@@ -114,8 +124,12 @@ class ViewSelector {
 
   // Suggested camera poses for a target (SUGGESTVIEWINGPOSES): along the normal and tilted
   // around it at each standoff, looking at the target. Appends to `out`.
+  // With look_from_here, `here_W` (the camera position at the start of planning) is one more
+  // candidate position.
+  // With look_from_here, `here_W` (the camera position at the start of planning) is one more
+  // candidate position.
   void suggest_viewing_poses(const ViewTarget& target, std::uint32_t target_index,
-                             std::vector<CandidatePose>& out) const;
+                             const Vec3& here_W, std::vector<CandidatePose>& out) const;
   // Has the target moved off the frontier (TARGETINFREESPACE)? True when the voxel just behind
   // the frontier point is no longer unseen.
   static bool target_seen(const MapQueries& map, const ViewTarget& target);
