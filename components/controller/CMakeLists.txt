@@ -2,7 +2,14 @@ vantage_add_library(controller
   SOURCES src/run_config.cpp src/closed_loop.cpp src/results.cpp src/run_command.cpp
   PUBLIC_DEPS vantage::runtime vantage::sim vantage::mapping vantage::view_selection
               vantage::execution)
+if(VANTAGE_WITH_DDS)
+  target_link_libraries(vantage_controller PUBLIC vantage::telemetry)
+  target_compile_definitions(vantage_controller PRIVATE VANTAGE_WITH_DDS=1)
+endif()
 
 # The embedded robot controller binary. CLI11 is slow to include: it stays in this one file.
 vantage_add_executable(vantage SOURCES src/main.cpp DEPS vantage::controller CLI11::CLI11)
+if(VANTAGE_WITH_DDS)
+  target_compile_definitions(vantage PRIVATE VANTAGE_WITH_DDS=1)
+endif()
 install(TARGETS vantage RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -76,3 +76,18 @@ TEST(GeometryTest, AabbContains) {
 
 }  // namespace
 }  // namespace vantage
+
+namespace vantage {
+namespace {
+
+TEST(GeometryTest, MatrixAndQuaternionRotationAnglesAgree) {
+  for (double a : {0.0, 1e-7, 0.3, 1.5, 3.0, 3.14159}) {
+    const Mat3 R0 = rotation_from_rpy(0.1, -0.2, 0.3);
+    const Mat3 R1 = R0 * Eigen::AngleAxisd(a, Vec3(1, 2, 3).normalized()).toRotationMatrix();
+    EXPECT_NEAR(rotation_angle_rad(R0, R1), a, 1e-9);
+    EXPECT_NEAR(rotation_angle_rad(Quat(R0), Quat(R1)), a, 1e-9);
+  }
+}
+
+}  // namespace
+}  // namespace vantage

@@ -53,10 +53,19 @@ double rotation_angle_rad(const Quat& a, const Quat& b) {
   return a.normalized().angularDistance(b.normalized());
 }
 
+double rotation_angle_rad(const Mat3& R_a, const Mat3& R_b) {
+  // M = R_a^T R_b: cos = (tr M - 1) / 2, sin = |vee(M - M^T)| / 2; atan2 stays accurate near 0
+  // and pi, where acos of the trace alone would not.
+  const Mat3 M = R_a.transpose() * R_b;
+  const double c = 0.5 * (M.trace() - 1.0);
+  const double s =
+      0.5 * Vec3(M(2, 1) - M(1, 2), M(0, 2) - M(2, 0), M(1, 0) - M(0, 1)).norm();
+  return std::atan2(s, c);
+}
+
 double pose_distance_me(const Isometry3& a, const Isometry3& b, double rotation_weight) {
   const double translation = (a.translation() - b.translation()).norm();
-  const double angle = rotation_angle_rad(Quat(a.linear()), Quat(b.linear()));
-  return translation + rotation_weight * angle;
+  return translation + rotation_weight * rotation_angle_rad(a.linear(), b.linear());
 }
 
 bool is_valid_pose(const Isometry3& T, double tol) {

@@ -14,6 +14,9 @@
 #include "vantage/sim/ground_truth.hpp"
 #include "vantage/sim/scene.hpp"
 #include "vantage/view_selection/view_selection_component.hpp"
+#ifdef VANTAGE_WITH_DDS
+#include "vantage/telemetry/telemetry_hub.hpp"
+#endif
 
 namespace vantage::controller {
 
@@ -21,6 +24,75 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 using view_selection::SnapshotPtr;
+
+// What the monitor publishes over DDS: a ring push per sample on the monitor's thread (the hub's
+// own thread does the DDS writes). Empty (a no-op) when telemetry is off or not built.
+class TelemetrySink {
+ public:
+  TelemetrySink() = default;
+#ifdef VANTAGE_WITH_DDS
+  explicit TelemetrySink(telemetry::Reporter reporter) : reporter_(std::move(reporter)) {}
+  explicit operator bool() const {
+    return reporter_.connected();
+  }
+  void update(const SeriesRow& row, const view_selection::ViewSelectionReport& rep) {
+    telemetry::CameraPoseSample pose;
+    pose.stamp_s = row.virtual_time_s;
+    pose.iteration = row.iteration;
+    pose.x = row.camera_position_m.x();
+    pose.y = row.camera_position_m.y();
+    pose.z = row.camera_position_m.z();
+    pose.qw = row.camera_orientation.w();
+    pose.qx = row.camera_orientation.x();
+    pose.qy = row.camera_orientation.y();
+    pose.qz = row.camera_orientation.z();
+    (void)reporter_.report(pose);
+    telemetry::ViewSelectionStatsSample vs;
+    vs.stamp_s = row.virtual_time_s;
+    vs.updates = rep.stats.updates;
+    vs.targets_tried = rep.stats.targets_tried;
+    vs.rejected_reachability = rep.stats.rejected.reachability;
+    vs.rejected_collision = rep.stats.rejected.collision;
+    vs.rejected_visibility = rep.stats.rejected.visibility;
+    vs.rejected_measurability = rep.stats.rejected.measurability;
+    vs.plans_tried = rep.stats.plans_tried;
+    vs.plans_succeeded = rep.stats.plans_succeeded;
+    vs.last_update_duration_s = rep.timing.total_s + rep.mesh_s;
+    vs.has_target = rep.target_W.has_value();
+    if (rep.target_W) {
+      vs.target_x = rep.target_W->x();
+      vs.target_y = rep.target_W->y();
+      vs.target_z = rep.target_W->z();
+    }
+    (void)reporter_.report(vs);
+  }
+  void map_stats(double now_s, const mapping::MapSnapshot& s,
+                 const view_selection::ViewSelectionReport& rep, double coverage,
+                 double completeness) {
+    telemetry::MapStatsSample m;
+    m.stamp_s = now_s;
+    m.iteration = s.integration_count();
+    const auto counts = s.state_counts();
+    m.observed_voxels = counts[1] + counts[2];
+    m.allocated_blocks = s.block_count();
+    m.surface_triangles = rep.surface_triangles;
+    m.frontier_triangles = rep.frontier_triangles;
+    m.surface_coverage = coverage;
+    m.free_space_completeness = completeness;
+    (void)reporter_.report(m);
+  }
+
+ private:
+  telemetry::Reporter reporter_;
+#else
+  explicit operator bool() const {
+    return false;
+  }
+  void update(const SeriesRow&, const view_selection::ViewSelectionReport&) {}
+  void map_stats(double, const mapping::MapSnapshot&, const view_selection::ViewSelectionReport&,
+                 double, double) {}
+#endif
+};
 
 // Renders a depth frame at the robot's camera pose whenever execution publishes a new state.
 class CameraComponent final : public runtime::Component {
@@ -56,12 +128,14 @@ class CameraComponent final : public runtime::Component {
 class MonitorComponent final : public runtime::Component {
  public:
   MonitorComponent(const RunConfig& config, std::shared_ptr<const sim::GroundTruth> truth,
-                   sim::RobotModelPtr robot, ProgressCallback progress, Clock::time_point start)
+                   sim::RobotModelPtr robot, ProgressCallback progress, Clock::time_point start,
+                   TelemetrySink telemetry)
       : config_(config),
         truth_(std::move(truth)),
         robot_(std::move(robot)),
         progress_(std::move(progress)),
-        start_(start) {}
+        start_(start),
+        telemetry_(std::move(telemetry)) {}
 
   bool step(runtime::Context& context) override {
     bool work = false;
@@ -87,12 +161,15 @@ class MonitorComponent final : public runtime::Component {
     if (evaluate) {
       evaluate_figures(*snapshot_);
       evaluated_iteration_ = iteration;
+      if (telemetry_)
+        telemetry_.map_stats(context.now_s(), *snapshot_, report_, coverage_, completeness_);
     }
     if (have_report_ && report_.stamp_s != last_report_stamp_) {
       last_report_stamp_ = report_.stamp_s;
       SeriesRow row = make_row(context.now_s());
       series_.push_back(row);
       if (progress_) progress_(row);
+      if (telemetry_) telemetry_.update(row, report_);
     }
     if (config_.limits.max_iterations > 0 && iteration >= config_.limits.max_iterations) {
       limit_reason_ = "iteration limit";
@@ -164,6 +241,7 @@ class MonitorComponent final : public runtime::Component {
   double completeness_ = 0.0;
   std::vector<SeriesRow> series_;
   std::string limit_reason_;
+  TelemetrySink telemetry_;
 };
 
 }  // namespace
@@ -210,6 +288,24 @@ RunOutcome run_closed_loop(const RunConfig& config, const ProgressCallback& prog
   mc.initial_free =
       mapping::FreeRegion::cube(scene.start_pose.translation(), config.initial_free_cube_m);
 
+#ifdef VANTAGE_WITH_DDS
+  // DDS starts before anything runs, so a profile that cannot start is an error up front.
+  std::unique_ptr<telemetry::TelemetryHub> hub;
+  TelemetrySink sink;
+  if (config.telemetry_enabled) {
+    telemetry::TelemetryConfig tc;
+    tc.enabled = true;
+    tc.domain_id = config.telemetry_domain_id;
+    tc.camera_pose_rate_hz = config.telemetry_camera_pose_rate_hz;
+    tc.map_stats_rate_hz = config.telemetry_map_stats_rate_hz;
+    tc.view_selection_rate_hz = config.telemetry_view_selection_rate_hz;
+    tc.timing_rate_hz = config.telemetry_timing_rate_hz;
+    hub = std::make_unique<telemetry::TelemetryHub>(tc);
+    sink = TelemetrySink(hub->make_reporter("monitor", 1024));
+  }
+#else
+  TelemetrySink sink;
+#endif
   const double t_map = config.timing.t_map_s;
   runtime::GraphBuilder b;
   auto& exec = b.add<execution::ExecutionComponent>(
@@ -223,7 +319,7 @@ RunOutcome run_closed_loop(const RunConfig& config, const ProgressCallback& prog
       "view_selection", runtime::ScheduleConfig{}, vs, robot, std::move(valuation), start);
   auto& monitor =
       b.add<MonitorComponent>("monitor", runtime::ScheduleConfig{.modeled_duration_s = 0.0}, config,
-                              truth, robot, progress, wall_start);
+                              truth, robot, progress, wall_start, std::move(sink));
   b.connect("execution.state", "camera.robot");
   b.connect("camera.frames", "mapping.frames",
             {.capacity = 2, .policy = runtime::OverflowPolicy::kDropOldest});
@@ -306,6 +402,39 @@ RunOutcome run_closed_loop(const RunConfig& config, const ProgressCallback& prog
     const runtime::RunResult result = executor.run();
     collect(result, result.elapsed_s);
   }
+#ifdef VANTAGE_WITH_DDS
+  if (hub) {
+    telemetry::Reporter timing = hub->make_reporter("controller");
+    for (const runtime::ComponentStats& st : out.run.stats) {
+      telemetry::ComponentTimingSample t;
+      t.component.assign(st.name);
+      t.stamp_s = out.metrics.runtime_virtual_s;
+      t.steps = st.steps;
+      t.mean_step_s = st.mean_step_s;
+      t.p99_step_s = st.p99_step_s;
+      t.max_step_s = st.max_step_s;
+      t.overruns = st.overruns;
+      t.ring_drops = st.queue_drops;
+      (void)timing.report(t);
+    }
+    hub->flush();
+    const Metrics& m = out.metrics;
+    telemetry::RunSummarySample summary{m.config,
+                                        m.iterations,
+                                        m.runtime_virtual_s,
+                                        m.runtime_wall_s,
+                                        m.distance_traveled_m,
+                                        m.distance_traveled_me,
+                                        m.view_targets,
+                                        m.planning_success_rate,
+                                        m.avg_update_time_s,
+                                        m.surface_coverage,
+                                        m.free_space_completeness,
+                                        m.frontier_triangles_remaining,
+                                        m.terminated_because};
+    hub->publish_run_summary(summary);
+  }
+#endif
   return out;
 }
 

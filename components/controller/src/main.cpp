@@ -1,12 +1,16 @@
 // The `vantage` binary: the embedded robot controller's entry point.
 //   vantage run CONFIG.yaml [--set key=value]... [--out DIR] [--quiet | --jsonl]
 //   vantage render --scene FILE --pose x,y,z,roll,pitch,yaw --out DIR
+//   vantage telemetry [--topic T]... [--format text|jsonl] [--count N] [--timeout S]
 #include <CLI/CLI.hpp>
 
 #include <iostream>
 
 #include "vantage/controller/run_command.hpp"
 #include "vantage/sim/render_tool.hpp"
+#ifdef VANTAGE_WITH_DDS
+#include "vantage/telemetry/telemetry_command.hpp"
+#endif
 
 int main(int argc, char** argv) {
   CLI::App app{"Vantage: active mapping and active object segmentation"};
@@ -29,6 +33,17 @@ int main(int argc, char** argv) {
       ->required();
   render_cmd->add_option("--out", render_out, "output directory")->required();
 
+#ifdef VANTAGE_WITH_DDS
+  vantage::telemetry::TelemetryCommandOptions tele;
+  auto* tele_cmd = app.add_subcommand("telemetry", "subscribe to a running Vantage over DDS");
+  tele_cmd->add_option("--topic", tele.topics, "topic (e.g. vantage/map_stats); default: all");
+  tele_cmd->add_option("--format", tele.format, "text or jsonl")
+      ->check(CLI::IsMember({"text", "jsonl"}));
+  tele_cmd->add_option("--count", tele.count, "exit 0 after N samples of each topic");
+  tele_cmd->add_option("--timeout", tele.timeout_s, "seconds; non-zero exit on time-out");
+  tele_cmd->add_option("--domain", tele.domain_id, "DDS domain id")->check(CLI::Range(0, 232));
+#endif
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -42,5 +57,8 @@ int main(int argc, char** argv) {
     return vantage::controller::run_command(run, std::cout, std::cerr);
   }
   if (*render_cmd) return vantage::sim::render_command(scene, pose, render_out, std::cerr);
+#ifdef VANTAGE_WITH_DDS
+  if (*tele_cmd) return vantage::telemetry::telemetry_command(tele, std::cout, std::cerr);
+#endif
   return 2;
 }

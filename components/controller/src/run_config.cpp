@@ -88,6 +88,14 @@ RunConfig load_run_config(const std::filesystem::path& file,
   if (auto t = r.optional_child("telemetry")) {
     t->read("enabled", c.telemetry_enabled);
     t->read("domain_id", c.telemetry_domain_id, Range{0, 232});
+    const Range rate{0.0, 10000.0, true};
+    t->read("camera_pose_rate_hz", c.telemetry_camera_pose_rate_hz, rate);
+    t->read("map_stats_rate_hz", c.telemetry_map_stats_rate_hz, rate);
+    t->read("view_selection_rate_hz", c.telemetry_view_selection_rate_hz, rate);
+    t->read("timing_rate_hz", c.telemetry_timing_rate_hz, rate);
+#ifndef VANTAGE_WITH_DDS
+    if (c.telemetry_enabled) t->fail("enabled", "false (this build has no Cyclone DDS)");
+#endif
     t->finish();
   }
   r.finish();

@@ -35,6 +35,9 @@ int direction_bin(const Vec3& n) {
   return 2 * axis + (n[axis] < 0.0 ? 1 : 0);
 }
 
+// cos of the largest angle between a look-from-here view ray and the target normal (60 deg).
+constexpr double kMinLookIncidenceCos = 0.5;
+
 }  // namespace
 
 std::string_view to_string(UpdateStatus status) {
@@ -95,6 +98,13 @@ ViewSelector::ViewSelector(ViewSelectionConfig config, std::unique_ptr<Valuation
     : config_(std::move(config)), valuation_(std::move(valuation)) {
   config_.validate();
   if (!valuation_) throw std::invalid_argument("view selection: a valuation is required");
+  for (const double tilt : config_.tilts_rad) {
+    tilt_cos_sin_.emplace_back(std::cos(tilt), tilt == 0.0 ? 0.0 : std::sin(tilt));
+  }
+  for (int k = 0; k < config_.tilt_azimuths; ++k) {
+    const double phi = 2.0 * M_PI * k / config_.tilt_azimuths;
+    azimuth_cos_sin_.emplace_back(std::cos(phi), std::sin(phi));
+  }
 }
 
 void ViewSelector::suggest_viewing_poses(const ViewTarget& target, std::uint32_t target_index,
@@ -104,9 +114,10 @@ void ViewSelector::suggest_viewing_poses(const ViewTarget& target, std::uint32_t
   if (config_.look_from_here) {
     const Vec3 to_target = target.position_W - here_W;
     const double d = to_target.norm();
-    // Only from the free side of the frontier.
+    // Only from the free side of the frontier, and not at a grazing angle, from which the
+    // space behind the frontier stays hidden.
     if (d >= config_.look_from_here_min_m && d <= config_.look_from_here_max_m &&
-        to_target.dot(n) < 0.0) {
+        -to_target.dot(n) >= kMinLookIncidenceCos * d) {
       CandidatePose c;
       c.target = target_index;
       c.T_W_C.linear() = look_rotation_optical(to_target);
@@ -118,19 +129,23 @@ void ViewSelector::suggest_viewing_poses(const ViewTarget& target, std::uint32_t
   const Vec3 helper = std::abs(n.z()) < 0.9 ? Vec3::UnitZ() : Vec3::UnitX();
   const Vec3 u = n.cross(helper).normalized();
   const Vec3 v = n.cross(u);
+  // View directions around the normal, from the precomputed (cos, sin) of tilts and azimuths.
+  directions_.clear();
+  for (const auto& [ct, st] : tilt_cos_sin_) {
+    if (st == 0.0) {
+      directions_.push_back(n);
+      continue;
+    }
+    for (const auto& [ca, sa] : azimuth_cos_sin_)
+      directions_.push_back(ct * n + st * (ca * u + sa * v));
+  }
   for (const double standoff : config_.standoffs_m) {
-    for (const double tilt : config_.tilts_rad) {
-      const int azimuths = tilt == 0.0 ? 1 : config_.tilt_azimuths;
-      for (int k = 0; k < azimuths; ++k) {
-        const double phi = 2.0 * M_PI * k / azimuths;
-        const Vec3 dir =
-            std::cos(tilt) * n + std::sin(tilt) * (std::cos(phi) * u + std::sin(phi) * v);
-        CandidatePose c;
-        c.target = target_index;
-        c.T_W_C.linear() = look_rotation_optical(-dir);
-        c.T_W_C.translation() = target.position_W + standoff * dir;
-        out.push_back(c);
-      }
+    for (const Vec3& dir : directions_) {
+      CandidatePose c;
+      c.target = target_index;
+      c.T_W_C.linear() = look_rotation_optical(-dir);
+      c.T_W_C.translation() = target.position_W + standoff * dir;
+      out.push_back(c);
     }
   }
 }

@@ -43,13 +43,7 @@ std::vector<ViewTarget> extract_view_targets(std::span<const FrontierTriangle> t
     const Cell c{static_cast<std::int64_t>(std::floor(t.centroid_W.x() * inv)),
                  static_cast<std::int64_t>(std::floor(t.centroid_W.y() * inv)),
                  static_cast<std::int64_t>(std::floor(t.centroid_W.z() * inv))};
-    Accumulator& a = cells[c];
-    // A tiny epsilon keeps degenerate (zero-area) triangles counted.
-    const double w = t.area_m2 + 1e-12;
-    a.weighted_centroid += w * t.centroid_W;
-    a.weighted_normal += w * t.normal_W;
-    a.area += t.area_m2;
-    a.members.push_back(i);
+    cells[c].members.push_back(i);
   }
   std::vector<std::pair<Cell, const Accumulator*>> sorted;
   sorted.reserve(cells.size());
@@ -59,8 +53,29 @@ std::vector<ViewTarget> extract_view_targets(std::span<const FrontierTriangle> t
 
   std::vector<ViewTarget> out;
   out.reserve(sorted.size());
+  auto position_less = [&](std::size_t a, std::size_t b) {
+    const Vec3& pa = triangles[a].centroid_W;
+    const Vec3& pb = triangles[b].centroid_W;
+    return std::tie(pa.x(), pa.y(), pa.z(), triangles[a].area_m2) <
+           std::tie(pb.x(), pb.y(), pb.z(), triangles[b].area_m2);
+  };
+  for (auto& [cell, acc] : cells) {
+    // Sums in a fixed order, so the result does not depend on the order of the input.
+    std::sort(acc.members.begin(), acc.members.end(), position_less);
+    acc.weighted_centroid.setZero();
+    acc.weighted_normal.setZero();
+    acc.area = 0.0;
+    for (std::size_t m : acc.members) {
+      const FrontierTriangle& t = triangles[m];
+      const double w = t.area_m2 + 1e-12;
+      acc.weighted_centroid += w * t.centroid_W;
+      acc.weighted_normal += w * t.normal_W;
+      acc.area += t.area_m2;
+    }
+  }
   for (const auto& [cell, acc] : sorted) {
     if (acc->area < min_area_m2) continue;
+    // A tiny epsilon keeps degenerate (zero-area) triangles counted.
     double weight_sum = 0.0;
     for (std::size_t m : acc->members) weight_sum += triangles[m].area_m2 + 1e-12;
     const Vec3 mean = acc->weighted_centroid / weight_sum;

@@ -39,6 +39,8 @@ Isometry3 body_from_optical(const Isometry3& T_W_C);
 
 // Angle of the relative rotation between a and b, in [0, pi] radians.
 double rotation_angle_rad(const Quat& a, const Quat& b);
+// The same for rotation matrices (no conversion to quaternions: the hot path of valuations).
+double rotation_angle_rad(const Mat3& R_a, const Mat3& R_b);
 // Pose distance of the paper's eq. 1 in "meter-equivalents": |t_a - t_b| (m) +
 // rotation_weight * angle(R_a, R_b) (rad). rotation_weight is 0.5 in the paper.
 double pose_distance_me(const Isometry3& a, const Isometry3& b, double rotation_weight = 0.5);

@@ -57,8 +57,13 @@ struct RunConfig {
   TimingConfig timing;
   LimitsConfig limits;
   OutputConfig output;
+  // telemetry.*: Cyclone DDS topics (docs/telemetry.md); off unless the config turns it on.
   bool telemetry_enabled = false;
   int telemetry_domain_id = 0;
+  double telemetry_camera_pose_rate_hz = 30.0;
+  double telemetry_map_stats_rate_hz = 5.0;
+  double telemetry_view_selection_rate_hz = 5.0;
+  double telemetry_timing_rate_hz = 1.0;
 };
 
 // Loads a run config, applying `overrides` ("key=value", like --set) first. Throws ConfigError

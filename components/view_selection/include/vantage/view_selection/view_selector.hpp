@@ -154,6 +154,9 @@ class ViewSelector {
   std::vector<double> values_;
   std::vector<std::uint32_t> order_;
   std::vector<sim::CollisionSphere> spheres_;
+  std::vector<std::pair<double, double>> tilt_cos_sin_;     // per configured tilt
+  std::vector<std::pair<double, double>> azimuth_cos_sin_;  // per azimuth of a non-zero tilt
+  mutable std::vector<Vec3> directions_;                    // scratch of suggest_viewing_poses
 };
 
 }  // namespace vantage::view_selection

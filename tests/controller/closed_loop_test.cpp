@@ -1,0 +1,74 @@
+// Reduced closed loops (5 cm voxels, 160 x 120 camera) through the same code as `vantage run`.
+#include "vantage/controller/closed_loop.hpp"
+
+#include <gtest/gtest.h>
+
+#include "vantage/controller/results.hpp"
+
+namespace vantage::controller {
+namespace {
+
+const std::filesystem::path kReduced = "tests/controller/data/reduced_simenv1.yaml";
+
+void expect_completed(const RunOutcome& o) {
+  EXPECT_TRUE(o.run.ok()) << o.run.error;
+  EXPECT_EQ(o.metrics.terminated_because, "no frontier left");
+  EXPECT_GE(o.metrics.surface_coverage, 0.9);
+  EXPECT_GE(o.metrics.free_space_completeness, 0.9);
+  EXPECT_GT(o.metrics.distance_traveled_m, 0.5);
+  EXPECT_GT(o.metrics.view_targets, 0u);
+  EXPECT_FALSE(o.series.empty());
+}
+
+TEST(ClosedLoopTest, DistanceToCamCompletesSimenv1Stepped) {
+  const RunOutcome o = run_closed_loop(load_run_config(kReduced));
+  expect_completed(o);
+  // The results are written and complete.
+  const auto dir = std::filesystem::temp_directory_path() / "vantage_closed_loop_test";
+  write_results(dir, o);
+  for (const char* f :
+       {"metrics.json", "series.csv", "final_map.ply", "render.png", "completeness.svg"}) {
+    EXPECT_TRUE(std::filesystem::exists(dir / f)) << f;
+  }
+  std::filesystem::remove_all(dir);
+}
+
+TEST(ClosedLoopTest, RandomFrontierCompletesSimenv1Stepped) {
+  expect_completed(run_closed_loop(load_run_config(kReduced, {"valuation=random-frontier"})));
+}
+
+TEST(ClosedLoopTest, DistanceToCamCompletesSimenv1Threaded) {
+  // Real time: T_map of 30 ms keeps the run short; plans still move D_map per iteration.
+  expect_completed(run_closed_loop(load_run_config(
+      kReduced, {"executor=threaded", "timing.t_map_s=0.03", "limits.max_virtual_time_s=300"})));
+}
+
+TEST(ClosedLoopTest, RandomFrontierCompletesSimenv1Threaded) {
+  expect_completed(run_closed_loop(
+      load_run_config(kReduced, {"executor=threaded", "valuation=random-frontier",
+                                 "timing.t_map_s=0.03", "limits.max_virtual_time_s=300"})));
+}
+
+TEST(ClosedLoopTest, SameSeedAndModeledTimingGiveIdenticalMetrics) {
+  const RunConfig c = load_run_config(kReduced, {"limits.max_iterations=150"});
+  RunOutcome a = run_closed_loop(c);
+  RunOutcome b = run_closed_loop(c);
+  a.metrics.runtime_wall_s = b.metrics.runtime_wall_s = 0.0;
+  EXPECT_EQ(metrics_json(a.metrics), metrics_json(b.metrics));
+  ASSERT_EQ(a.series.size(), b.series.size());
+  for (auto& r : a.series) r.wall_time_s = 0;
+  for (auto& r : b.series) r.wall_time_s = 0;
+  EXPECT_EQ(series_csv(a.series), series_csv(b.series));
+  EXPECT_EQ(a.metrics.terminated_because, "iteration limit");
+}
+
+TEST(ClosedLoopTest, SurfaceWithoutDepthEndsByMeasurabilityInsteadOfLooping) {
+  const RunOutcome o = run_closed_loop(
+      load_run_config(kReduced, {"scene=no_return.yaml", "limits.max_virtual_time_s=3000"}));
+  EXPECT_TRUE(o.run.ok()) << o.run.error;
+  EXPECT_NE(o.metrics.terminated_because, "virtual-time limit");
+  EXPECT_GT(o.metrics.rejected_measurability + o.metrics.targets_unmeasurable, 0u);
+}
+
+}  // namespace
+}  // namespace vantage::controller

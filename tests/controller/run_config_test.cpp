@@ -1,0 +1,65 @@
+#include "vantage/controller/run_config.hpp"
+
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <sstream>
+
+#include "vantage/controller/run_command.hpp"
+
+namespace vantage::controller {
+namespace {
+
+const std::filesystem::path kReduced = "tests/controller/data/reduced_simenv1.yaml";
+
+std::filesystem::path write_config(const std::string& name, const std::string& text) {
+  const auto dir = std::filesystem::temp_directory_path() / "vantage_run_config_test";
+  std::filesystem::create_directories(dir);
+  std::ofstream(dir / name) << text;
+  return dir / name;
+}
+
+TEST(RunConfigTest, LoadsTheShippedConfigs) {
+  for (const char* f : {"config/simenv0_free_flyer.yaml", "config/simenv1_free_flyer.yaml",
+                        "config/simenv2_free_flyer.yaml"}) {
+    const RunConfig c = load_run_config(f);
+    EXPECT_TRUE(std::filesystem::exists(c.scene)) << c.scene;
+    EXPECT_EQ(c.valuation, "distance-to-cam");
+    EXPECT_DOUBLE_EQ(c.timing.d_map_me, 0.02);
+    EXPECT_EQ(c.timing.plan_queue_k, 2);
+  }
+}
+
+TEST(RunConfigTest, OverridesApplyAndAreValidated) {
+  const RunConfig c = load_run_config(kReduced, {"valuation=random-frontier", "seed=9"});
+  EXPECT_EQ(c.valuation, "random-frontier");
+  EXPECT_EQ(c.seed, 9u);
+  EXPECT_THROW(load_run_config(kReduced, {"map.voxel_size_m=-1"}), ConfigError);
+  EXPECT_THROW(load_run_config(kReduced, {"valuation=nope"}), ConfigError);
+  EXPECT_THROW(load_run_config(kReduced, {"timing.mode=fast"}), ConfigError);
+}
+
+TEST(RunConfigTest, UnknownKeyIsOneLineNamingFileLineAndKey) {
+  const auto f = write_config("typo.yaml", "scene: x.yaml\nseed: 1\nvaluaton: distance-to-cam\n");
+  std::ostringstream out, err;
+  EXPECT_EQ(run_command({f, {}, {}, ProgressStyle::kQuiet}, out, err), 2);
+  const std::string msg = err.str();
+  EXPECT_NE(msg.find("typo.yaml:3: valuaton: unknown key"), std::string::npos) << msg;
+  EXPECT_EQ(std::count(msg.begin(), msg.end(), '\n'), 1) << msg;
+}
+
+TEST(RunConfigTest, MissingSceneIsOneLine) {
+  const auto f = write_config("noscene.yaml", "scene: does_not_exist.yaml\n");
+  std::ostringstream out, err;
+  EXPECT_EQ(run_command({f, {}, {}, ProgressStyle::kQuiet}, out, err), 2);
+  const std::string msg = err.str();
+  EXPECT_NE(msg.find("does_not_exist.yaml"), std::string::npos) << msg;
+  EXPECT_EQ(std::count(msg.begin(), msg.end(), '\n'), 1) << msg;
+}
+
+TEST(RunConfigTest, StandoffsOutsideTheCameraRangeAreRejected) {
+  EXPECT_THROW(load_run_config(kReduced, {"view_selection.standoffs_m=[0.2]"}), ConfigError);
+}
+
+}  // namespace
+}  // namespace vantage::controller

@@ -1,0 +1,114 @@
+#include "vantage/view_selection/view_selector.hpp"
+
+#include <gtest/gtest.h>
+
+#include "analytic_map.hpp"
+#include "vantage/sim/free_flyer.hpp"
+
+namespace vantage::view_selection {
+namespace {
+
+class ViewSelectorTest : public ::testing::Test {
+ protected:
+  ViewSelector make(const std::string& valuation = "distance-to-cam") {
+    ViewSelectionConfig c;
+    c.look_from_here = false;
+    return ViewSelector(c, ValuationRegistry::instance().create(valuation, {7}));
+  }
+  UpdateInput input(std::span<const FrontierTriangle> frontier, bool settled = false) {
+    return {map, frontier, robot, start, 0.1, settled};
+  }
+  sim::FreeFlyer robot{{Aabb{Vec3(-2, -2, 0), Vec3(2, 2, 2)}, 0.1}};
+  testing::AnalyticMap map;
+  sim::Configuration start =
+      sim::FreeFlyer::configuration_from_pose(make_pose(Vec3(-0.2, 0.1, 1), Vec3::Zero()));
+};
+
+TEST_F(ViewSelectorTest, NoFrontierEndsTheRun) {
+  ViewSelector s = make();
+  EXPECT_EQ(s.update(input({})).status, UpdateStatus::kNoFrontier);
+}
+
+TEST_F(ViewSelectorTest, SelectsTheNearestTargetAndKeepsIt) {
+  map.known = Aabb{Vec3(-2, -2, 0), Vec3(1, 2, 2)};  // unseen beyond x = 1
+  const std::vector<FrontierTriangle> frontier = {
+      {Vec3(1.0, 0.0, 1.0), -Vec3::UnitX(), 1e-3},  // near
+      {Vec3(1.0, 1.8, 1.0), -Vec3::UnitX(), 1e-3},  // far
+  };
+  ViewSelector s = make();
+  const UpdateResult first = s.update(input(frontier));
+  ASSERT_EQ(first.status, UpdateStatus::kSelected);
+  ASSERT_TRUE(first.plan.has_value());
+  EXPECT_LE(first.plan->length_me, 0.1 + 1e-9);
+  ASSERT_TRUE(s.current_target());
+  EXPECT_EQ(s.current_target()->target.position_W, frontier[0].centroid_W);
+  const UpdateResult second = s.update(input(frontier));
+  EXPECT_EQ(second.status, UpdateStatus::kContinued);
+  EXPECT_EQ(s.stats().view_targets, 1u);
+}
+
+TEST_F(ViewSelectorTest, TargetBehindAnObstacleIsDroppedByVisibility) {
+  map.known = Aabb{Vec3(-2, -2, 0), Vec3(1, 2, 2)};
+  // A wall between every suggested pose and the target.
+  map.obstacles.push_back({Vec3(0.8, -2, 0), Vec3(0.9, 2, 2)});
+  const std::vector<FrontierTriangle> frontier = {{Vec3(1.0, 0, 1.0), -Vec3::UnitX(), 1e-3}};
+  ViewSelector s = make();
+  EXPECT_EQ(s.update(input(frontier)).status, UpdateStatus::kNoPlannableFrontier);
+  EXPECT_GT(s.stats().rejected.visibility, 0u);
+  EXPECT_EQ(s.stats().plans_tried, 0u);
+}
+
+TEST_F(ViewSelectorTest, SeenTargetIsDroppedAndAReachedUnmeasurableBinIsSkipped) {
+  map.known = Aabb{Vec3(-2, -2, 0), Vec3(1, 2, 2)};
+  const std::vector<FrontierTriangle> frontier = {{Vec3(1.0, 0, 1.0), -Vec3::UnitX(), 1e-3}};
+  ViewSelector s = make();
+  ASSERT_EQ(s.update(input(frontier)).status, UpdateStatus::kSelected);
+  // The robot reaches the viewing pose but the surface returns nothing: twice, then the bin
+  // is exhausted (n = 2) and the run ends instead of looping.
+  for (int round = 0; round < 2; ++round) {
+    start = s.current_target()->goal;
+    EXPECT_EQ(s.update(input(frontier, false)).status, UpdateStatus::kWaiting);
+    const UpdateResult r = s.update(input(frontier, true));
+    if (round == 0) {
+      EXPECT_EQ(r.status, UpdateStatus::kSelected);
+    } else {
+      EXPECT_EQ(r.status, UpdateStatus::kNoPlannableFrontier);
+    }
+  }
+  EXPECT_EQ(s.stats().targets_unmeasurable, 2u);
+  EXPECT_GT(s.stats().rejected.measurability, 0u);
+  // Once the space behind the target is seen, it counts as seen.
+  map.known = Aabb{Vec3(-2, -2, 0), Vec3(2, 2, 2)};
+  EXPECT_TRUE(ViewSelector::target_seen(
+      map, ViewTarget{frontier[0].centroid_W, frontier[0].normal_W, 0, 0}));
+}
+
+TEST_F(ViewSelectorTest, RandomFrontierIsSeededAndOrderIndependent) {
+  RandomFrontierValuation a(5), b(5), c(6);
+  std::vector<ViewTarget> targets = {{Vec3(0, 0, 1), Vec3::UnitX(), 0, 0},
+                                     {Vec3(1, 0, 1), Vec3::UnitX(), 0, 1}};
+  std::vector<CandidatePose> candidates;
+  std::vector<std::uint32_t> begin = {0, 0, 0};
+  std::vector<double> va(2), vb(2), vc(2);
+  const ValuationInput in{map, targets, candidates, begin, Isometry3::Identity(), robot};
+  a.evaluate(in, va);
+  c.evaluate(in, vc);
+  std::swap(targets[0], targets[1]);
+  b.evaluate(in, vb);
+  EXPECT_EQ(va[0], vb[1]);
+  EXPECT_EQ(va[1], vb[0]);
+  EXPECT_NE(va[0], vc[0]);
+  for (double v : va) EXPECT_TRUE(v >= 0.0 && v < 1.0);
+}
+
+TEST_F(ViewSelectorTest, UnknownValuationNamesTheChoices) {
+  try {
+    (void)ValuationRegistry::instance().create("nope", {});
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("distance-to-cam"), std::string::npos);
+  }
+}
+
+}  // namespace
+}  // namespace vantage::view_selection
