@@ -18,7 +18,9 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
+#include <string>
 #include <vector>
 
 #include "vantage/mapping/mesh.hpp"
@@ -85,7 +87,18 @@ octomap::Pointcloud to_cloud(const DepthFrame& f) {
 
 }  // namespace
 
-int main() {
+int main(int argc, char** argv) {
+  // `--mesh-only N`: skip OctoMap and repeat the incremental meshing sequence N times (for
+  // profiling the mesher, e.g. under perf record); the summary lines are printed as usual.
+  int mesh_repeats = 1;
+  bool with_octomap = true;
+  if (argc == 3 && std::string(argv[1]) == "--mesh-only") {
+    with_octomap = false;
+    mesh_repeats = std::max(1, std::atoi(argv[2]));
+  } else if (argc != 1) {
+    std::fprintf(stderr, "usage: bench_mapping [--mesh-only REPEATS]\n");
+    return 2;
+  }
   tbb::global_control threads(tbb::global_control::max_allowed_parallelism, 2);
   const sim::Scene scene = sim::load_scene(scene_file());
   constexpr int kFrames = 24;
@@ -117,8 +130,9 @@ int main() {
   const std::vector<double> first_ms(integrate_ms.begin(), integrate_ms.begin() + kOctomapFrames);
 
   // --- OctoMap on the same first frames
-  std::vector<double> octomap_ms;
-  {
+  std::vector<double> octomap_ms = {0.0};
+  if (with_octomap) {
+    octomap_ms.clear();
     octomap::OcTree tree(config.voxel_size_m);
     for (int i = 0; i < kOctomapFrames; ++i) {
       const octomap::Pointcloud cloud = to_cloud(frames[i]);
@@ -142,9 +156,13 @@ int main() {
     mesh_full_ms.push_back(ms_since(t0));
     triangles = m.size();
     frontier = m.count(mapping::TriangleLabel::kFrontier);
+    if (rep == 4)  // warm: the first repetition also starts the threads
+      std::printf("full mesh: %zu pieces computed (%.2f ms), %zu non-empty, stitch %.2f ms\n",
+                  mesher.last_stats().remeshed_pieces, mesher.last_stats().remesh_ms,
+                  mesher.last_stats().pieces, mesher.last_stats().stitch_ms);
   }
-  std::vector<double> mesh_incremental_ms;
-  {
+  std::vector<double> mesh_incremental_ms, remesh_ms, stitch_ms;
+  for (int repeat = 0; repeat < mesh_repeats; ++repeat) {
     mapping::TsdfMap map2(config);
     map2.carve_free(mapping::FreeRegion::cube(scene.start_pose.translation(), 0.4));
     mapping::IncrementalMesher mesher(2);
@@ -154,15 +172,23 @@ int main() {
       const auto t0 = Clock::now();
       mesher.update(s);
       const double ms = ms_since(t0);
-      if (i == kFrames - 1)
+      if (i == kFrames - 1 && repeat == 0)
         std::printf(
             "last incremental: %zu changed blocks, %zu pieces re-meshed (%.2f ms), stitch %.2f "
             "ms\n",
             mesher.last_stats().changed_blocks, mesher.last_stats().remeshed_pieces,
             mesher.last_stats().remesh_ms, mesher.last_stats().stitch_ms);
-      if (i >= kFrames / 2) mesh_incremental_ms.push_back(ms);
+      if (i >= kFrames / 2) {
+        mesh_incremental_ms.push_back(ms);
+        remesh_ms.push_back(mesher.last_stats().remesh_ms);
+        stitch_ms.push_back(mesher.last_stats().stitch_ms);
+      }
     }
   }
+  std::printf(
+      "incremental medians: %.3f ms total = %.3f re-mesh + %.3f stitch + the rest (change "
+      "detection, releasing the previous snapshot)\n",
+      median(mesh_incremental_ms), median(remesh_ms), median(stitch_ms));
   const mapping::MemoryReport mem = final_snapshot.memory();
 
   std::printf("\n%-44s %10s %10s %10s\n", "benchmark (SIMENV1, 2 cm, 640x480)", "median_ms",

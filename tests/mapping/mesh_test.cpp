@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <map>
 #include <random>
+#include <string>
 #include <tuple>
 
 #include "synthetic_frames.hpp"
@@ -56,6 +57,55 @@ void expect_valid_indices(const LabeledMesh& m) {
   ASSERT_EQ(m.vertex_colors.size(), m.vertices_m.size());
   for (const auto& tri : m.triangles)
     for (std::uint32_t i : tri) ASSERT_LT(i, m.vertices_m.size());
+}
+
+// Valid indices, every vertex used by a triangle (no leftover of a removed piece), and each
+// triangle's info describing the triangle its slot holds (centroid, area; normal when defined).
+void expect_consistent(const LabeledMesh& m) {
+  expect_valid_indices(m);
+  if (::testing::Test::HasFatalFailure()) return;
+  std::vector<char> used(m.vertices_m.size(), 0);
+  std::size_t bad_info = 0;
+  for (std::size_t t = 0; t < m.size(); ++t) {
+    const auto& tri = m.triangles[t];
+    for (std::uint32_t i : tri) used[i] = 1;
+    const Eigen::Vector3f& p0 = m.vertices_m[tri[0]];
+    const Eigen::Vector3f& p1 = m.vertices_m[tri[1]];
+    const Eigen::Vector3f& p2 = m.vertices_m[tri[2]];
+    const Eigen::Vector3f n = (p1 - p0).cross(p2 - p0);
+    const TriangleInfo& info = m.info[t];
+    bad_info += (info.centroid_m - (p0 + p1 + p2) / 3.0f).norm() > 1e-6f ||
+                std::abs(info.area_m2 - 0.5f * n.norm()) > 1e-7f ||
+                (n.norm() > 1e-9f && info.normal.dot(n.normalized()) < 0.999f);
+  }
+  EXPECT_EQ(bad_info, 0u);
+  EXPECT_EQ(std::count(used.begin(), used.end(), 0), 0) << "unused vertices";
+}
+
+// The vertex positions with their colors, sorted: equal for two meshes when they have the same
+// vertices, each once (the same sharing), in whatever order.
+std::vector<std::array<float, 6>> sorted_vertices(const LabeledMesh& m) {
+  std::vector<std::array<float, 6>> out;
+  for (std::size_t i = 0; i < m.vertices_m.size(); ++i) {
+    const Eigen::Vector3f& p = m.vertices_m[i];
+    const Rgb8& c = m.vertex_colors[i];
+    out.push_back({p.x(), p.y(), p.z(), static_cast<float>(c[0]), static_cast<float>(c[1]),
+                   static_cast<float>(c[2])});
+  }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+// Same triangles (positions, winding, label) and the same shared vertices, up to order.
+void expect_same_mesh(const LabeledMesh& expected, const LabeledMesh& actual,
+                      const std::string& what) {
+  expect_valid_indices(expected);
+  expect_valid_indices(actual);
+  if (::testing::Test::HasFatalFailure()) return;
+  ASSERT_EQ(expected.size(), actual.size()) << what;
+  EXPECT_EQ(canonical(expected), canonical(actual)) << what;
+  ASSERT_EQ(expected.vertices_m.size(), actual.vertices_m.size()) << what;
+  EXPECT_EQ(sorted_vertices(expected), sorted_vertices(actual)) << what;
 }
 
 // --- flat wall ----------------------------------------------------------------------------------
@@ -241,7 +291,8 @@ TEST(Mesh, BoundsFacesAreNeverFrontier) {
   const MapSnapshot snap = map.snapshot();
   const LabeledMesh mesh = IncrementalMesher().update(snap);
   const LabeledMesh whole = mesh_whole_map(snap);
-  EXPECT_EQ(canonical(whole), canonical(mesh));
+  expect_consistent(mesh);
+  expect_same_mesh(whole, mesh, "bounds");
   const Aabb& b = c.bounds_m;
   for (std::size_t t = 0; t < mesh.size(); ++t) {
     ASSERT_EQ(mesh.info[t].label, TriangleLabel::kFrontier);
@@ -277,24 +328,67 @@ TEST(Mesh, IncrementalEqualsWholeAfterRandomFrames) {
     ASSERT_TRUE(map.integrate(f).ok());
     const MapSnapshot snap = map.snapshot();
     const LabeledMesh& inc = incremental.update(snap);
-    expect_valid_indices(inc);
+    expect_consistent(inc);
     if (frame > 0) {
       EXPECT_LT(incremental.last_stats().remeshed_pieces, map.block_count() * 8);
     }
     if (frame % 3 == 2 || frame == 11) {
+      const std::string what = "frame " + std::to_string(frame);
       const LabeledMesh whole = mesh_whole_map(snap);
-      ASSERT_EQ(whole.size(), inc.size()) << "frame " << frame;
-      EXPECT_EQ(canonical(whole), canonical(inc)) << "frame " << frame;
-      // A fresh fast mesher gives the very same mesh, in the same order.
+      expect_same_mesh(whole, inc, what);
+      // A fresh mesher (one thread) gives the same mesh, and so does the whole-map mesher.
       IncrementalMesher fresh(1);
       const LabeledMesh& full = fresh.update(snap);
-      EXPECT_EQ(full.triangles, inc.triangles);
-      EXPECT_EQ(full.vertices_m, inc.vertices_m);
+      expect_consistent(full);
+      expect_same_mesh(whole, full, what + " (fresh)");
     }
   }
   const LabeledMesh& m = incremental.mesh();
   EXPECT_GT(m.count(TriangleLabel::kSurface), 500u);
   EXPECT_GT(m.count(TriangleLabel::kFrontier), 100u);
+}
+
+// The room's walls lie on the bounds (as in SIMENV1): the frontier cubes at the bounds are
+// dropped, so pieces there reference vertices that their owner piece does not emit (orphans).
+// Every frame is compared, and the sequence is long enough that the mesh also shrinks (frontier
+// seen away), which moves triangles and vertices into the holes of removed pieces.
+TEST(Mesh, IncrementalEqualsWholeEveryFrameWithWallsOnTheBounds) {
+  MapConfig c;
+  c.voxel_size_m = 0.05;
+  c.bounds_m = {Vec3(-1.0, -1.0, 0.0), Vec3(1.0, 1.0, 1.6)};
+  c.threads = 2;
+  TsdfMap map(c);
+  map.carve_free(FreeRegion::cube(Vec3(0.0, 0.0, 0.8), 0.4));
+  const Vec3 box_lo(-0.5, 0.2, 0.0), box_hi(-0.1, 0.6, 0.45);
+  const auto scene = [&](const Vec3& o, const Vec3& d) {
+    return std::min(testing::hit_box_inside(o, d, c.bounds_m.min_m, c.bounds_m.max_m),
+                    testing::hit_box_outside(o, d, box_lo, box_hi));
+  };
+  const CameraIntrinsics K = small_camera(48, 36, 70.0);
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  IncrementalMesher incremental(2);
+  std::size_t previous_triangles = 0, previous_vertices = 0;
+  bool triangles_shrank = false, vertices_shrank = false;
+  for (int frame = 0; frame < 16; ++frame) {
+    const Vec3 eye(0.4 * u(rng), 0.4 * u(rng), 0.8 + 0.3 * u(rng));
+    const Vec3 forward(u(rng), u(rng), 0.8 * u(rng));
+    ASSERT_TRUE(
+        map.integrate(render(K, testing::pose_looking(eye, forward), scene, frame % 2 == 1)).ok());
+    const MapSnapshot snap = map.snapshot();
+    const LabeledMesh& inc = incremental.update(snap);
+    expect_consistent(inc);
+    expect_same_mesh(mesh_whole_map(snap), inc, "frame " + std::to_string(frame));
+    if (frame > 0) {
+      triangles_shrank |= inc.size() < previous_triangles;
+      vertices_shrank |= inc.vertices_m.size() < previous_vertices;
+    }
+    previous_triangles = inc.size();
+    previous_vertices = inc.vertices_m.size();
+  }
+  EXPECT_TRUE(triangles_shrank);
+  EXPECT_TRUE(vertices_shrank);
+  EXPECT_GT(incremental.mesh().count(TriangleLabel::kSurface), 500u);
 }
 
 TEST(Mesh, IncrementalWithDirtyBitsEqualsWhole) {
@@ -313,7 +407,9 @@ TEST(Mesh, IncrementalWithDirtyBitsEqualsWhole) {
             .ok());
     const std::vector<BlockIndex> dirty = map.take_dirty(MapConsumer::kMesh);
     const MapSnapshot snap = map.snapshot();
-    EXPECT_EQ(canonical(mesher.update(snap, dirty)), canonical(mesh_whole_map(snap)));
+    const LabeledMesh& inc = mesher.update(snap, dirty);
+    expect_consistent(inc);
+    expect_same_mesh(mesh_whole_map(snap), inc, "frame " + std::to_string(i));
   }
 }
 

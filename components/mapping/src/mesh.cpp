@@ -63,7 +63,44 @@ struct IncrementalMesher::Piece {
   std::vector<Rgb8> colors;
   std::vector<std::array<std::uint16_t, 3>> triangles;
   std::vector<TriangleInfo> info;
-  std::uint32_t global_base = 0;  // set while stitching
+  // Stitching state, kept between updates (written only by the mesher's stitch step):
+  std::vector<std::uint32_t> tri_slot;  // mesh triangle index of each local triangle
+  std::vector<std::uint32_t> vertex;    // mesh vertex index of each local vertex
+  std::vector<std::uint64_t> orphans;   // edge keys of the orphan vertices this piece references
+  bool missing = false;                 // some foreign vertex not owned by its neighbour piece
+};
+
+// Who owns each triangle and vertex of the assembled mesh, so that a replaced piece's entries
+// can be removed and the mesh's last entries moved into the holes (their owners updated).
+// An orphan vertex is one that a piece references in a neighbour piece that does not emit it
+// (the neighbour's own triangles there were dropped at the bounds, or it has no piece): it is
+// kept once per grid edge, shared by the pieces that reference it (reference counted).
+struct IncrementalMesher::Stitcher {
+  static constexpr std::uint64_t kFree = ~std::uint64_t{0};
+  struct TriangleOwner {
+    Piece* piece = nullptr;  // null: a hole
+    std::uint32_t local = 0;
+  };
+  struct VertexOwner {
+    Piece* piece = nullptr;     // null: an orphan (key = its edge key) or a hole (key = kFree)
+    std::uint64_t key = kFree;  // the owner's local vertex when piece is set
+  };
+  struct Orphan {
+    std::uint32_t slot = 0;  // mesh vertex index
+    std::uint32_t refs = 0;  // pieces referencing it
+    BlockIndex owner;        // the block holding the edge's minimum voxel
+  };
+  std::vector<TriangleOwner> triangle_owner;  // one per mesh triangle
+  std::vector<VertexOwner> vertex_owner;      // one per mesh vertex
+  std::unordered_map<std::uint64_t, Orphan> orphans;
+  std::vector<std::uint32_t> vertex_holes;  // free vertex slots during one update
+
+  void clear() {
+    triangle_owner.clear();
+    vertex_owner.clear();
+    orphans.clear();
+    vertex_holes.clear();
+  }
 };
 
 namespace {
@@ -71,6 +108,8 @@ namespace {
 struct PieceScratch {
   std::array<float, kG * kG * kG> val;
   std::array<const TsdfVoxel*, kG * kG * kG> vox;
+  // Per gathered row (y, z): bit x set when the field is negative at (x, y, z).
+  std::array<std::uint16_t, kG * kG> neg_rows;
   std::array<std::int32_t, 8 << 11> slot;  // ref -> piece vertex, -1 = none
   std::vector<std::uint16_t> touched;
   std::vector<std::uint16_t> refs;
@@ -95,24 +134,43 @@ bool build_piece(const MapSnapshot& snap, const BlockIndex& B, IncrementalMesher
   if (!any_block) return false;
   const float trunc = snap.truncation_m();
   const float vs = snap.voxel_size_m();
-  bool any_pos = false, any_neg = false;
-  int g = 0;
+  constexpr std::uint16_t kAllNeg = (1u << kG) - 1;
+  // Gather row by row: 8 voxels from one block (or none), the 9th from its +x neighbour.
+  std::uint16_t rows_or = 0, rows_and = kAllNeg;
   for (int z = 0; z < kG; ++z) {
     const int oz = (z >> 3) << 2, lz = z & 7;
     for (int y = 0; y < kG; ++y) {
       const int oy = (y >> 3) << 1, ly = y & 7;
-      for (int x = 0; x < kG; ++x, ++g) {
-        const TsdfBlock* blk = nb[oz | oy | (x >> 3)];
-        const TsdfVoxel* v = blk ? &blk->voxels[(x & 7) + 8 * (ly + 8 * lz)] : nullptr;
-        const float f = field_value(v, trunc);
-        S.vox[g] = v;
-        S.val[g] = f;
-        any_neg |= f < 0.0f;
-        any_pos |= f >= 0.0f;
+      const int g = kG * (y + kG * z);
+      const int offset = 8 * (ly + 8 * lz);
+      std::uint16_t bits = 0;
+      if (const TsdfBlock* blk = nb[oz | oy]) {
+        const TsdfVoxel* v = &blk->voxels[offset];
+        for (int x = 0; x < kBlockSide; ++x) {
+          const float f = v[x].weight > 0.0f ? v[x].sdf_m : -trunc;
+          S.vox[g + x] = v + x;
+          S.val[g + x] = f;
+          bits |= static_cast<std::uint16_t>(f < 0.0f) << x;
+        }
+      } else {
+        for (int x = 0; x < kBlockSide; ++x) {
+          S.vox[g + x] = nullptr;
+          S.val[g + x] = -trunc;
+        }
+        bits = (1u << kBlockSide) - 1;
       }
+      const TsdfBlock* blk = nb[oz | oy | 1];
+      const TsdfVoxel* v = blk ? &blk->voxels[offset] : nullptr;
+      const float f = field_value(v, trunc);
+      S.vox[g + kBlockSide] = v;
+      S.val[g + kBlockSide] = f;
+      bits |= static_cast<std::uint16_t>(f < 0.0f) << kBlockSide;
+      S.neg_rows[y + kG * z] = bits;
+      rows_or |= bits;
+      rows_and &= bits;
     }
   }
-  if (!any_pos || !any_neg) return false;
+  if (rows_or == 0 || rows_and == kAllNeg) return false;  // one sign everywhere: no crossing
 
   const auto& cases = detail::mc_cases();
   const auto& edges = detail::mc_edges();
@@ -126,11 +184,16 @@ bool build_piece(const MapSnapshot& snap, const BlockIndex& B, IncrementalMesher
   const VoxelIndex B0{B.x * 8, B.y * 8, B.z * 8};
 
   for (int cz = 0; cz < kBlockSide; ++cz)
-    for (int cy = 0; cy < kBlockSide; ++cy)
+    for (int cy = 0; cy < kBlockSide; ++cy) {
+      // The four rows of corners of this row of cubes (dy, dz in {0, 1}).
+      const unsigned r00 = S.neg_rows[cy + kG * cz], r10 = S.neg_rows[cy + 1 + kG * cz];
+      const unsigned r01 = S.neg_rows[cy + kG * (cz + 1)];
+      const unsigned r11 = S.neg_rows[cy + 1 + kG * (cz + 1)];
+      if ((r00 | r10 | r01 | r11) == 0 || (r00 & r10 & r01 & r11) == kAllNeg) continue;
       for (int cx = 0; cx < kBlockSide; ++cx) {
         const int base = cx + kG * (cy + kG * cz);
-        int mask = 0;
-        for (int c = 0; c < 8; ++c) mask |= (S.val[base + kCornerOffset[c]] < 0.0f) << c;
+        const int mask = static_cast<int>(((r00 >> cx) & 3u) | (((r10 >> cx) & 3u) << 2) |
+                                          (((r01 >> cx) & 3u) << 4) | (((r11 >> cx) & 3u) << 6));
         if (mask == 0 || mask == 255) continue;
         const detail::McCase& mc = cases[mask];
         const VoxelIndex cube{B0.x + cx, B0.y + cy, B0.z + cz};
@@ -168,6 +231,7 @@ bool build_piece(const MapSnapshot& snap, const BlockIndex& B, IncrementalMesher
           S.labels.push_back(frontier ? TriangleLabel::kFrontier : TriangleLabel::kSurface);
         }
       }
+    }
   for (std::uint16_t r : S.touched) S.slot[r] = -1;
   if (S.triangles.empty()) return false;
 
@@ -222,7 +286,8 @@ bool same_grid(const MapConfig& a, const MapConfig& b) {
 }  // namespace
 
 IncrementalMesher::IncrementalMesher(int threads)
-    : arena_(threads > 0 ? std::make_unique<tbb::task_arena>(threads)
+    : stitcher_(std::make_unique<Stitcher>()),
+      arena_(threads > 0 ? std::make_unique<tbb::task_arena>(threads)
                          : std::make_unique<tbb::task_arena>()) {}
 
 IncrementalMesher::~IncrementalMesher() = default;
@@ -274,7 +339,6 @@ void IncrementalMesher::remesh(const MapSnapshot& snapshot, std::span<const Bloc
       for (int o = 0; o < 8; ++o) set.insert(c - BlockIndex{o & 1, (o >> 1) & 1, (o >> 2) & 1});
     };
     if (everything) {
-      pieces_.clear();
       snapshot.layer().for_each([&](const TsdfLayer::Entry& e) { add_around(e.index); });
       stats_.changed_blocks = snapshot.block_count();
     } else {
@@ -301,46 +365,189 @@ void IncrementalMesher::remesh(const MapSnapshot& snapshot, std::span<const Bloc
                         }
                       });
   });
-  for (std::size_t i = 0; i < work.size(); ++i) {
-    if (built[i])
-      pieces_[work[i]] = std::move(built[i]);
-    else
-      pieces_.erase(work[i]);
-  }
   const auto t1 = Clock::now();
 
-  // 3. Stitch: owned vertices in piece order, foreign references resolved in the neighbour.
-  std::vector<Piece*> order;
-  order.reserve(pieces_.size());
-  for (auto& [index, piece] : pieces_) order.push_back(piece.get());
-  std::sort(order.begin(), order.end(),
-            [](const Piece* a, const Piece* b) { return block_less(a->block, b->block); });
-  std::vector<std::size_t> tri_base(order.size() + 1, 0);
-  std::uint32_t vertex_count = 0;
-  for (std::size_t i = 0; i < order.size(); ++i) {
-    order[i]->global_base = vertex_count;
-    vertex_count += order[i]->owned_count;
-    tri_base[i + 1] = tri_base[i] + order[i]->triangles.size();
-  }
-  mesh_.vertices_m.resize(vertex_count);
-  mesh_.vertex_colors.resize(vertex_count);
-  mesh_.triangles.resize(tri_base.back());
-  mesh_.info.resize(tri_base.back());
+  // 3. Patch the assembled mesh.
+  stitch(work, built, everything);
+  const auto t2 = Clock::now();
+  stats_.pieces = pieces_.size();
+  stats_.remesh_ms = std::chrono::duration<double, std::milli>(t1 - t0).count();
+  stats_.stitch_ms = std::chrono::duration<double, std::milli>(t2 - t1).count();
+  previous_ = snapshot;
+  has_previous_ = true;
+}
+
+void IncrementalMesher::stitch(std::span<const BlockIndex> work,
+                               std::vector<std::unique_ptr<Piece>>& built, bool everything) {
+  Stitcher& st = *stitcher_;
   constexpr std::uint32_t kMissing = 0xFFFFFFFFu;
-  std::vector<std::uint8_t> has_missing(order.size(), 0);
+  if (everything) {
+    pieces_.clear();
+    st.clear();
+    mesh_ = LabeledMesh{};
+  }
+  std::vector<std::uint32_t>& vertex_holes = st.vertex_holes;
+  vertex_holes.clear();
+  auto free_vertex = [&](std::uint32_t v) {
+    st.vertex_owner[v] = Stitcher::VertexOwner{};
+    vertex_holes.push_back(v);
+  };
+  auto release_orphans = [&](Piece& p) {
+    for (std::uint64_t key : p.orphans) {
+      auto it = st.orphans.find(key);
+      if (--it->second.refs == 0) {
+        free_vertex(it->second.slot);
+        st.orphans.erase(it);
+      }
+    }
+    p.orphans.clear();
+  };
+  auto find_piece = [&](const BlockIndex& b) -> Piece* {
+    auto it = pieces_.find(b);
+    return it == pieces_.end() ? nullptr : it->second.get();
+  };
+  // The pieces that may reference vertices owned by block b (b's piece included).
+  auto add_referrers = [&](const BlockIndex& b, std::vector<Piece*>& out) {
+    for (int o = 0; o < 8; ++o)
+      if (Piece* q = find_piece(b - BlockIndex{o & 1, (o >> 1) & 1, (o >> 2) & 1}))
+        out.push_back(q);
+  };
+  auto dedup = [](std::vector<Piece*>& v) {
+    std::sort(v.begin(), v.end());
+    v.erase(std::unique(v.begin(), v.end()), v.end());
+  };
+
+  // a. Retire the old pieces (their triangles and owned vertices become holes), install the new.
+  std::vector<std::uint32_t> tri_holes;
+  std::vector<std::unique_ptr<Piece>> retired;
+  std::vector<Piece*> fresh;
+  fresh.reserve(work.size());
+  for (std::size_t i = 0; i < work.size(); ++i) {
+    auto it = pieces_.find(work[i]);
+    if (it != pieces_.end()) {
+      Piece& old = *it->second;
+      for (std::uint32_t t : old.tri_slot) {
+        st.triangle_owner[t].piece = nullptr;
+        tri_holes.push_back(t);
+      }
+      for (std::uint32_t k = 0; k < old.owned_count; ++k) free_vertex(old.vertex[k]);
+      release_orphans(old);
+      retired.push_back(std::move(it->second));
+      if (built[i]) {
+        it->second = std::move(built[i]);
+        fresh.push_back(it->second.get());
+      } else {
+        pieces_.erase(it);
+      }
+    } else if (built[i]) {
+      Piece* p = built[i].get();
+      pieces_.emplace(work[i], std::move(built[i]));
+      fresh.push_back(p);
+    }
+  }
+
+  // b. The pieces whose vertex references are resolved again: every piece that may reference a
+  // vertex of a replaced piece. They first let go of their orphans (and take them again below).
+  std::vector<Piece*> resolve;
+  if (everything) {
+    resolve = fresh;
+  } else {
+    for (const BlockIndex& b : work) add_referrers(b, resolve);
+    dedup(resolve);
+    for (Piece* p : resolve) release_orphans(*p);
+  }
+
+  // c. Triangle slots: fill the holes below the final size with the last triangles (moved), then
+  // give the new pieces the remaining holes and append.
+  {
+    std::size_t fresh_triangles = 0;
+    for (const Piece* p : fresh) fresh_triangles += p->triangles.size();
+    const std::size_t size = mesh_.triangles.size();
+    const std::size_t final_size = size - tri_holes.size() + fresh_triangles;
+    // Holes at or past the final size vanish with the shrink (any order will do).
+    tri_holes.erase(std::remove_if(tri_holes.begin(), tri_holes.end(),
+                                   [&](std::uint32_t h) { return h >= final_size; }),
+                    tri_holes.end());
+    std::size_t next = 0;
+    for (std::size_t from = final_size; from < size; ++from) {
+      const Stitcher::TriangleOwner owner = st.triangle_owner[from];
+      if (!owner.piece) continue;
+      const std::uint32_t to = tri_holes[next++];
+      mesh_.triangles[to] = mesh_.triangles[from];
+      mesh_.info[to] = mesh_.info[from];
+      st.triangle_owner[to] = owner;
+      owner.piece->tri_slot[owner.local] = to;
+    }
+    mesh_.triangles.resize(final_size);
+    mesh_.info.resize(final_size);
+    st.triangle_owner.resize(final_size);
+    std::uint32_t append = static_cast<std::uint32_t>(std::min(size, final_size));
+    for (Piece* p : fresh) {
+      p->tri_slot.resize(p->triangles.size());
+      for (std::uint32_t t = 0; t < p->triangles.size(); ++t) {
+        const std::uint32_t slot = next < tri_holes.size() ? tri_holes[next++] : append++;
+        p->tri_slot[t] = slot;
+        st.triangle_owner[slot] = {p, t};
+      }
+    }
+  }
+
+  // d. Vertex slots for the new pieces' owned vertices: holes first, then appended.
+  {
+    std::size_t owned = 0;
+    for (const Piece* p : fresh) owned += p->owned_count;
+    std::uint32_t append = static_cast<std::uint32_t>(mesh_.vertices_m.size());
+    if (owned > vertex_holes.size()) {
+      const std::size_t grown = mesh_.vertices_m.size() + owned - vertex_holes.size();
+      mesh_.vertices_m.resize(grown);
+      mesh_.vertex_colors.resize(grown);
+      st.vertex_owner.resize(grown);
+    }
+    for (Piece* p : fresh) {
+      p->vertex.assign(p->refs.size(), kMissing);
+      for (std::uint32_t k = 0; k < p->owned_count; ++k) {
+        std::uint32_t slot;
+        if (!vertex_holes.empty()) {
+          slot = vertex_holes.back();
+          vertex_holes.pop_back();
+        } else {
+          slot = append++;
+        }
+        p->vertex[k] = slot;
+        st.vertex_owner[slot] = {p, k};
+      }
+    }
+  }
+
+  // e. In parallel: the new pieces' vertices and triangle infos, then every piece to resolve:
+  // foreign vertices looked up in the neighbour that owns them, triangles written.
+  auto write_triangles = [&](const Piece& p) {
+    for (std::size_t t = 0; t < p.triangles.size(); ++t) {
+      const auto& tri = p.triangles[t];
+      mesh_.triangles[p.tri_slot[t]] = {p.vertex[tri[0]], p.vertex[tri[1]], p.vertex[tri[2]]};
+    }
+  };
   arena_->execute([&] {
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, fresh.size(), 16),
+                      [&](const tbb::blocked_range<std::size_t>& r) {
+                        for (std::size_t i = r.begin(); i != r.end(); ++i) {
+                          const Piece& p = *fresh[i];
+                          for (std::uint32_t k = 0; k < p.owned_count; ++k) {
+                            mesh_.vertices_m[p.vertex[k]] = p.positions[k];
+                            mesh_.vertex_colors[p.vertex[k]] = p.colors[k];
+                          }
+                          for (std::size_t t = 0; t < p.info.size(); ++t)
+                            mesh_.info[p.tri_slot[t]] = p.info[t];
+                        }
+                      });
+    // Reads only the owned part of a neighbour's `vertex` (set above, not written here) and
+    // writes only the foreign part of its own: no data race.
     tbb::parallel_for(
-        tbb::blocked_range<std::size_t>(0, order.size(), 8),
+        tbb::blocked_range<std::size_t>(0, resolve.size(), 16),
         [&](const tbb::blocked_range<std::size_t>& r) {
-          std::vector<std::uint32_t> remap;
           for (std::size_t i = r.begin(); i != r.end(); ++i) {
-            const Piece& p = *order[i];
-            std::copy(p.positions.begin(), p.positions.begin() + p.owned_count,
-                      mesh_.vertices_m.begin() + p.global_base);
-            std::copy(p.colors.begin(), p.colors.begin() + p.owned_count,
-                      mesh_.vertex_colors.begin() + p.global_base);
-            remap.resize(p.refs.size());
-            for (std::uint32_t k = 0; k < p.owned_count; ++k) remap[k] = p.global_base + k;
+            Piece& p = *resolve[i];
+            p.missing = false;
             const Piece* nb = nullptr;
             int nb_bits = -1;
             for (std::size_t k = p.owned_count; k < p.refs.size(); ++k) {
@@ -348,64 +555,97 @@ void IncrementalMesher::remesh(const MapSnapshot& snapshot, std::span<const Bloc
               const std::uint16_t local = p.refs[k] & 0x7FF;
               if (bits != nb_bits) {
                 nb_bits = bits;
-                auto it = pieces_.find(p.block + BlockIndex{bits & 1, (bits >> 1) & 1, bits >> 2});
-                nb = it == pieces_.end() ? nullptr : it->second.get();
+                nb = find_piece(p.block + BlockIndex{bits & 1, (bits >> 1) & 1, bits >> 2});
               }
-              remap[k] = kMissing;
+              p.vertex[k] = kMissing;
               if (nb) {
                 auto end = nb->refs.begin() + nb->owned_count;
                 auto it = std::lower_bound(nb->refs.begin(), end, local);
-                if (it != end && *it == local)
-                  remap[k] = nb->global_base + static_cast<std::uint32_t>(it - nb->refs.begin());
+                if (it != end && *it == local) p.vertex[k] = nb->vertex[it - nb->refs.begin()];
               }
-              if (remap[k] == kMissing) has_missing[i] = 1;
+              p.missing |= p.vertex[k] == kMissing;
             }
-            for (std::size_t t = 0; t < p.triangles.size(); ++t) {
-              auto& dst = mesh_.triangles[tri_base[i] + t];
-              for (int k = 0; k < 3; ++k) {
-                const std::uint16_t local = p.triangles[t][k];
-                // Missing foreign vertices are encoded as kMissing - local for the fix-up pass.
-                dst[k] = remap[local] == kMissing ? kMissing - local : remap[local];
-              }
-            }
-            std::copy(p.info.begin(), p.info.end(), mesh_.info.begin() + tri_base[i]);
+            if (!p.missing) write_triangles(p);
           }
         });
   });
-  // A foreign vertex that its owner did not emit (its owner's triangles there were dropped at the
-  // bounds): append it once, keyed by its global edge.
-  std::unordered_map<std::uint64_t, std::uint32_t> extra;
-  for (std::size_t i = 0; i < order.size(); ++i) {
-    if (!has_missing[i]) continue;
-    const Piece& p = *order[i];
-    for (std::size_t t = 0; t < p.triangles.size(); ++t) {
-      auto& dst = mesh_.triangles[tri_base[i] + t];
-      for (int k = 0; k < 3; ++k) {
-        if (dst[k] < vertex_count) continue;
-        const std::uint16_t local = p.triangles[t][k];
-        const std::uint16_t ref = p.refs[local];
-        const int bits = ref >> 11;
-        const int e = ref & 0x7FF;
-        const int axis = e % 3, lin = e / 3;
-        const VoxelIndex a{(p.block.x + (bits & 1)) * 8 + lin % 8,
-                           (p.block.y + ((bits >> 1) & 1)) * 8 + (lin / 8) % 8,
-                           (p.block.z + (bits >> 2)) * 8 + lin / 64};
-        auto [it, inserted] = extra.try_emplace(
-            edge_key(a, axis), static_cast<std::uint32_t>(mesh_.vertices_m.size()));
-        if (inserted) {
-          mesh_.vertices_m.push_back(p.positions[local]);
-          mesh_.vertex_colors.push_back(p.colors[local]);
+
+  // f. Orphans, serially (rare: near the bounds): one vertex per grid edge, shared.
+  for (Piece* pp : resolve) {
+    Piece& p = *pp;
+    if (!p.missing) continue;
+    for (std::size_t k = p.owned_count; k < p.refs.size(); ++k) {
+      if (p.vertex[k] != kMissing) continue;
+      const int bits = p.refs[k] >> 11;
+      const int e = p.refs[k] & 0x7FF;
+      const int axis = e % 3, lin = e / 3;
+      const BlockIndex owner = p.block + BlockIndex{bits & 1, (bits >> 1) & 1, bits >> 2};
+      const VoxelIndex a{owner.x * 8 + lin % 8, owner.y * 8 + (lin / 8) % 8,
+                         owner.z * 8 + lin / 64};
+      const std::uint64_t key = edge_key(a, axis);
+      auto [it, inserted] = st.orphans.try_emplace(key);
+      Stitcher::Orphan& orphan = it->second;
+      if (inserted) {
+        if (!vertex_holes.empty()) {
+          orphan.slot = vertex_holes.back();
+          vertex_holes.pop_back();
+        } else {
+          orphan.slot = static_cast<std::uint32_t>(mesh_.vertices_m.size());
+          mesh_.vertices_m.emplace_back();
+          mesh_.vertex_colors.emplace_back();
+          st.vertex_owner.emplace_back();
         }
-        dst[k] = it->second;
+        orphan.owner = owner;
+        mesh_.vertices_m[orphan.slot] = p.positions[k];
+        mesh_.vertex_colors[orphan.slot] = p.colors[k];
+        st.vertex_owner[orphan.slot] = {nullptr, key};
+      }
+      ++orphan.refs;
+      p.orphans.push_back(key);
+      p.vertex[k] = orphan.slot;
+    }
+    write_triangles(p);
+  }
+
+  // g. Vertex holes left (more removed than added): move the last vertices into them and fix the
+  // references of the pieces that may use a moved vertex.
+  if (!vertex_holes.empty()) {
+    const std::size_t size = mesh_.vertices_m.size();
+    const std::size_t final_size = size - vertex_holes.size();
+    vertex_holes.erase(std::remove_if(vertex_holes.begin(), vertex_holes.end(),
+                                      [&](std::uint32_t h) { return h >= final_size; }),
+                       vertex_holes.end());
+    std::vector<std::uint32_t> moved_to(size - final_size, kMissing);
+    std::vector<Piece*> fix;
+    std::size_t next = 0;
+    for (std::size_t from = final_size; from < size; ++from) {
+      const Stitcher::VertexOwner owner = st.vertex_owner[from];
+      if (!owner.piece && owner.key == Stitcher::kFree) continue;
+      const std::uint32_t to = vertex_holes[next++];
+      mesh_.vertices_m[to] = mesh_.vertices_m[from];
+      mesh_.vertex_colors[to] = mesh_.vertex_colors[from];
+      st.vertex_owner[to] = owner;
+      moved_to[from - final_size] = to;
+      if (owner.piece) {
+        owner.piece->vertex[owner.key] = to;
+        add_referrers(owner.piece->block, fix);
+      } else {
+        Stitcher::Orphan& orphan = st.orphans.at(owner.key);
+        orphan.slot = to;
+        add_referrers(orphan.owner, fix);
       }
     }
+    mesh_.vertices_m.resize(final_size);
+    mesh_.vertex_colors.resize(final_size);
+    st.vertex_owner.resize(final_size);
+    dedup(fix);
+    for (Piece* p : fix) {
+      for (std::uint32_t& v : p->vertex)
+        if (v >= final_size) v = moved_to[v - final_size];
+      write_triangles(*p);
+    }
+    vertex_holes.clear();
   }
-  const auto t2 = Clock::now();
-  stats_.pieces = pieces_.size();
-  stats_.remesh_ms = std::chrono::duration<double, std::milli>(t1 - t0).count();
-  stats_.stitch_ms = std::chrono::duration<double, std::milli>(t2 - t1).count();
-  previous_ = snapshot;
-  has_previous_ = true;
 }
 
 // ---------------------------------------------------------------------------------------------

@@ -70,8 +70,15 @@ struct MeshUpdateStats {
 
 // Keeps one mesh piece per block (the marching cubes whose minimum corner lies in the block) and
 // re-meshes only the pieces that a changed block touches (the block and its neighbours at
-// offsets in {-1, 0}^3), then stitches all pieces into one indexed mesh with shared vertices.
-// The result is the same mesh as mesh_whole_map (same triangles, same order).
+// offsets in {-1, 0}^3), then patches the one indexed mesh with shared vertices in place: the
+// triangles and owned vertices of the replaced pieces are removed (the holes are filled by moving
+// the mesh's last entries into them, so the arrays stay dense), the new pieces' are added, and
+// the vertex references of the re-meshed pieces and of their neighbours are resolved again. The
+// cost of an update is proportional to what changed, not to the size of the mesh.
+// The result is the same mesh as mesh_whole_map: the same triangles (vertex positions, winding,
+// label, info) and the same shared vertices, up to the order of triangles and vertices. The very
+// first update (and one after a grid change) emits the pieces in block order, as mesh_whole_map;
+// later updates put new triangles wherever holes are.
 class IncrementalMesher {
  public:
   // threads: 0 = TBB's default.
@@ -92,9 +99,13 @@ class IncrementalMesher {
   struct Piece;
 
  private:
+  struct Stitcher;
   void remesh(const MapSnapshot& snapshot, std::span<const BlockIndex> changed, bool everything);
+  void stitch(std::span<const BlockIndex> work, std::vector<std::unique_ptr<Piece>>& built,
+              bool everything);
 
   std::unordered_map<BlockIndex, std::unique_ptr<Piece>, Index3Hash> pieces_;
+  std::unique_ptr<Stitcher> stitcher_;  // who owns each mesh triangle and vertex
   MapSnapshot previous_;
   bool has_previous_ = false;
   LabeledMesh mesh_;
