@@ -12,8 +12,11 @@ const std::filesystem::path kReduced = "tests/controller/data/reduced_simenv1.ya
 
 void expect_completed(const RunOutcome& o) {
   EXPECT_TRUE(o.run.ok()) << o.run.error;
-  EXPECT_EQ(o.metrics.terminated_because, "no frontier left");
-  EXPECT_GE(o.metrics.surface_coverage, 0.9);
+  // Ended by one of the map-completion conditions (paper §7), not by a limit.
+  EXPECT_TRUE(o.metrics.terminated_because == "no frontier left" ||
+              o.metrics.terminated_because == "no frontier that can be planned to")
+      << o.metrics.terminated_because;
+  EXPECT_GE(o.metrics.surface_coverage, 0.95);
   EXPECT_GE(o.metrics.free_space_completeness, 0.9);
   EXPECT_GT(o.metrics.distance_traveled_m, 0.5);
   EXPECT_GT(o.metrics.view_targets, 0u);

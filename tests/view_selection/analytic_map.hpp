@@ -33,12 +33,14 @@ class AnalyticMap final : public MapQueries {
     }
     return true;
   }
-  bool is_segment_free(const Vec3& a, const Vec3& b) const override {
+  SegmentHit cast_segment(const Vec3& a, const Vec3& b) const override {
     const int n = std::max(1, static_cast<int>((b - a).norm() / (0.5 * voxel_m)));
     for (int i = 0; i <= n; ++i) {
-      if (!free_point(a + (b - a) * (static_cast<double>(i) / n))) return false;
+      const Vec3 p = a + (b - a) * (static_cast<double>(i) / n);
+      if (!known.contains(p)) return SegmentHit::kUnseen;
+      if (!free_point(p)) return SegmentHit::kSurface;
     }
-    return true;
+    return SegmentHit::kClear;
   }
 };
 

@@ -58,8 +58,7 @@ double rotation_angle_rad(const Mat3& R_a, const Mat3& R_b) {
   // and pi, where acos of the trace alone would not.
   const Mat3 M = R_a.transpose() * R_b;
   const double c = 0.5 * (M.trace() - 1.0);
-  const double s =
-      0.5 * Vec3(M(2, 1) - M(1, 2), M(0, 2) - M(2, 0), M(1, 0) - M(0, 1)).norm();
+  const double s = 0.5 * Vec3(M(2, 1) - M(1, 2), M(0, 2) - M(2, 0), M(1, 0) - M(0, 1)).norm();
   return std::atan2(s, c);
 }
 

@@ -202,7 +202,7 @@ class MonitorComponent final : public runtime::Component {
     row.distance_traveled_me = state_.distance_traveled_me;
     row.view_targets = report_.stats.view_targets;
     row.planning_success_rate = report_.stats.planning_success_rate();
-    row.update_time_s = report_.timing.total_s + report_.mesh_s;
+    row.update_time_s = report_.duration_s;
     row.updates = report_.stats.updates;
     if (state_.configuration.size() > 0) {
       const Isometry3 T_W_B = robot_->camera_body_pose(state_.configuration);

@@ -15,6 +15,7 @@ bool MappingComponent::step(runtime::Context& context) {
     published_initial_ = true;
     (void)snapshot.try_push(std::make_shared<const MapSnapshot>(map_.snapshot()));
     ++stats_.snapshots_published;
+    context.report_duration_s(0.0);  // publishing the carve is not a mapping iteration
     return true;
   }
   const auto t0 = std::chrono::steady_clock::now();
@@ -22,7 +23,9 @@ bool MappingComponent::step(runtime::Context& context) {
   const double dt = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   stats_.last_result = r;
   stats_.last_integrate_s = dt;
-  context.report_duration_s(dt);
+  // A configured (modeled) duration stands for T_map, the paper's mapping iteration; without
+  // one, the step lasts what the integration took.
+  if (context.modeled_duration_s() < 0.0) context.report_duration_s(dt);
   if (!r.ok()) {
     ++stats_.frames_rejected;
     last_error_ = to_string(r.status);

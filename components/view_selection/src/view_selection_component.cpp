@@ -36,20 +36,27 @@ bool ViewSelectionComponent::step(runtime::Context& context) {
 
   const auto wall_start = std::chrono::steady_clock::now();
   ViewSelectionReport rep;
-  {
+  // Re-mesh only when the map changed since the last mesh (updates also run on execution
+  // feedback alone, to keep the plan queue filled).
+  if (meshed_integrations_ != snapshot_->integration_count()) {
     const auto t0 = std::chrono::steady_clock::now();
     mesher_.update(*snapshot_);
+    meshed_integrations_ = snapshot_->integration_count();
     frontier_.clear();
     const mapping::LabeledMesh& mesh = mesher_.mesh();
+    std::size_t frontier_labels = 0;
     for (const mapping::TriangleInfo& info : mesh.info) {
-      if (info.label != mapping::TriangleLabel::kFrontier || info.normal.isZero()) continue;
+      if (info.label != mapping::TriangleLabel::kFrontier) continue;
+      ++frontier_labels;
+      if (info.normal.isZero()) continue;  // degenerate: no direction to view it from
       frontier_.push_back(
           {info.centroid_m.cast<double>(), info.normal.cast<double>(), info.area_m2});
     }
-    rep.surface_triangles = mesh.size() - mesh.count(mapping::TriangleLabel::kFrontier);
-    rep.frontier_triangles = frontier_.size();
+    surface_triangles_ = mesh.size() - frontier_labels;
     rep.mesh_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   }
+  rep.surface_triangles = surface_triangles_;
+  rep.frontier_triangles = frontier_.size();
   const double d_planmax =
       std::max(runtime::plan_length_limit(t_plan_.estimate_s(), config_.t_map_s, config_.d_map_me),
                config_.d_map_me);
@@ -69,7 +76,7 @@ bool ViewSelectionComponent::step(runtime::Context& context) {
       selector_.update({queries, frontier_, *robot_, plan_end_, d_planmax, robot_settled});
   map_changed_ = false;
   last_update_planned_ = result.plan.has_value();
-  if (result.status == UpdateStatus::kWaiting) map_changed_ = true;
+  // kWaiting: nothing to do until a new snapshot shows the map from where the robot rests.
   if (result.plan) {
     plan_end_ = result.plan->end;
     if (plans.try_push(*result.plan)) ++plans_pushed_;
@@ -108,6 +115,7 @@ bool ViewSelectionComponent::step(runtime::Context& context) {
   rep.view_target_candidates = result.view_target_count;
   if (selector_.current_target()) rep.target_W = selector_.current_target()->target.position_W;
   rep.plan_length_limit_me = d_planmax;
+  rep.duration_s = duration_s;
   last_report_ = rep;
   (void)report.try_push(std::move(rep));
   return true;

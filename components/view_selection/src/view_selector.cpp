@@ -35,8 +35,11 @@ int direction_bin(const Vec3& n) {
   return 2 * axis + (n[axis] < 0.0 ? 1 : 0);
 }
 
-// cos of the largest angle between a look-from-here view ray and the target normal (60 deg).
-constexpr double kMinLookIncidenceCos = 0.5;
+// cos of the largest angle between a look-from-here view ray (reversed) and the target normal:
+// slightly beyond 90 deg, because the sides of the frustum seen from where the camera stands
+// are frontier whose normals are perpendicular to the rays, and turning toward them is exactly
+// what reveals the space behind (the only motion possible inside the initial carve).
+constexpr double kMinLookIncidenceCos = -0.2;
 
 }  // namespace
 
@@ -69,6 +72,7 @@ void ViewSelectionConfig::read(YamlReader& r) {
   r.read("look_from_here", look_from_here);
   r.read("look_from_here_min_m", look_from_here_min_m, Range::non_negative());
   r.read("look_from_here_max_m", look_from_here_max_m, Range::positive());
+  r.read("look_from_here_min_off_axis_rad", look_from_here_min_off_axis_rad, Range{0.0, 3.2});
   if (standoffs_m.empty()) r.fail("standoffs_m", "at least one standoff distance");
   if (tilts_rad.empty()) r.fail("tilts_rad", "at least one tilt (0 looks along the normal)");
   r.finish();
@@ -108,20 +112,26 @@ ViewSelector::ViewSelector(ViewSelectionConfig config, std::unique_ptr<Valuation
 }
 
 void ViewSelector::suggest_viewing_poses(const ViewTarget& target, std::uint32_t target_index,
-                                         const Vec3& here_W,
+                                         const Isometry3& T_W_C_here,
                                          std::vector<CandidatePose>& out) const {
+  const Vec3 here_W = T_W_C_here.translation();
   const Vec3 n = target.normal_W.normalized();
   if (config_.look_from_here) {
     const Vec3 to_target = target.position_W - here_W;
     const double d = to_target.norm();
-    // Only from the free side of the frontier, and not at a grazing angle, from which the
-    // space behind the frontier stays hidden.
+    // Not from behind the frontier.
+    // A target well inside the current view lies on an occlusion boundary, which is a ray
+    // surface through the camera: no rotation from here can see behind it.
+    const double off_axis =
+        std::acos(std::clamp(T_W_C_here.linear().col(2).dot(to_target) / d, -1.0, 1.0));
     if (d >= config_.look_from_here_min_m && d <= config_.look_from_here_max_m &&
-        -to_target.dot(n) >= kMinLookIncidenceCos * d) {
+        -to_target.dot(n) >= kMinLookIncidenceCos * d &&
+        off_axis >= config_.look_from_here_min_off_axis_rad) {
       CandidatePose c;
       c.target = target_index;
       c.T_W_C.linear() = look_rotation_optical(to_target);
       c.T_W_C.translation() = here_W;
+      c.from_here = true;
       out.push_back(c);
     }
   }
@@ -219,13 +229,12 @@ UpdateResult ViewSelector::select(const UpdateInput& input, UpdateResult result)
     return result;
   }
   const Isometry3 T_W_C_start = input.robot.camera_pose(input.plan_start);
-  const Vec3 here_W = T_W_C_start.translation();
   {
     ScopedTimer timer(timing.suggestion_s);
     candidates_.clear();
     candidate_begin_.assign(1, 0);
     for (std::uint32_t i = 0; i < targets_.size(); ++i) {
-      suggest_viewing_poses(targets_[i], i, here_W, candidates_);
+      suggest_viewing_poses(targets_[i], i, T_W_C_start, candidates_);
       candidate_begin_.push_back(static_cast<std::uint32_t>(candidates_.size()));
     }
     stats_.candidates_suggested += candidates_.size();
@@ -282,10 +291,17 @@ UpdateResult ViewSelector::select(const UpdateInput& input, UpdateResult result)
       bool visible = false;
       {
         ScopedTimer timer(timing.visibility_s);
-        // Line of sight up to the free side of the frontier point.
-        visible = input.map.is_segment_free(
-            candidate.T_W_C.translation(),
-            target.position_W + 0.5 * input.map.voxel_size_m() * target.normal_W);
+        // No seen surface may hide what lies just behind the frontier point (a view along an
+        // occlusion boundary sees nothing new). A pose away from here also needs a clear line
+        // of sight to the free side of the point; a rotation in place looks at the frontier
+        // edge-on (the sides of the last frustum), where the voxelized free side is no
+        // straight line of sight.
+        const double vs = input.map.voxel_size_m();
+        const Vec3& cam = candidate.T_W_C.translation();
+        visible = input.map.cast_segment(cam, target.position_W - 1.5 * vs * target.normal_W) !=
+                      SegmentHit::kSurface &&
+                  (candidate.from_here ||
+                   input.map.is_segment_free(cam, target.position_W + 0.5 * vs * target.normal_W));
       }
       if (!visible) {
         ++stats_.rejected.visibility;

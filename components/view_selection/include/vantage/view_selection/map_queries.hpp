@@ -10,6 +10,9 @@
 
 namespace vantage::view_selection {
 
+// What a line of sight meets first.
+enum class SegmentHit { kClear, kSurface, kUnseen };
+
 class MapQueries {
  public:
   virtual ~MapQueries() = default;
@@ -22,7 +25,12 @@ class MapQueries {
   virtual bool is_ball_free(const Vec3& center_W, double radius_m) const = 0;
   // True when the segment from `from_W` to `to_W` crosses only known-free voxels: nothing seen
   // and nothing unseen blocks the line of sight.
-  virtual bool is_segment_free(const Vec3& from_W, const Vec3& to_W) const = 0;
+  bool is_segment_free(const Vec3& from_W, const Vec3& to_W) const {
+    return cast_segment(from_W, to_W) == SegmentHit::kClear;
+  }
+  // What the segment from `from_W` to `to_W` meets first: a seen surface (or the map's edge),
+  // unseen space, or nothing (kClear: only known-free voxels).
+  virtual SegmentHit cast_segment(const Vec3& from_W, const Vec3& to_W) const = 0;
 };
 
 }  // namespace vantage::view_selection

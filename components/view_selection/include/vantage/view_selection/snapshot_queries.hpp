@@ -21,11 +21,29 @@ class SnapshotQueries final : public MapQueries {
   bool is_ball_free(const Vec3& center_W, double radius_m) const override {
     return snapshot_->is_ball_free(center_W, radius_m);
   }
-  bool is_segment_free(const Vec3& from_W, const Vec3& to_W) const override {
+  SegmentHit cast_segment(const Vec3& from_W, const Vec3& to_W) const override {
     const Vec3 d = to_W - from_W;
     const double length = d.norm();
-    if (length <= 0.0) return snapshot_->state_at(from_W) == mapping::VoxelState::kFree;
-    return snapshot_->cast_ray(from_W, d, length).hit == mapping::RayHit::kReachedEnd;
+    if (length <= 0.0) {
+      switch (snapshot_->state_at(from_W)) {
+        case mapping::VoxelState::kFree:
+          return SegmentHit::kClear;
+        case mapping::VoxelState::kUnseen:
+          return SegmentHit::kUnseen;
+        case mapping::VoxelState::kNearSurface:
+          return SegmentHit::kSurface;
+      }
+    }
+    switch (snapshot_->cast_ray(from_W, d, length).hit) {
+      case mapping::RayHit::kReachedEnd:
+        return SegmentHit::kClear;
+      case mapping::RayHit::kUnseen:
+        return SegmentHit::kUnseen;
+      case mapping::RayHit::kSurface:
+      case mapping::RayHit::kOutOfMap:
+        return SegmentHit::kSurface;
+    }
+    return SegmentHit::kSurface;
   }
   const mapping::MapSnapshot& snapshot() const { return *snapshot_; }
 

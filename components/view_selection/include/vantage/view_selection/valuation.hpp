@@ -27,6 +27,7 @@ namespace vantage::view_selection {
 struct CandidatePose {
   Isometry3 T_W_C = Isometry3::Identity();  // optical frame
   std::uint32_t target = 0;                 // index into the target list
+  bool from_here = false;  // a pure rotation at the planning start (look_from_here)
 };
 
 struct ValuationInput {

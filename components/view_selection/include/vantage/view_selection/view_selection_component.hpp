@@ -49,7 +49,8 @@ struct ViewSelectionReport {
   UpdateStatus status = UpdateStatus::kNoFrontier;
   ViewSelectionStats stats;
   UpdateTiming timing;
-  double mesh_s = 0.0;  // wall time of the incremental re-mesh
+  double mesh_s = 0.0;      // wall time of the incremental re-mesh
+  double duration_s = 0.0;  // the update's duration: measured, or modeled in modeled timing
   std::size_t surface_triangles = 0;
   std::size_t frontier_triangles = 0;
   std::size_t view_target_candidates = 0;
@@ -91,7 +92,9 @@ class ViewSelectionComponent final : public runtime::Component {
   std::uint64_t last_integrations_ = 0;
   bool map_changed_ = true;
   bool last_update_planned_ = false;
-  std::vector<FrontierTriangle> frontier_;
+  std::vector<FrontierTriangle> frontier_;  // of the mesh of meshed_integrations_ frames
+  std::uint64_t meshed_integrations_ = ~std::uint64_t{0};
+  std::size_t surface_triangles_ = 0;
   std::string terminated_because_;
   runtime::DurationStats update_durations_;
   ViewSelectionReport last_report_;

@@ -40,6 +40,10 @@ struct ViewSelectionConfig {
   bool look_from_here = true;
   double look_from_here_min_m = 0.5;
   double look_from_here_max_m = 2.5;
+  // ... and only when the target is at least this far off the current optical axis: a target
+  // inside the view is on an occlusion boundary that no rotation can see behind. About 80 % of
+  // the camera's smaller half field of view (Kinect: atan(239.5 / 525) = 0.43 rad).
+  double look_from_here_min_off_axis_rad = 0.35;
   double min_target_value = 0.0;  // targets valued below this end the run
   // Reads the `view_selection.*` keys; throws ConfigError for bad ones.
   void read(YamlReader& reader);
@@ -126,10 +130,10 @@ class ViewSelector {
   // around it at each standoff, looking at the target. Appends to `out`.
   // With look_from_here, `here_W` (the camera position at the start of planning) is one more
   // candidate position.
-  // With look_from_here, `here_W` (the camera position at the start of planning) is one more
-  // candidate position.
+  // With look_from_here, the camera position of T_W_C_here (the pose at the start of planning)
+  // is one more candidate position.
   void suggest_viewing_poses(const ViewTarget& target, std::uint32_t target_index,
-                             const Vec3& here_W, std::vector<CandidatePose>& out) const;
+                             const Isometry3& T_W_C_here, std::vector<CandidatePose>& out) const;
   // Has the target moved off the frontier (TARGETINFREESPACE)? True when the voxel just behind
   // the frontier point is no longer unseen.
   static bool target_seen(const MapQueries& map, const ViewTarget& target);
