@@ -68,6 +68,7 @@ void ViewSelectionConfig::read(YamlReader& r) {
   r.read("tilts_rad", tilts_rad, Range{0.0, 1.5});
   r.read("tilt_azimuths", tilt_azimuths, Range{1, 64});
   r.read("max_selections_per_bin", max_selections_per_bin, Range{1, 1000});
+  r.read("max_plans_per_target", max_plans_per_target, Range{0, 1000});
   r.read("min_target_value", min_target_value, Range::non_negative());
   r.read("look_from_here", look_from_here);
   r.read("look_from_here_min_m", look_from_here_min_m, Range::non_negative());
@@ -95,6 +96,7 @@ void ViewSelectionConfig::validate() const {
         "tilts_rad", "a non-empty list of angles in [0, 1.5] rad");
   check(tilt_azimuths >= 1, "tilt_azimuths", "an integer >= 1");
   check(max_selections_per_bin >= 1, "max_selections_per_bin", "an integer >= 1");
+  check(max_plans_per_target >= 0, "max_plans_per_target", "an integer >= 0");
   check(min_target_value >= 0, "min_target_value", "a value >= 0");
 }
 
@@ -268,7 +270,11 @@ UpdateResult ViewSelector::select(const UpdateInput& input, UpdateResult result)
       poses.emplace_back(pose_distance_me(T_W_C_start, candidates_[c].T_W_C), c);
     }
     std::sort(poses.begin(), poses.end());
+    int plans_for_target = 0;
     for (const auto& [distance, c] : poses) {
+      if (config_.max_plans_per_target > 0 && plans_for_target >= config_.max_plans_per_target) {
+        break;
+      }
       const CandidatePose& candidate = candidates_[c];
       std::optional<sim::Configuration> q;
       {
@@ -312,6 +318,7 @@ UpdateResult ViewSelector::select(const UpdateInput& input, UpdateResult result)
         ++stats_.rejected.measurability;
         continue;
       }
+      ++plans_for_target;
       if (auto plan = try_plan(input, *q, true, timing)) {
         target_ = CurrentTarget{target, *q, bin};
         ++selections_per_bin_[bin];

@@ -33,7 +33,11 @@ struct ViewSelectionConfig {
   std::vector<double> standoffs_m{0.7, 1.0, 1.4};  // camera distances along the target normal
   std::vector<double> tilts_rad{0.0, 0.5};         // angles between the view ray and the normal
   int tilt_azimuths = 4;                           // directions per non-zero tilt
-  int max_selections_per_bin = 2;                  // paper §8: n = 2
+  // Planning attempts per target before moving to the next one (0: every pose that passes the
+  // filters, as in alg. 1). Poses of one target share most of their straight paths, so when the
+  // nearest fails the others mostly fail too.
+  int max_plans_per_target = 0;
+  int max_selections_per_bin = 2;  // paper §8: n = 2
   // Also suggest viewing the target from where the robot is (a pure rotation) when it lies at
   // a distance in [look_from_here_min_m, look_from_here_max_m]: the cheapest way to see what
   // surrounds the robot, and the only one while little free space is known.

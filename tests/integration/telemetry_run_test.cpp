@@ -1,0 +1,147 @@
+// `vantage run` in one process publishes over DDS (loopback profile); `vantage telemetry
+// --format jsonl` in another prints what arrives. The poses must agree with series.csv and the
+// run summary with metrics.json.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <map>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "vantage/common/file_io.hpp"
+
+namespace {
+
+const std::string kBinary = VANTAGE_BINARY;
+const std::string kConfig =
+    std::string(VANTAGE_SOURCE_DIR) + "/tests/controller/data/reduced_simenv1.yaml";
+
+// The number after "key": in a flat JSON object (jsonl line or metrics.json).
+std::string json_value(const std::string& text, const std::string& key) {
+  const std::string k = "\"" + key + "\":";
+  auto at = text.find(k);
+  if (at == std::string::npos) return "";
+  at += k.size();
+  while (at < text.size() && text[at] == ' ') ++at;
+  if (text[at] == '"') return text.substr(at + 1, text.find('"', at + 1) - at - 1);
+  const auto end = text.find_first_of(",}\n", at);
+  return text.substr(at, end - at);
+}
+
+class TelemetryRunTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    setenv("CYCLONEDDS_URI",
+           ("file://" + std::string(VANTAGE_SOURCE_DIR) + "/config/dds/loopback.xml").c_str(), 1);
+    domain_ = 1 + static_cast<int>(::getpid() % 200);
+    dir_ = std::filesystem::temp_directory_path() /
+           ("vantage_telemetry_run_" + std::to_string(::getpid()));
+    std::filesystem::create_directories(dir_);
+  }
+  void TearDown() override { std::filesystem::remove_all(dir_); }
+
+  int run(const std::string& out, const std::string& extra) {
+    const std::string cmd =
+        kBinary + " run " + kConfig +
+        " --set limits.max_iterations=60 --set telemetry.domain_id=" + std::to_string(domain_) +
+        " " + extra + " --out " + (dir_ / out).string() + " --quiet";
+    return std::system(cmd.c_str());
+  }
+  std::string metrics_without_wall(const std::string& out) {
+    std::string m = vantage::read_file(dir_ / out / "metrics.json");
+    const auto at = m.find("\"runtime_wall_s\"");
+    return m.erase(at, m.find('\n', at) - at);
+  }
+
+  int domain_ = 0;
+  std::filesystem::path dir_;
+};
+
+TEST_F(TelemetryRunTest, EveryTopicArrivesAndAgreesWithTheResults) {
+  const std::string sub = kBinary + " telemetry --format jsonl --count 1 --timeout 120 --domain " +
+                          std::to_string(domain_);
+  FILE* pipe = ::popen(sub.c_str(), "r");
+  ASSERT_NE(pipe, nullptr);
+  std::this_thread::sleep_for(std::chrono::milliseconds(1500));  // discovery
+  ASSERT_EQ(run("with", "--set telemetry.enabled=true --set telemetry.camera_pose_rate_hz=10000"),
+            0);
+  std::string received;
+  char buf[4096];
+  while (std::fgets(buf, sizeof(buf), pipe) != nullptr) received += buf;
+  ASSERT_EQ(::pclose(pipe), 0) << received;
+
+  std::map<std::string, std::vector<std::string>> by_topic;
+  std::istringstream lines(received);
+  for (std::string line; std::getline(lines, line);) {
+    by_topic[json_value(line, "topic")].push_back(line);
+  }
+  for (const char* t : {"vantage/camera_pose", "vantage/map_stats", "vantage/view_selection_stats",
+                        "vantage/component_timing", "vantage/run_summary"}) {
+    EXPECT_FALSE(by_topic[t].empty()) << t << " never arrived";
+  }
+
+  // Every received pose is the pose of a series.csv row of the same iteration.
+  const std::string series = vantage::read_file(dir_ / "with" / "series.csv");
+  std::vector<std::vector<double>> rows;
+  std::istringstream srows(series);
+  std::string header;
+  std::getline(srows, header);
+  for (std::string line; std::getline(srows, line);) {
+    std::vector<double> v;
+    std::istringstream cells(line);
+    for (std::string cell; std::getline(cells, cell, ',');)
+      v.push_back(std::strtod(cell.c_str(), nullptr));
+    rows.push_back(v);
+  }
+  ASSERT_FALSE(rows.empty());
+  for (const std::string& pose : by_topic["vantage/camera_pose"]) {
+    const double it = std::strtod(json_value(pose, "iteration").c_str(), nullptr);
+    const double x = std::strtod(json_value(pose, "x").c_str(), nullptr);
+    const double y = std::strtod(json_value(pose, "y").c_str(), nullptr);
+    const double z = std::strtod(json_value(pose, "z").c_str(), nullptr);
+    bool found = false;
+    for (const auto& r : rows)
+      found = found || (r[0] == it && r[12] == x && r[13] == y && r[14] == z);
+    EXPECT_TRUE(found) << pose;
+  }
+
+  // The run summary carries metrics.json.
+  const std::string metrics = vantage::read_file(dir_ / "with" / "metrics.json");
+  const std::string& summary = by_topic["vantage/run_summary"].front();
+  for (const char* key :
+       {"iterations", "runtime_virtual_s", "runtime_wall_s", "distance_traveled_m", "view_targets",
+        "planning_success_rate", "avg_update_time_s", "surface_coverage", "free_space_completeness",
+        "frontier_triangles_remaining", "terminated_because"}) {
+    const std::string a = json_value(summary, key), b = json_value(metrics, key);
+    if (b.find_first_not_of("0123456789.-+e") == std::string::npos && !b.empty()) {
+      EXPECT_EQ(std::strtod(a.c_str(), nullptr), std::strtod(b.c_str(), nullptr)) << key;
+    } else {
+      EXPECT_EQ(a, b) << key;
+    }
+  }
+}
+
+TEST_F(TelemetryRunTest, PublishingWithoutSubscriberChangesNoResult) {
+  ASSERT_EQ(run("on", "--set telemetry.enabled=true"), 0);
+  ASSERT_EQ(run("off", "--set telemetry.enabled=false"), 0);
+  EXPECT_EQ(metrics_without_wall("on"), metrics_without_wall("off"));
+}
+
+TEST_F(TelemetryRunTest, BadProfileIsAOneLineErrorAtStart) {
+  setenv("CYCLONEDDS_URI", "file:///nonexistent/profile.xml", 1);
+  const std::string cmd = kBinary + " run " + kConfig + " --set telemetry.enabled=true --out " +
+                          (dir_ / "bad").string() + " --quiet 2>" + (dir_ / "err.txt").string();
+  EXPECT_NE(std::system(cmd.c_str()), 0);
+  const std::string err = vantage::read_file(dir_ / "err.txt");
+  EXPECT_NE(err.find("vantage run:"), std::string::npos) << err;
+  EXPECT_NE(err.find("cannot start DDS"), std::string::npos) << err;
+  EXPECT_FALSE(std::filesystem::exists(dir_ / "bad" / "metrics.json"));
+}
+
+}  // namespace
