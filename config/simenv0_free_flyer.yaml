@@ -22,8 +22,8 @@ camera:
   max_range_m: 4.0
 view_selection:
   target_min_spacing_m: 0.05
-  standoffs_m: [0.7, 1.0, 1.4]
-  tilts_rad: [0.0, 0.5]
+  standoffs_m: [0.6, 1.0, 1.4]
+  tilts_rad: [0.0, 0.6, 1.1]
   max_selections_per_bin: 2
 timing:
   t_map_s: 0.2

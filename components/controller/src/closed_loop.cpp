@@ -369,6 +369,18 @@ RunOutcome run_closed_loop(const RunConfig& config, const ProgressCallback& prog
       monitor.evaluate_figures(*final_map);
       m.surface_coverage = monitor.coverage();
       m.free_space_completeness = monitor.completeness();
+      const auto observed = mapping::make_observed_predicate(*final_map);
+      std::vector<std::size_t> seen(scene.objects.size(), 0), total(scene.objects.size(), 0);
+      for (const sim::SurfaceSample& sample : truth->observable_samples()) {
+        if (sample.object < 0) continue;
+        ++total[sample.object];
+        seen[sample.object] += observed(sample.point_W, sample.normal_W) ? 1 : 0;
+      }
+      for (std::size_t i = 0; i < scene.objects.size(); ++i) {
+        if (total[i] == 0) continue;
+        m.coverage_by_object.emplace_back(scene.objects[i].name,
+                                          static_cast<double>(seen[i]) / total[i]);
+      }
     }
     out.final_mesh = vsel.mesh();
     const std::size_t frontier = out.final_mesh.count(mapping::TriangleLabel::kFrontier);

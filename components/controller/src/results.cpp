@@ -74,6 +74,13 @@ std::string metrics_json(const Metrics& m) {
   field("targets_seen", std::to_string(m.targets_seen));
   field("targets_unmeasurable", std::to_string(m.targets_unmeasurable));
   field("terminated_because", json_string(m.terminated_because));
+  {
+    std::string by_object = "{";
+    for (const auto& [name, coverage] : m.coverage_by_object) {
+      by_object += (by_object.size() > 1 ? ", " : "") + json_string(name) + ": " + num(coverage);
+    }
+    field("coverage_by_object", by_object + "}");
+  }
   os << "\n}\n";
   return os.str();
 }

@@ -64,6 +64,9 @@ struct Metrics {
   std::uint64_t frontier_triangles_remaining = 0;
   std::uint64_t surface_triangles = 0;
   std::string terminated_because;
+  // Surface coverage of each scene object (room parts included), in scene order: where the
+  // unobserved rest of the surface is.
+  std::vector<std::pair<std::string, double>> coverage_by_object;
   std::uint64_t rejected_reachability = 0, rejected_collision = 0, rejected_visibility = 0,
                 rejected_measurability = 0;
   std::uint64_t targets_seen = 0, targets_unmeasurable = 0;

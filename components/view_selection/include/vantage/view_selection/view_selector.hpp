@@ -30,8 +30,8 @@ namespace vantage::view_selection {
 struct ViewSelectionConfig {
   double target_min_spacing_m = 0.05;              // subsampling cell of frontier targets
   double target_min_area_m2 = 0.0;                 // cells with less frontier area are ignored
-  std::vector<double> standoffs_m{0.7, 1.0, 1.4};  // camera distances along the target normal
-  std::vector<double> tilts_rad{0.0, 0.5};         // angles between the view ray and the normal
+  std::vector<double> standoffs_m{0.6, 1.0, 1.4};  // camera distances along the target normal
+  std::vector<double> tilts_rad{0.0, 0.6, 1.1};    // angles between the view ray and the normal
   int tilt_azimuths = 4;                           // directions per non-zero tilt
   // Planning attempts per target before moving to the next one (0: every pose that passes the
   // filters, as in alg. 1). Poses of one target share most of their straight paths, so when the
