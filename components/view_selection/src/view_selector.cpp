@@ -69,6 +69,7 @@ void ViewSelectionConfig::read(YamlReader& r) {
   r.read("tilt_azimuths", tilt_azimuths, Range{1, 64});
   r.read("max_selections_per_bin", max_selections_per_bin, Range{1, 1000});
   r.read("max_plans_per_target", max_plans_per_target, Range{0, 1000});
+  r.read("measurability_bin_m", measurability_bin_m, Range::positive());
   r.read("min_target_value", min_target_value, Range::non_negative());
   r.read("look_from_here", look_from_here);
   r.read("look_from_here_min_m", look_from_here_min_m, Range::non_negative());
@@ -97,6 +98,7 @@ void ViewSelectionConfig::validate() const {
   check(tilt_azimuths >= 1, "tilt_azimuths", "an integer >= 1");
   check(max_selections_per_bin >= 1, "max_selections_per_bin", "an integer >= 1");
   check(max_plans_per_target >= 0, "max_plans_per_target", "an integer >= 0");
+  check(measurability_bin_m > 0, "measurability_bin_m", "a positive size in m");
   check(min_target_value >= 0, "min_target_value", "a value >= 0");
 }
 
@@ -167,7 +169,7 @@ bool ViewSelector::target_seen(const MapQueries& map, const ViewTarget& target) 
 }
 
 std::uint64_t ViewSelector::bin_of(const ViewTarget& target) const {
-  const double inv = 1.0 / config_.target_min_spacing_m;
+  const double inv = 1.0 / config_.measurability_bin_m;
   auto q = [&](double x) {
     return static_cast<std::uint64_t>(static_cast<std::int64_t>(std::floor(x * inv)) + (1 << 20)) &
            0x1FFFFF;

@@ -37,7 +37,8 @@ struct ViewSelectionConfig {
   // filters, as in alg. 1). Poses of one target share most of their straight paths, so when the
   // nearest fails the others mostly fail too.
   int max_plans_per_target = 0;
-  int max_selections_per_bin = 2;  // paper §8: n = 2
+  double measurability_bin_m = 0.1;  // position quantum of the measurability bins
+  int max_selections_per_bin = 2;    // paper §8: n = 2
   // Also suggest viewing the target from where the robot is (a pure rotation) when it lies at
   // a distance in [look_from_here_min_m, look_from_here_max_m]: the cheapest way to see what
   // surrounds the robot, and the only one while little free space is known.
@@ -141,7 +142,7 @@ class ViewSelector {
   // Has the target moved off the frontier (TARGETINFREESPACE)? True when the voxel just behind
   // the frontier point is no longer unseen.
   static bool target_seen(const MapQueries& map, const ViewTarget& target);
-  // Measurability bin of a target: position cell (target spacing) x 6 normal directions.
+  // Measurability bin of a target: position cell (measurability_bin_m) x 6 normal directions.
   std::uint64_t bin_of(const ViewTarget& target) const;
 
  private:
