@@ -34,3 +34,6 @@ limits:
   max_virtual_time_s: 3000
 output:
   metrics_every_iterations: 5
+telemetry:
+  enabled: true        # DDS topics vantage/* (docs/telemetry.md); watch with `vantage telemetry`
+  domain_id: 0
