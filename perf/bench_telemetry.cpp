@@ -6,19 +6,28 @@
 //     profile; the parent reports a pose at 100 Hz whose stamp_s is CLOCK_MONOTONIC at report
 //     time; the child computes receive time - stamp (same host: one monotonic clock). This covers
 //     ring -> hub thread -> DDS write -> loopback -> the child's waitset -> take.
+//     Each of these 100 Hz reports finds the hub asleep and wakes it, so their own cost (timed
+//     one by one) is the cost of a waking report.
+//  3. the hub thread's CPU: on-CPU time and wake-ups (from /proc/self/task/<hub>/schedstat)
+//     during the 100 Hz stream and during 1 s with nothing reported.
 //
-// Usage: bench_telemetry [--samples N] [--domain D] [--drain-period S]
-// (defaults: 1000 samples at 100 Hz, domain 230, the hub's default drain period)
+// Usage: bench_telemetry [--samples N] [--domain D] [--poll] [--drain-period S]
+// (defaults: 1000 samples at 100 Hz, domain 230, reports wake the hub; --poll: the hub polls
+// every drain period instead, wake_on_report = false)
 // Final lines: summary: report_cost_us, e2e_latency_p50_us, e2e_latency_p99_us.
 #include <sys/wait.h>
 #include <time.h>
 #include <unistd.h>
+
+#include <dirent.h>
+#include <sys/resource.h>
 
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <fstream>
 #include <string>
 #include <thread>
 #include <vector>
@@ -42,6 +51,49 @@ double percentile(std::vector<double> v, double q) {
   const std::size_t i =
       std::min(v.size() - 1, static_cast<std::size_t>(q * static_cast<double>(v.size() - 1) + 0.5));
   return v[i];
+}
+
+// The hub thread's id, found by its name (0 if not found).
+long find_hub_thread() {
+  long found = 0;
+  if (DIR* dir = opendir("/proc/self/task")) {
+    while (const dirent* e = readdir(dir)) {
+      if (e->d_name[0] == '.') continue;
+      std::ifstream comm(std::string("/proc/self/task/") + e->d_name + "/comm");
+      std::string name;
+      if (std::getline(comm, name) && name == kHubThreadName) found = std::atol(e->d_name);
+    }
+    closedir(dir);
+  }
+  return found;
+}
+
+// On-CPU time (ns) and number of times a thread was scheduled in (~ wake-ups).
+struct ThreadCpu {
+  double on_cpu_ns = 0.0;
+  double slices = 0.0;
+};
+ThreadCpu thread_cpu(long tid) {
+  ThreadCpu c;
+  std::ifstream in("/proc/self/task/" + std::to_string(tid) + "/schedstat");
+  double wait_ns = 0.0;
+  in >> c.on_cpu_ns >> wait_ns >> c.slices;
+  return c;
+}
+
+double process_cpu_s() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return static_cast<double>(u.ru_utime.tv_sec + u.ru_stime.tv_sec) +
+         1e-6 * static_cast<double>(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
+}
+
+void print_hub_cpu(const char* what, long tid, const ThreadCpu& a, const ThreadCpu& b,
+                   double seconds) {
+  if (tid == 0) return;
+  std::printf("hub thread %s: %.0f us CPU per s (%.2f %% of a core), %.0f wake-ups per s\n", what,
+              (b.on_cpu_ns - a.on_cpu_ns) / 1e3 / seconds,
+              (b.on_cpu_ns - a.on_cpu_ns) / 1e7 / seconds, (b.slices - a.slices) / seconds);
 }
 
 constexpr int kWarmup = 50;  // samples (0.5 s) before measuring: discovery, first-touch
@@ -101,17 +153,28 @@ int main(int argc, char** argv) {
   int samples = 1000;
   int domain = 230;
   double drain_period_s = TelemetryConfig{}.drain_period_s;
-  for (int i = 1; i + 1 < argc; i += 2) {
+  bool poll = false;
+  for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
+    if (arg == "--poll") {
+      poll = true;
+      continue;
+    }
+    if (i + 1 >= argc) {
+      std::fprintf(stderr, "bench_telemetry: %s needs a value\n", argv[i]);
+      return 2;
+    }
+    ++i;
     if (arg == "--samples") {
-      samples = std::max(10, std::atoi(argv[i + 1]));
+      samples = std::max(10, std::atoi(argv[i]));
     } else if (arg == "--domain") {
-      domain = std::atoi(argv[i + 1]);
+      domain = std::atoi(argv[i]);
     } else if (arg == "--drain-period") {
-      drain_period_s = std::atof(argv[i + 1]);
+      drain_period_s = std::atof(argv[i]);
     } else {
       std::fprintf(stderr,
-                   "usage: bench_telemetry [--samples N] [--domain D] [--drain-period S]\n");
+                   "usage: bench_telemetry [--samples N] [--domain D] [--poll] "
+                   "[--drain-period S]\n");
       return 2;
     }
   }
@@ -141,13 +204,21 @@ int main(int argc, char** argv) {
   TelemetryConfig config;
   config.domain_id = domain;
   config.drain_period_s = drain_period_s;
+  config.wake_on_report = !poll;
   config.camera_pose_rate_hz = 1000.0;  // a cap above the 100 Hz stream: no sample is held back
   TelemetryHub hub(config);
-  std::printf("bench_telemetry: CYCLONEDDS_URI=%s domain=%d drain_period_s=%g\n",
-              std::getenv("CYCLONEDDS_URI"), domain, config.drain_period_s);
+  std::printf("bench_telemetry: CYCLONEDDS_URI=%s domain=%d %s\n", std::getenv("CYCLONEDDS_URI"),
+              domain,
+              poll ? ("hub polls, drain_period_s=" + std::to_string(drain_period_s)).c_str()
+                   : "reports wake the hub");
+  std::this_thread::sleep_for(std::chrono::milliseconds(20));  // the hub thread names itself
+  const long hub_tid = find_hub_thread();
 
   // --- 2. end-to-end latency at 100 Hz (run first: the child is waiting). Tail of 50 extra
   // samples in case the last ones are lost (best-effort).
+  std::vector<double> waking_ns;  // cost of each measured 100 Hz report (it wakes the hub)
+  ThreadCpu stream_cpu0, stream_cpu1;
+  double stream_t0 = 0.0, stream_t1 = 1.0;
   {
     Reporter reporter = hub.make_reporter("bench-e2e");
     const auto period = std::chrono::duration_cast<std::chrono::steady_clock::duration>(
@@ -157,11 +228,23 @@ int main(int argc, char** argv) {
     for (int k = 0; k < kWarmup + samples + 50; ++k) {
       std::this_thread::sleep_until(next);
       next += period;
+      if (k == kWarmup) {
+        stream_cpu0 = thread_cpu(hub_tid);
+        stream_t0 = monotonic_s();
+      }
       CameraPoseSample pose;
       pose.iteration = static_cast<std::uint64_t>(k);
       pose.qx = tag;
       pose.stamp_s = monotonic_s();
       reporter.report(pose);
+      const double reported = monotonic_s();
+      if (k >= kWarmup && k < kWarmup + samples) {
+        waking_ns.push_back(1e9 * (reported - pose.stamp_s));
+        if (k + 1 == kWarmup + samples) {
+          stream_cpu1 = thread_cpu(hub_tid);
+          stream_t1 = monotonic_s();
+        }
+      }
       if (k >= kWarmup + samples && waitpid(child, &status, WNOHANG) == child) break;
     }
   }
@@ -197,10 +280,29 @@ int main(int argc, char** argv) {
                 static_cast<unsigned long long>(rejected));
   }
 
+  // --- 3. the hub thread idle: nothing reported for 1 s.
+  hub.flush();
+  std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  const ThreadCpu idle_cpu0 = thread_cpu(hub_tid);
+  const double idle_process0 = process_cpu_s();
+  const double idle_t0 = monotonic_s();
+  std::this_thread::sleep_for(std::chrono::seconds(1));
+  const ThreadCpu idle_cpu1 = thread_cpu(hub_tid);
+  const double idle_s = monotonic_s() - idle_t0;
+  const double idle_process_us = (process_cpu_s() - idle_process0) * 1e6 / idle_s;
+
   const double cost_p50_ns = percentile(batch_ns, 0.5);
   const double cost_p99_ns = percentile(batch_ns, 0.99);
   std::printf("report cost: median %.1f ns, p99 %.1f ns (mean per call within a batch)\n",
               cost_p50_ns, cost_p99_ns);
+  std::printf(
+      "report cost at 100 Hz (finds the hub asleep, wakes it): median %.1f ns, p99 %.1f ns, "
+      "max %.1f ns\n",
+      percentile(waking_ns, 0.5), percentile(waking_ns, 0.99), percentile(waking_ns, 1.0));
+  print_hub_cpu("during the 100 Hz stream", hub_tid, stream_cpu0, stream_cpu1,
+                stream_t1 - stream_t0);
+  print_hub_cpu("idle (nothing reported)", hub_tid, idle_cpu0, idle_cpu1, idle_s);
+  std::printf("whole process idle (hub + Cyclone's threads): %.0f us CPU per s\n", idle_process_us);
   std::printf(
       "e2e latency (report -> other process, 100 Hz): %zu/%d samples, min %.1f us, "
       "p50 %.1f us, p90 %.1f us, p99 %.1f us, max %.1f us\n",

@@ -23,6 +23,7 @@ TEST(TelemetryConfig, DefaultsStandWhenKeysAreAbsent) {
   EXPECT_EQ(c.map_stats_rate_hz, 5.0);
   EXPECT_EQ(c.view_selection_rate_hz, 5.0);
   EXPECT_EQ(c.timing_rate_hz, 1.0);
+  EXPECT_TRUE(c.wake_on_report);
   EXPECT_EQ(c.drain_period_s, 0.0005);
 }
 
@@ -35,6 +36,7 @@ TEST(TelemetryConfig, ReadsEveryKey) {
       "  map_stats_rate_hz: 2.5\n"
       "  view_selection_rate_hz: 1\n"
       "  timing_rate_hz: 0.5\n"
+      "  wake_on_report: false\n"
       "  drain_period_s: 0.002\n");
   EXPECT_FALSE(c.enabled);
   EXPECT_EQ(c.domain_id, 17);
@@ -42,6 +44,7 @@ TEST(TelemetryConfig, ReadsEveryKey) {
   EXPECT_EQ(c.map_stats_rate_hz, 2.5);
   EXPECT_EQ(c.view_selection_rate_hz, 1.0);
   EXPECT_EQ(c.timing_rate_hz, 0.5);
+  EXPECT_FALSE(c.wake_on_report);
   EXPECT_EQ(c.drain_period_s, 0.002);
 }
 
@@ -67,6 +70,7 @@ TEST(TelemetryConfig, RejectsUnknownKeysAndOutOfRangeValues) {
   expect_error("telemetry:\n  view_selection_rate_hz: fast\n", "telemetry.view_selection_rate_hz");
   expect_error("telemetry:\n  drain_period_s: 1\n", "telemetry.drain_period_s");
   expect_error("telemetry:\n  enabled: maybe\n", "telemetry.enabled");
+  expect_error("telemetry:\n  wake_on_report: sometimes\n", "telemetry.wake_on_report");
 }
 
 }  // namespace

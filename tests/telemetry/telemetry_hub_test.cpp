@@ -313,6 +313,63 @@ TEST(TelemetryHub, BadProfileIsAOneLineErrorAtConstruction) {
   std::filesystem::remove(bad);
 }
 
+// A report to a sleeping hub must wake it: with nothing pending the hub sleeps without a time
+// limit, so a lost wake-up would leave a sample unwritten for good. Each report comes right after
+// the previous write, i.e. while the hub is on its way to sleep (the racy window), after a
+// varying pause; some find a rate-limited sample pending (the hub then polls instead).
+TEST(TelemetryHub, EveryReportWakesASleepingHub) {
+  use_loopback_profile();
+  TelemetryConfig config = fast_config(test_domain());
+  config.camera_pose_rate_hz = 10000;
+  config.drain_period_s = 0.1;  // the slowest poll: only a wake-up makes progress quickly
+  ASSERT_TRUE(config.wake_on_report);
+  TelemetryHub hub(config);
+  Reporter reporter = hub.make_reporter("wake");
+  constexpr std::uint64_t kReports = 3000;
+  for (std::uint64_t k = 1; k <= kReports; ++k) {
+    const auto pause = Clock::now() + std::chrono::microseconds(k % 11 * 3);
+    while (Clock::now() < pause) {
+    }
+    ASSERT_TRUE(reporter.report(camera_pose(k)));
+    // Not a timing requirement: a generous bound so that a lost wake-up fails instead of hanging.
+    const auto deadline = Clock::now() + std::chrono::seconds(30);
+    while (true) {
+      const HubStats s = hub.stats();
+      if (s.written[0] + s.superseded >= k) break;
+      ASSERT_LT(Clock::now(), deadline) << "report " << k << " never reached the hub";
+      std::this_thread::yield();
+    }
+  }
+  EXPECT_EQ(hub.stats().dropped, 0u);
+}
+
+// With wake_on_report and nothing pending the hub thread sleeps until woken: no polling, no CPU.
+// With wake_on_report == false it polls every drain_period_s.
+TEST(TelemetryHub, IdleHubSleepsUntilAReportUnlessPolling) {
+  use_loopback_profile();
+  for (const bool wake : {true, false}) {
+    TelemetryConfig config = fast_config(test_domain());
+    config.wake_on_report = wake;
+    config.drain_period_s = 1e-3;
+    TelemetryHub hub(config);
+    Reporter reporter = hub.make_reporter("idle");
+    ASSERT_TRUE(reporter.report(camera_pose(1)));
+    ASSERT_TRUE(hub.flush(5.0));
+    const std::uint64_t before = hub.stats().wakeups;
+    std::this_thread::sleep_for(std::chrono::milliseconds(200));
+    const std::uint64_t idle_wakeups = hub.stats().wakeups - before;
+    if (wake) {
+      EXPECT_EQ(idle_wakeups, 0u);
+    } else {
+      EXPECT_GT(idle_wakeups, 0u);
+    }
+    // Either way the next report is written.
+    ASSERT_TRUE(reporter.report(camera_pose(2)));
+    ASSERT_TRUE(hub.flush(5.0));
+    EXPECT_EQ(hub.stats().written[0], 2u) << "wake_on_report " << wake;
+  }
+}
+
 TEST(Reporter, FullRingNeverBlocksAndCountsDrops) {
   use_loopback_profile();
   TelemetryConfig config = fast_config(test_domain());

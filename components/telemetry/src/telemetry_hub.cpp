@@ -1,5 +1,6 @@
 #include "vantage/telemetry/telemetry_hub.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <map>
 #include <stdexcept>
@@ -7,7 +8,16 @@
 #include "dds_support.hpp"
 
 #if defined(__linux__)
+#include <linux/futex.h>
+#include <pthread.h>
 #include <sys/prctl.h>
+#include <sys/syscall.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <ctime>
+#else
+#include <thread>
 #endif
 
 namespace vantage::telemetry {
@@ -31,6 +41,50 @@ constexpr Topic kRingTopics[4] = {Topic::kCameraPose, Topic::kMapStats, Topic::k
                                   Topic::kComponentTiming};
 
 }  // namespace
+
+namespace detail {
+
+#if defined(__linux__)
+void Doorbell::ring() noexcept {
+  sequence.fetch_add(1, std::memory_order_release);
+  // At most one thread (the hub) ever waits on the word.
+  syscall(SYS_futex, reinterpret_cast<std::uint32_t*>(&sequence), FUTEX_WAKE_PRIVATE, 1, nullptr,
+          nullptr, 0);
+}
+
+void Doorbell::wait(std::uint32_t seen, double timeout_s) noexcept {
+  // std::atomic<std::uint32_t> is a plain 32-bit word (as libstdc++'s own atomic wait assumes).
+  static_assert(sizeof(std::atomic<std::uint32_t>) == sizeof(std::uint32_t));
+  timespec ts{};
+  const timespec* timeout = nullptr;
+  if (timeout_s >= 0.0) {
+    const double t = std::min(timeout_s, 1e6);
+    ts.tv_sec = static_cast<std::time_t>(t);
+    ts.tv_nsec = static_cast<long>((t - static_cast<double>(ts.tv_sec)) * 1e9);
+    timeout = &ts;
+  }
+  // Returns at once (EAGAIN) if the word already changed; EINTR and spurious returns are fine:
+  // the caller re-checks everything before sleeping again.
+  syscall(SYS_futex, reinterpret_cast<std::uint32_t*>(&sequence), FUTEX_WAIT_PRIVATE, seen, timeout,
+          nullptr, 0);
+}
+#else
+// Portable fallback without a futex: the hub checks the sequence word every 100 us.
+void Doorbell::ring() noexcept {
+  sequence.fetch_add(1, std::memory_order_release);
+}
+
+void Doorbell::wait(std::uint32_t seen, double timeout_s) noexcept {
+  const auto start = Clock::now();
+  const double limit_s = timeout_s >= 0.0 ? timeout_s : 1e9;
+  while (sequence.load(std::memory_order_acquire) == seen &&
+         std::chrono::duration<double>(Clock::now() - start).count() < limit_s) {
+    std::this_thread::sleep_for(std::chrono::microseconds(100));
+  }
+}
+#endif
+
+}  // namespace detail
 
 // DDS entities plus the hub thread's pending state (touched by the hub thread only, except the
 // run-summary writer, which publish_run_summary uses from the caller's thread: DDS entities are
@@ -85,6 +139,7 @@ TelemetryHub::TelemetryHub(const TelemetryConfig& config) : config_(config) {
     dds->writers[static_cast<int>(topic)] = w;
   }
   dds_ = std::move(dds);
+  doorbell_ = std::make_shared<detail::Doorbell>(config_.wake_on_report);
   thread_ = std::thread([this] { run(); });
 }
 
@@ -94,7 +149,7 @@ TelemetryHub::~TelemetryHub() {
       std::lock_guard lock(wake_mutex_);
       stop_ = true;
     }
-    wake_cv_.notify_all();
+    doorbell_->ring();
     thread_.join();
   }
   dds_.reset();  // deletes the participant and everything under it
@@ -102,7 +157,7 @@ TelemetryHub::~TelemetryHub() {
 
 Reporter TelemetryHub::make_reporter(std::string name, std::size_t capacity) {
   if (!config_.enabled) return Reporter();
-  auto channel = std::make_shared<detail::Channel>(std::move(name), capacity);
+  auto channel = std::make_shared<detail::Channel>(std::move(name), capacity, doorbell_);
   std::lock_guard lock(channels_mutex_);
   channels_.push_back(channel);
   return Reporter(std::move(channel));
@@ -112,7 +167,7 @@ bool TelemetryHub::flush(double timeout_s) {
   if (!config_.enabled) return true;
   std::unique_lock lock(wake_mutex_);
   const std::uint64_t id = ++flush_requested_;
-  wake_cv_.notify_all();
+  doorbell_->ring();
   return flushed_cv_.wait_for(lock, seconds_to_duration(timeout_s),
                               [&] { return flush_done_ >= id; });
 }
@@ -139,6 +194,7 @@ HubStats TelemetryHub::stats() const {
   s.superseded = superseded_.load(std::memory_order_relaxed);
   s.write_errors = write_errors_.load(std::memory_order_relaxed);
   s.run_summaries = run_summaries_.load(std::memory_order_relaxed);
+  s.wakeups = wakeups_.load(std::memory_order_relaxed);
   s.dropped = dropped_retired_.load(std::memory_order_relaxed);
   std::lock_guard lock(channels_mutex_);
   for (const auto& c : channels_) s.dropped += c->ring.dropped();
@@ -147,31 +203,74 @@ HubStats TelemetryHub::stats() const {
 
 void TelemetryHub::run() {
 #if defined(__linux__)
-  // Wake-ups on time: the default 50 us timer slack would add to every sample's latency.
+  // Wake-ups on time: the default 50 us timer slack would add to every rate-limited sample's
+  // latency (and, when polling, to every sample's).
   prctl(PR_SET_TIMERSLACK, 1UL, 0UL, 0UL, 0UL);
+  pthread_setname_np(pthread_self(), kHubThreadName);  // for top -H, perf, bench_telemetry
 #endif
+  detail::Doorbell& bell = *doorbell_;
   std::unique_lock lock(wake_mutex_);
-  const Clock::duration period = seconds_to_duration(config_.drain_period_s);
   while (true) {
     const bool stop = stop_;
     const std::uint64_t flush_id = flush_requested_;
     const bool flushing = flush_id > flush_done_;
     lock.unlock();
-    drain_and_write(/*ignore_rate_limits=*/stop || flushing);
+    const Clock::time_point due = drain_and_write(/*ignore_rate_limits=*/stop || flushing);
     lock.lock();
     if (flush_id > flush_done_) {
       flush_done_ = flush_id;
       flushed_cv_.notify_all();
     }
     if (stop) break;
-    wake_cv_.wait_for(lock, period, [&] { return stop_ || flush_requested_ > flush_done_; });
+
+    // Nothing pending (everything reported so far is written): with wake_on_report, sleep until
+    // a report, flush() or the destructor wakes us; no CPU at all while idle. Samples held back
+    // by a rate limit: poll every drain_period_s (reporters do not wake us: they would only
+    // supersede the pending sample, and at high report rates every report would pay a futex
+    // wake) until the earliest one is due. wake_on_report == false: always poll.
+    const bool armed = config_.wake_on_report && due == Clock::time_point::max();
+    double timeout_s = config_.drain_period_s;
+    if (due != Clock::time_point::max()) {
+      timeout_s = std::min(
+          timeout_s, std::max(0.0, std::chrono::duration<double>(due - Clock::now()).count()));
+    }
+    // See detail::Doorbell for why no wake-up is lost.
+    const std::uint32_t seen = bell.sequence.load(std::memory_order_acquire);
+    if (armed) {
+      bell.sleeping.store(true, std::memory_order_relaxed);
+      std::atomic_thread_fence(std::memory_order_seq_cst);
+      if (rings_nonempty()) {
+        bell.sleeping.store(false, std::memory_order_relaxed);
+        continue;
+      }
+      timeout_s = -1.0;  // no time limit
+    }
+    if (stop_ || flush_requested_ > flush_done_) {
+      bell.sleeping.store(false, std::memory_order_relaxed);
+      continue;
+    }
+    lock.unlock();
+    if (timeout_s != 0.0) {
+      bell.wait(seen, timeout_s);
+      wakeups_.fetch_add(1, std::memory_order_relaxed);
+    }
+    bell.sleeping.store(false, std::memory_order_relaxed);
+    lock.lock();
   }
   // Wake any flush() that raced with stop.
   flush_done_ = flush_requested_;
   flushed_cv_.notify_all();
 }
 
-void TelemetryHub::drain_and_write(bool ignore_rate_limits) {
+bool TelemetryHub::rings_nonempty() const {
+  std::lock_guard lock(channels_mutex_);
+  for (const auto& c : channels_) {
+    if (!c->ring.empty_approx()) return true;
+  }
+  return false;
+}
+
+Clock::time_point TelemetryHub::drain_and_write(bool ignore_rate_limits) {
   Dds& d = *dds_;
   {
     std::lock_guard lock(channels_mutex_);
@@ -205,8 +304,13 @@ void TelemetryHub::drain_and_write(bool ignore_rate_limits) {
   }
 
   const Clock::time_point now = Clock::now();
+  Clock::time_point due = Clock::time_point::max();
   auto write = [&](Dds::Pending& p) {
-    if (!p.has || (!ignore_rate_limits && now < p.next_allowed)) return;
+    if (!p.has) return;
+    if (!ignore_rate_limits && now < p.next_allowed) {
+      due = std::min(due, p.next_allowed);
+      return;
+    }
     const std::size_t index = p.item.index();
     const dds_entity_t writer = d.writers[static_cast<int>(kRingTopics[index])];
     dds_return_t rc = DDS_RETCODE_OK;
@@ -242,6 +346,7 @@ void TelemetryHub::drain_and_write(bool ignore_rate_limits) {
   };
   for (Dds::Pending& p : d.pending) write(p);
   for (auto& [name, p] : d.timing) write(p);
+  return due;
 }
 
 }  // namespace vantage::telemetry

@@ -17,8 +17,14 @@ struct TelemetryConfig {
   double map_stats_rate_hz = 5.0;
   double view_selection_rate_hz = 5.0;
   double timing_rate_hz = 1.0;
-  // How often the hub thread drains the report rings, s, in [1e-5, 0.1]. Bounds the latency a
-  // sample spends between report() and the DDS write (plus any rate limit).
+  // true: a report wakes the hub thread when it sleeps with nothing pending (one futex wake per
+  // burst of reports, paid on the reporting thread), so a sample is written as soon as the hub
+  // thread runs, and an idle hub costs no CPU. false: report() never makes a syscall; the hub
+  // polls every drain_period_s.
+  bool wake_on_report = true;
+  // Poll period of the hub thread, s, in [1e-5, 0.1]: always with wake_on_report == false
+  // (bounds the time a sample waits between report() and the DDS write, plus any rate limit);
+  // with wake_on_report == true only while a sample is held back by its rate limit.
   double drain_period_s = 0.0005;
 
   // Reads the keys of a `telemetry:` mapping (absent keys keep their defaults) and rejects
