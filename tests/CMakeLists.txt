@@ -1,8 +1,14 @@
 # One folder per tested library; runtime always (its concurrency tests are the TSan CI job), the
-# others only when they exist and the build is not the concurrency-only one.
+# others only when they exist and the build is not the concurrency-only one. The concurrency-only
+# build also adds mapping, for the snapshot test whose reader thread runs while mapping goes on.
 add_subdirectory(runtime)
-if(NOT VANTAGE_CONCURRENCY_TESTS_ONLY)
+if(VANTAGE_CONCURRENCY_TESTS_ONLY)
+  add_subdirectory(mapping)
+else()
   foreach(dir common mapping sim view_selection execution controller telemetry integration)
+    if(dir STREQUAL "telemetry" AND NOT VANTAGE_WITH_DDS)
+      continue()
+    endif()
     if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
       add_subdirectory(${dir})
     endif()

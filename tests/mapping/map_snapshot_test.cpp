@@ -21,7 +21,14 @@ MapConfig room_config() {
   MapConfig c;
   c.voxel_size_m = 0.05;
   c.bounds_m = {Vec3(-1.0, -1.0, 0.0), Vec3(1.0, 1.0, 1.8)};
+#if defined(__SANITIZE_THREAD__)
+  // TBB is not built with ThreadSanitizer, so hand-offs between its workers would read as races;
+  // under TSan the map integrates on the mapping thread alone and TSan checks what this test is
+  // about: readers holding snapshots while that thread integrates.
+  c.threads = 1;
+#else
   c.threads = 2;
+#endif
   return c;
 }
 
