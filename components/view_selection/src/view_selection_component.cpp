@@ -77,9 +77,10 @@ bool ViewSelectionComponent::step(runtime::Context& context) {
   map_changed_ = false;
   last_update_planned_ = result.plan.has_value();
   // kWaiting: nothing to do until a new snapshot shows the map from where the robot rests.
-  if (result.plan) {
+  // pending < k was checked above, so the plan queue has room: the push cannot be refused.
+  if (result.plan && plans.try_push(*result.plan)) {
     plan_end_ = result.plan->end;
-    if (plans.try_push(*result.plan)) ++plans_pushed_;
+    ++plans_pushed_;
   }
 
   switch (result.status) {
