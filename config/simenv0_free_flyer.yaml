@@ -10,7 +10,8 @@ seed: 1
 initial_free_cube_m: 0.4
 map:
   voxel_size_m: 0.02
-  truncation_voxels: 4
+  truncation_voxels: 2   # 4 cm: the band behind a 4 cm table top ends at its underside, so the
+                         # space below stays unseen (frontier) until a view from below measures it
 camera:
   width_px: 640
   height_px: 480
