@@ -42,28 +42,6 @@ struct PointQueryData {
   bool any = false;  // stop at the first triangle within the radius
 };
 
-Vec3f closest_on_triangle(const Vec3f& p, const Vec3f& a, const Vec3f& b, const Vec3f& c) {
-  const Vec3f ab = b - a, ac = c - a, ap = p - a;
-  const float d1 = ab.dot(ap), d2 = ac.dot(ap);
-  if (d1 <= 0 && d2 <= 0) return a;
-  const Vec3f bp = p - b;
-  const float d3 = ab.dot(bp), d4 = ac.dot(bp);
-  if (d3 >= 0 && d4 <= d3) return b;
-  const float vc = d1 * d4 - d3 * d2;
-  if (vc <= 0 && d1 >= 0 && d3 <= 0) return a + d1 / (d1 - d3) * ab;
-  const Vec3f cp = p - c;
-  const float d5 = ab.dot(cp), d6 = ac.dot(cp);
-  if (d6 >= 0 && d5 <= d6) return c;
-  const float vb = d5 * d2 - d1 * d6;
-  if (vb <= 0 && d2 >= 0 && d6 <= 0) return a + d2 / (d2 - d6) * ac;
-  const float va = d3 * d6 - d5 * d4;
-  if (va <= 0 && (d4 - d3) >= 0 && (d5 - d6) >= 0) {
-    return b + (d4 - d3) / ((d4 - d3) + (d5 - d6)) * (c - b);
-  }
-  const float denom = 1.0f / (va + vb + vc);
-  return a + ab * (vb * denom) + ac * (vc * denom);
-}
-
 bool point_query_callback(RTCPointQueryFunctionArguments* args) {
   auto* data = static_cast<PointQueryData*>(args->userPtr);
   const std::uint32_t* t = data->indices + 3 * args->primID;
@@ -71,7 +49,7 @@ bool point_query_callback(RTCPointQueryFunctionArguments* args) {
     return Vec3f(data->vertices[3 * i], data->vertices[3 * i + 1], data->vertices[3 * i + 2]);
   };
   const Vec3f p(args->query->x, args->query->y, args->query->z);
-  const Vec3f q = closest_on_triangle(p, vertex(t[0]), vertex(t[1]), vertex(t[2]));
+  const Vec3f q = closest_point_on_triangle(p, vertex(t[0]), vertex(t[1]), vertex(t[2]));
   const float d = (q - p).norm();
   if (d <= args->query->radius) {
     data->closest = q;

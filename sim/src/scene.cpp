@@ -46,29 +46,6 @@ bool ray_crosses(const Vec3& o, const Vec3& d, const Vec3& a, const Vec3& b, con
   return e2.dot(q) * inv > 0.0;
 }
 
-// Closest point on triangle (a, b, c) to p (Ericson, Real-Time Collision Detection 5.1.5).
-Vec3 closest_on_triangle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c) {
-  const Vec3 ab = b - a, ac = c - a, ap = p - a;
-  const double d1 = ab.dot(ap), d2 = ac.dot(ap);
-  if (d1 <= 0 && d2 <= 0) return a;
-  const Vec3 bp = p - b;
-  const double d3 = ab.dot(bp), d4 = ac.dot(bp);
-  if (d3 >= 0 && d4 <= d3) return b;
-  const double vc = d1 * d4 - d3 * d2;
-  if (vc <= 0 && d1 >= 0 && d3 <= 0) return a + d1 / (d1 - d3) * ab;
-  const Vec3 cp = p - c;
-  const double d5 = ab.dot(cp), d6 = ac.dot(cp);
-  if (d6 >= 0 && d5 <= d6) return c;
-  const double vb = d5 * d2 - d1 * d6;
-  if (vb <= 0 && d2 >= 0 && d6 <= 0) return a + d2 / (d2 - d6) * ac;
-  const double va = d3 * d6 - d5 * d4;
-  if (va <= 0 && (d4 - d3) >= 0 && (d5 - d6) >= 0) {
-    return b + (d4 - d3) / ((d4 - d3) + (d5 - d6)) * (c - b);
-  }
-  const double denom = 1.0 / (va + vb + vc);
-  return a + ab * (vb * denom) + ac * (vc * denom);
-}
-
 }  // namespace
 
 bool SceneObject::contains(const Vec3& p_W, double margin_m) const {
@@ -100,8 +77,8 @@ bool SceneObject::contains(const Vec3& p_W, double margin_m) const {
       if (inside_votes < 2) return false;
       if (margin_m <= 0.0) return true;
       for (const Triangle& t : mesh_W.triangles) {
-        const Vec3 q = closest_on_triangle(p_W, mesh_W.vertices[t[0]], mesh_W.vertices[t[1]],
-                                           mesh_W.vertices[t[2]]);
+        const Vec3 q = closest_point_on_triangle(p_W, mesh_W.vertices[t[0]], mesh_W.vertices[t[1]],
+                                                 mesh_W.vertices[t[2]]);
         if ((q - p_W).norm() <= margin_m) return false;
       }
       return true;
