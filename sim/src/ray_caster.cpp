@@ -239,26 +239,12 @@ void RayCaster::intersect16(const RayPacket16& rays, HitPacket16& hits, bool coh
   }
 }
 
-std::optional<RayCaster::ClosestPoint> RayCaster::closest_point(const Vec3& p,
-                                                                double max_distance_m) const {
-  if (empty()) return std::nullopt;
-  RTCPointQuery query;
-  query.x = static_cast<float>(p.x());
-  query.y = static_cast<float>(p.y());
-  query.z = static_cast<float>(p.z());
-  query.time = 0.0f;
-  query.radius = static_cast<float>(max_distance_m);
-  RTCPointQueryContext context;
-  rtcInitPointQueryContext(&context);
-  PointQueryData data{vertices_.data(), triangles_.data()};
-  rtcPointQuery(impl_->scene, &query, &context, point_query_callback, &data);
-  if (data.primitive == kNoHit) return std::nullopt;
-  const Vec3 q = data.closest.cast<double>();
-  return ClosestPoint{q, (q - p).norm(), data.primitive};
-}
+namespace {
 
-bool RayCaster::any_within(const Vec3& p, double radius_m) const {
-  if (empty()) return false;
+// The nearest triangle within radius_m of p (any triangle within it when `any`), by an Embree
+// point query on `scene`.
+PointQueryData query_point(RTCScene scene, const float* vertices, const std::uint32_t* indices,
+                           const Vec3& p, double radius_m, bool any) {
   RTCPointQuery query;
   query.x = static_cast<float>(p.x());
   query.y = static_cast<float>(p.y());
@@ -267,10 +253,28 @@ bool RayCaster::any_within(const Vec3& p, double radius_m) const {
   query.radius = static_cast<float>(radius_m);
   RTCPointQueryContext context;
   rtcInitPointQueryContext(&context);
-  PointQueryData data{vertices_.data(), triangles_.data()};
-  data.any = true;
-  rtcPointQuery(impl_->scene, &query, &context, point_query_callback, &data);
-  return data.primitive != kNoHit;
+  PointQueryData data{vertices, indices};
+  data.any = any;
+  rtcPointQuery(scene, &query, &context, point_query_callback, &data);
+  return data;
+}
+
+}  // namespace
+
+std::optional<RayCaster::ClosestPoint> RayCaster::closest_point(const Vec3& p,
+                                                                double max_distance_m) const {
+  if (empty()) return std::nullopt;
+  const PointQueryData data =
+      query_point(impl_->scene, vertices_.data(), triangles_.data(), p, max_distance_m, false);
+  if (data.primitive == kNoHit) return std::nullopt;
+  const Vec3 q = data.closest.cast<double>();
+  return ClosestPoint{q, (q - p).norm(), data.primitive};
+}
+
+bool RayCaster::any_within(const Vec3& p, double radius_m) const {
+  if (empty()) return false;
+  return query_point(impl_->scene, vertices_.data(), triangles_.data(), p, radius_m, true)
+             .primitive != kNoHit;
 }
 
 void RayCaster::render(const Isometry3& T_W_C, const CameraIntrinsics& intrinsics, double max_z_m,
