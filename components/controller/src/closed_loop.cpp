@@ -280,8 +280,8 @@ RunOutcome run_closed_loop(const RunConfig& config, const ProgressCallback& prog
   vs.plan_queue_k = config.timing.plan_queue_k;
   vs.modeled_timing = config.timing.mode == TimingMode::kModeled;
   vs.modeled_update_s = config.timing.modeled_update_s;
-  auto valuation =
-      view_selection::ValuationRegistry::instance().create(config.valuation, {config.seed});
+  auto valuation = view_selection::ValuationRegistry::instance().create(
+      config.valuation, {config.seed, config.camera});
 
   mapping::MappingComponentConfig mc;
   mc.map = map_config;

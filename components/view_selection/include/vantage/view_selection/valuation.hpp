@@ -1,6 +1,7 @@
 // Valuation plugins (paper alg. 1, VALUATEFRONTIERTRIS): one interface, chosen by name in config.
-// A valuation receives the map, the view targets, each target's suggested camera poses, the
-// camera pose at the start of planning and the robot model, and returns one value per target;
+// A valuation receives the map, its labeled mesh (surface + frontier triangles), the view
+// targets, each target's suggested camera poses, the camera pose at the start of planning and
+// the robot model, and returns one value per target;
 // targets are tried in decreasing order of value. Built in: "random-frontier" and
 // "distance-to-cam" (eq. 1). Users register their own with ValuationRegistry::add() before the
 // run starts (docs/view_selection.md shows how).
@@ -17,6 +18,8 @@
 #include <string_view>
 #include <vector>
 
+#include "vantage/common/camera.hpp"
+#include "vantage/mapping/mesh.hpp"
 #include "vantage/sim/robot_model.hpp"
 #include "vantage/view_selection/map_queries.hpp"
 #include "vantage/view_selection/view_target.hpp"
@@ -39,6 +42,9 @@ struct ValuationInput {
   std::span<const std::uint32_t> candidate_begin;
   Isometry3 T_W_C_start;  // camera pose at the start of planning (where queued plans end)
   const sim::RobotModel& robot;
+  // The labeled mesh of the same map (world frame); nullptr when the caller has none (analytic
+  // test maps). Valuations that need it throw std::invalid_argument without it.
+  const mapping::LabeledMesh* mesh = nullptr;
 };
 
 class Valuation {
@@ -50,9 +56,11 @@ class Valuation {
   virtual void evaluate(const ValuationInput& input, std::span<double> values) = 0;
 };
 
-// What a factory gets: the run's seed, so that randomized valuations are reproducible.
+// What a factory gets: the run's seed, so that randomized valuations are reproducible, and the
+// sensor, for valuations that predict what a view would see.
 struct ValuationSetup {
   std::uint64_t seed = 0;
+  CameraIntrinsics camera;  // the depth camera of the run (range limits included)
 };
 
 using ValuationFactory = std::function<std::unique_ptr<Valuation>(const ValuationSetup&)>;

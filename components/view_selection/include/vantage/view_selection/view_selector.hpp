@@ -110,6 +110,8 @@ struct UpdateInput {
   // True when the robot has finished every queued plan and the map holds a frame taken there:
   // only then can a target that the robot reached be judged unmeasurable.
   bool settled_and_observed = false;
+  // The labeled mesh that `frontier` was extracted from, for valuations that render it.
+  const mapping::LabeledMesh* mesh = nullptr;
 };
 
 struct UpdateResult {
