@@ -58,6 +58,35 @@ TEST_F(ViewSelectorTest, TargetBehindAnObstacleIsDroppedByVisibility) {
   EXPECT_EQ(s.stats().plans_tried, 0u);
 }
 
+TEST_F(ViewSelectorTest, BlockedStraightPathsGoRoundTheWallAndReachTheTarget) {
+  map.known = Aabb{Vec3(-2, -2, 0), Vec3(1, 2, 2)};
+  // A wall across every straight path from the start to the poses that see the target; the
+  // way round is the gap at y > 0.8.
+  map.obstacles.push_back({Vec3(0.2, -2, 0), Vec3(0.3, 0.8, 2)});
+  const std::vector<FrontierTriangle> frontier = {{Vec3(1.0, 0, 1.0), -Vec3::UnitX(), 1e-3}};
+  ViewSelector s = make();
+  UpdateResult r = s.update(input(frontier));
+  ASSERT_EQ(r.status, UpdateStatus::kSelected)
+      << s.stats().plans_tried << " " << s.stats().rejected.collision << " "
+      << s.stats().rejected.visibility << " " << s.stats().rejected.reachability;
+  EXPECT_EQ(s.stats().plans_via_path, 1u);
+  ASSERT_TRUE(s.current_target());
+  EXPECT_FALSE(s.current_target()->via.empty());
+  const sim::Configuration goal = s.current_target()->goal;
+  std::vector<sim::CollisionSphere> scratch;
+  int updates = 0;
+  while (r.plan && updates < 200) {
+    ASSERT_TRUE(InterpolationPlanner::is_collision_free(robot, map, r.plan->end, scratch));
+    start = r.plan->end;
+    r = s.update(input(frontier));
+    ++updates;
+  }
+  EXPECT_EQ(r.status, UpdateStatus::kWaiting);
+  EXPECT_LT(robot.distance(start, goal), 1e-9);
+  EXPECT_EQ(s.stats().view_targets, 1u);
+  EXPECT_EQ(s.stats().plans_succeeded, s.stats().plans_tried);
+}
+
 TEST_F(ViewSelectorTest, SeenTargetIsDroppedAndAReachedUnmeasurableBinIsSkipped) {
   map.known = Aabb{Vec3(-2, -2, 0), Vec3(1, 2, 2)};
   const std::vector<FrontierTriangle> frontier = {{Vec3(1.0, 0, 1.0), -Vec3::UnitX(), 1e-3}};

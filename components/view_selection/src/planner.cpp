@@ -29,6 +29,24 @@ bool InterpolationPlanner::is_collision_free(const sim::RobotModel& robot, const
   return true;
 }
 
+PlanStatus InterpolationPlanner::check_motion(const sim::RobotModel& robot, const MapQueries& map,
+                                              const sim::Configuration& a,
+                                              const sim::Configuration& b, double t_max,
+                                              std::vector<sim::CollisionSphere>& scratch,
+                                              int& checks) {
+  // Steps of at most one voxel in meter-equivalents (translation dominates the free-flyer's
+  // sweep; a rotation of 0.5 * angle also bounds how far an arm's links move).
+  const double length = robot.distance(a, b) * t_max;
+  const int steps = std::max(1, static_cast<int>(std::ceil(length / map.voxel_size_m())));
+  for (int s = 1; s <= steps; ++s) {
+    const sim::Configuration q = robot.interpolate(a, b, t_max * s / steps);
+    if (!robot.within_bounds(q)) return PlanStatus::kOutOfBounds;
+    ++checks;
+    if (!is_collision_free(robot, map, q, scratch)) return PlanStatus::kInCollision;
+  }
+  return PlanStatus::kSuccess;
+}
+
 PlanResult InterpolationPlanner::plan(const PlanRequest& request, const sim::RobotModel& robot,
                                       const MapQueries& map) const {
   PlanResult result;
@@ -39,26 +57,11 @@ PlanResult InterpolationPlanner::plan(const PlanRequest& request, const sim::Rob
   const double total = robot.distance(request.start, request.goal);
   const double length = std::min(total, request.max_length_me);
   const double t_end = total > 0.0 ? length / total : 1.0;
-  const double checked = request.check_to_goal ? total : length;
-  // Steps of at most one voxel in meter-equivalents (translation dominates the free-flyer's
-  // sweep; a rotation of 0.5 * angle also bounds how far an arm's links move).
-  const int steps = std::max(1, static_cast<int>(std::ceil(checked / map.voxel_size_m())));
+  const double t_checked = request.check_to_goal ? 1.0 : t_end;
   std::vector<sim::CollisionSphere> scratch;
-  const double t_checked = total > 0.0 ? checked / total : 1.0;
-  for (int s = 1; s <= steps; ++s) {
-    const sim::Configuration q =
-        robot.interpolate(request.start, request.goal, t_checked * s / steps);
-    if (!robot.within_bounds(q)) {
-      result.status = PlanStatus::kOutOfBounds;
-      return result;
-    }
-    ++result.collision_checks;
-    if (!is_collision_free(robot, map, q, scratch)) {
-      result.status = PlanStatus::kInCollision;
-      return result;
-    }
-  }
-  result.status = PlanStatus::kSuccess;
+  result.status = check_motion(robot, map, request.start, request.goal, t_checked, scratch,
+                               result.collision_checks);
+  if (result.status != PlanStatus::kSuccess) return result;
   result.plan.start = request.start;
   result.plan.goal = request.goal;
   result.plan.reaches_goal = length >= total;

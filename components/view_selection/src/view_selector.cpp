@@ -75,6 +75,7 @@ void ViewSelectionConfig::read(YamlReader& r) {
   r.read("look_from_here_min_m", look_from_here_min_m, Range::non_negative());
   r.read("look_from_here_max_m", look_from_here_max_m, Range::positive());
   r.read("look_from_here_min_off_axis_rad", look_from_here_min_off_axis_rad, Range{0.0, 3.2});
+  if (auto section = r.optional_child("path_planner")) path_planner.read(*section);
   if (standoffs_m.empty()) r.fail("standoffs_m", "at least one standoff distance");
   if (tilts_rad.empty()) r.fail("tilts_rad", "at least one tilt (0 looks along the normal)");
   r.finish();
@@ -100,10 +101,13 @@ void ViewSelectionConfig::validate() const {
   check(max_plans_per_target >= 0, "max_plans_per_target", "an integer >= 0");
   check(measurability_bin_m > 0, "measurability_bin_m", "a positive size in m");
   check(min_target_value >= 0, "min_target_value", "a value >= 0");
+  path_planner.validate();
 }
 
 ViewSelector::ViewSelector(ViewSelectionConfig config, std::unique_ptr<Valuation> valuation)
-    : config_(std::move(config)), valuation_(std::move(valuation)) {
+    : config_(std::move(config)),
+      valuation_(std::move(valuation)),
+      path_planner_(config_.path_planner) {
   config_.validate();
   if (!valuation_) throw std::invalid_argument("view selection: a valuation is required");
   for (const double tilt : config_.tilts_rad) {
@@ -179,20 +183,40 @@ std::uint64_t ViewSelector::bin_of(const ViewTarget& target) const {
          (static_cast<std::uint64_t>(direction_bin(target.normal_W)) << 61);
 }
 
-std::optional<Plan> ViewSelector::try_plan(const UpdateInput& input, const sim::Configuration& goal,
-                                           bool new_target, UpdateTiming& timing) {
+std::optional<Plan> ViewSelector::try_plan(const UpdateInput& input,
+                                           const sim::Configuration& leg_goal,
+                                           const sim::Configuration& goal, bool check_to_goal,
+                                           UpdateTiming& timing,
+                                           std::vector<sim::Configuration>& via) {
   ScopedTimer timer(timing.planning_s);
   ++stats_.plans_tried;
-  const PlanResult r = planner_.plan({input.plan_start, goal, input.max_plan_length_me, new_target},
-                                     input.robot, input.map);
-  if (r.status != PlanStatus::kSuccess) return std::nullopt;
+  const PlanResult r =
+      planner_.plan({input.plan_start, leg_goal, input.max_plan_length_me, check_to_goal},
+                    input.robot, input.map);
+  if (r.status == PlanStatus::kSuccess) {
+    ++stats_.plans_succeeded;
+    return r.plan;
+  }
+  if (!config_.path_planner.enabled || r.status == PlanStatus::kInvalidConfiguration) {
+    return std::nullopt;
+  }
+  PathResult path = path_planner_.plan(input.plan_start, goal, input.robot, input.map);
+  if (path.status != PathStatus::kFound) return std::nullopt;
+  // The legs were checked by the path planner; the first is planned (and truncated) as usual.
+  const PlanResult leg =
+      planner_.plan({input.plan_start, path.waypoints.front(), input.max_plan_length_me, false},
+                    input.robot, input.map);
+  if (leg.status != PlanStatus::kSuccess) return std::nullopt;
+  via.assign(path.waypoints.begin(), path.waypoints.end() - 1);
   ++stats_.plans_succeeded;
-  return r.plan;
+  ++stats_.plans_via_path;
+  return leg.plan;
 }
 
 UpdateResult ViewSelector::update(const UpdateInput& input) {
   const auto t0 = Clock::now();
   ++stats_.updates;
+  path_planner_.forget_map();  // a new snapshot, or the same one: validity is cheap to redo
   UpdateResult result;
   if (target_) {
     // Rechecking (paper §5): drop a target that became seen, or that the robot reached without
@@ -208,11 +232,19 @@ UpdateResult ViewSelector::update(const UpdateInput& input) {
       }
       ++stats_.targets_unmeasurable;
       target_.reset();
-    } else if (auto plan = try_plan(input, target_->goal, false, result.timing)) {
-      result.status = UpdateStatus::kContinued;
-      result.plan = std::move(plan);
     } else {
-      target_.reset();
+      // Waypoints the queued plans have reached are done.
+      std::vector<sim::Configuration>& via = target_->via;
+      while (!via.empty() && input.robot.distance(input.plan_start, via.front()) < 1e-9) {
+        via.erase(via.begin());
+      }
+      const sim::Configuration leg_goal = via.empty() ? target_->goal : via.front();
+      if (auto plan = try_plan(input, leg_goal, target_->goal, false, result.timing, via)) {
+        result.status = UpdateStatus::kContinued;
+        result.plan = std::move(plan);
+      } else {
+        target_.reset();
+      }
     }
   }
   if (!result.plan) result = select(input, std::move(result));
@@ -322,8 +354,9 @@ UpdateResult ViewSelector::select(const UpdateInput& input, UpdateResult result)
         continue;
       }
       ++plans_for_target;
-      if (auto plan = try_plan(input, *q, true, timing)) {
-        target_ = CurrentTarget{target, *q, bin};
+      via_.clear();
+      if (auto plan = try_plan(input, *q, *q, true, timing, via_)) {
+        target_ = CurrentTarget{target, *q, bin, via_};
         ++selections_per_bin_[bin];
         ++stats_.view_targets;
         result.status = UpdateStatus::kSelected;

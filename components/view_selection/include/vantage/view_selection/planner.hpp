@@ -62,6 +62,13 @@ class InterpolationPlanner {
   static bool is_collision_free(const sim::RobotModel& robot, const MapQueries& map,
                                 const sim::Configuration& q,
                                 std::vector<sim::CollisionSphere>& scratch);
+  // Checks the configurations robot.interpolate(a, b, t) for t in (0, t_max], at steps of at
+  // most one voxel of motion (meter-equivalents): bounds, then collision. Adds the number of
+  // configurations checked to `checks`.
+  static PlanStatus check_motion(const sim::RobotModel& robot, const MapQueries& map,
+                                 const sim::Configuration& a, const sim::Configuration& b,
+                                 double t_max, std::vector<sim::CollisionSphere>& scratch,
+                                 int& checks);
 };
 
 }  // namespace vantage::view_selection

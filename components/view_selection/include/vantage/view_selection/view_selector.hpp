@@ -21,6 +21,7 @@
 #include "vantage/common/yaml_reader.hpp"
 #include "vantage/sim/robot_model.hpp"
 #include "vantage/view_selection/map_queries.hpp"
+#include "vantage/view_selection/path_planner.hpp"
 #include "vantage/view_selection/planner.hpp"
 #include "vantage/view_selection/valuation.hpp"
 #include "vantage/view_selection/view_target.hpp"
@@ -50,6 +51,8 @@ struct ViewSelectionConfig {
   // the camera's smaller half field of view (Kinect: atan(239.5 / 525) = 0.43 rad).
   double look_from_here_min_off_axis_rad = 0.35;
   double min_target_value = 0.0;  // targets valued below this end the run
+  // When the straight path to a pose is blocked, plan around the obstacle on a lattice.
+  PathPlannerConfig path_planner;
   // Reads the `view_selection.*` keys; throws ConfigError for bad ones.
   void read(YamlReader& reader);
   // Throws std::invalid_argument naming the field when a value is out of range.
@@ -82,6 +85,7 @@ struct ViewSelectionStats {
   FilterCounts rejected;
   std::uint64_t plans_tried = 0;
   std::uint64_t plans_succeeded = 0;
+  std::uint64_t plans_via_path = 0;        // succeeded through the lattice path planner
   std::uint64_t targets_seen = 0;          // dropped because they became free (rechecking)
   std::uint64_t targets_unmeasurable = 0;  // reached but never measured
   double planning_success_rate() const {
@@ -99,6 +103,8 @@ struct CurrentTarget {
   ViewTarget target;
   sim::Configuration goal;  // configuration of the chosen viewing pose
   std::uint64_t bin = 0;
+  // Waypoints of a lattice path still to pass before the goal (empty: straight to the goal).
+  std::vector<sim::Configuration> via;
 };
 
 struct UpdateInput {
@@ -148,13 +154,19 @@ class ViewSelector {
   std::uint64_t bin_of(const ViewTarget& target) const;
 
  private:
-  std::optional<Plan> try_plan(const UpdateInput& input, const sim::Configuration& goal,
-                               bool new_target, UpdateTiming& timing);
+  // One planning attempt (counted in plans_tried) from the plan start toward `goal`: straight to
+  // `leg_goal` (== goal, or the next waypoint of a lattice path), checked to its end when
+  // `check_to_goal`; when that is blocked, the first leg of a lattice path to `goal`, whose
+  // remaining waypoints replace `via`.
+  std::optional<Plan> try_plan(const UpdateInput& input, const sim::Configuration& leg_goal,
+                               const sim::Configuration& goal, bool check_to_goal,
+                               UpdateTiming& timing, std::vector<sim::Configuration>& via);
   UpdateResult select(const UpdateInput& input, UpdateResult result);
 
   ViewSelectionConfig config_;
   std::unique_ptr<Valuation> valuation_;
   InterpolationPlanner planner_;
+  LatticePathPlanner path_planner_;
   std::optional<CurrentTarget> target_;
   std::map<std::uint64_t, int> selections_per_bin_;
   ViewSelectionStats stats_;
@@ -163,6 +175,7 @@ class ViewSelector {
   std::vector<CandidatePose> candidates_;
   std::vector<std::uint32_t> candidate_begin_;
   std::vector<double> values_;
+  std::vector<sim::Configuration> via_;
   std::vector<std::uint32_t> order_;
   std::vector<sim::CollisionSphere> spheres_;
   std::vector<std::pair<double, double>> tilt_cos_sin_;     // per configured tilt

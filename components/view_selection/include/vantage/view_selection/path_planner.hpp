@@ -1,0 +1,87 @@
+// The lattice path planner: the fallback when the straight interpolation path to a viewing pose
+// is blocked (a target under a table, behind an object, around a corner). A* over a lattice of
+// camera positions (weighted A*, edge cell_m, anchored at the start so that the start is a node), 26-connected,
+// a node valid when the robot placed there is within bounds and collision-free in the map
+// (unseen space counts as occupied, as for InterpolationPlanner); an edge joins two valid nodes.
+// The lattice path is shortcut greedily and every remaining straight segment is checked exactly as
+// InterpolationPlanner checks a path (steps of at most one voxel), so what it returns is a path the
+// interpolation planner accepts leg by leg. Orientation is slerped from start to goal along the
+// path's length.
+//
+// The lattice only makes sense where the camera position determines the robot's collision
+// geometry (the free-flyer); for other robots it is still correct (every leg is checked on the
+// robot's own collision model) but may fail where joint-space planning would succeed.
+//
+// Failure is a value (PathStatus), never an exception. Thread safety: a planner object keeps a
+// per-map cache of node validity; one thread uses it. Call forget_map() whenever the map changes.
+#pragma once
+
+#include <cstdint>
+#include <string_view>
+#include <unordered_map>
+#include <vector>
+
+#include "vantage/common/yaml_reader.hpp"
+#include "vantage/sim/robot_model.hpp"
+#include "vantage/view_selection/map_queries.hpp"
+
+namespace vantage::view_selection {
+
+struct PathPlannerConfig {
+  bool enabled = true;
+  double cell_m = 0.1;            // lattice spacing, metres
+  int max_expanded_nodes = 3000;  // A* gives up after expanding this many nodes
+  // Weighted A* (f = g + w h): w > 1 expands far fewer nodes round large obstacles, for paths
+  // at most w times the lattice optimum (shortcutting straightens them again).
+  double heuristic_weight = 2.0;
+  // Reads `view_selection.path_planner.*`; throws ConfigError for bad keys or values.
+  void read(YamlReader& reader);
+  // Throws std::invalid_argument naming the field when a value is out of range.
+  void validate() const;
+};
+
+enum class PathStatus {
+  kFound,
+  kInvalidEndpoint,  // start or goal not valid, out of bounds or in collision
+  kNoPath,           // the reachable lattice holds no path (explored completely)
+  kGaveUp,           // max_expanded_nodes reached
+};
+std::string_view to_string(PathStatus status);
+
+struct PathResult {
+  PathStatus status = PathStatus::kInvalidEndpoint;
+  // The configurations to pass through after the start, the goal last (only when kFound).
+  std::vector<sim::Configuration> waypoints;
+  double length_me = 0.0;  // sum of robot.distance over the legs
+  int expanded_nodes = 0;
+};
+
+class LatticePathPlanner {
+ public:
+  explicit LatticePathPlanner(PathPlannerConfig config = {});
+
+  // Drops the cached node validity (the map changed).
+  void forget_map() { validity_.clear(); }
+
+  PathResult plan(const sim::Configuration& start, const sim::Configuration& goal,
+                  const sim::RobotModel& robot, const MapQueries& map);
+
+  const PathPlannerConfig& config() const { return config_; }
+
+ private:
+  struct Node {
+    double g = 0.0;
+    std::uint64_t parent = 0;
+    bool closed = false;
+  };
+  bool valid(std::uint64_t key, const Vec3& p_W, const sim::RobotModel& robot,
+             const MapQueries& map, const sim::Configuration& orientation_of);
+
+  PathPlannerConfig config_;
+  Vec3 origin_W_ = Vec3::Zero();                      // lattice anchor (the start position)
+  std::unordered_map<std::uint64_t, bool> validity_;  // per lattice node, for origin_W_
+  std::unordered_map<std::uint64_t, Node> nodes_;     // A* bookkeeping of one search
+  std::vector<sim::CollisionSphere> spheres_;
+};
+
+}  // namespace vantage::view_selection
