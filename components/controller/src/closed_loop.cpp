@@ -356,6 +356,9 @@ RunOutcome run_closed_loop(const RunConfig& config, const ProgressCallback& prog
     m.updates = st.updates;
     m.plans_tried = st.plans_tried;
     m.plans_succeeded = st.plans_succeeded;
+    m.plans_via_path = st.plans_via_path;
+    m.paths_gave_up = st.paths_gave_up;
+    m.paths_not_found = st.paths_not_found;
     m.planning_success_rate = st.planning_success_rate();
     m.avg_update_time_s = vsel.update_durations().mean_s();
     m.p99_update_time_s = vsel.update_durations().percentile_s(0.99);

@@ -60,6 +60,9 @@ std::string metrics_json(const Metrics& m) {
   field("updates", std::to_string(m.updates));
   field("plans_tried", std::to_string(m.plans_tried));
   field("plans_succeeded", std::to_string(m.plans_succeeded));
+  field("plans_via_path", std::to_string(m.plans_via_path));
+  field("paths_gave_up", std::to_string(m.paths_gave_up));
+  field("paths_not_found", std::to_string(m.paths_not_found));
   field("planning_success_rate", num(m.planning_success_rate));
   field("avg_update_time_s", num(m.avg_update_time_s));
   field("p99_update_time_s", num(m.p99_update_time_s));

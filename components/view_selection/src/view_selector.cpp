@@ -201,7 +201,10 @@ std::optional<Plan> ViewSelector::try_plan(const UpdateInput& input,
     return std::nullopt;
   }
   PathResult path = path_planner_.plan(input.plan_start, goal, input.robot, input.map);
-  if (path.status != PathStatus::kFound) return std::nullopt;
+  if (path.status != PathStatus::kFound) {
+    ++(path.status == PathStatus::kGaveUp ? stats_.paths_gave_up : stats_.paths_not_found);
+    return std::nullopt;
+  }
   // The legs were checked by the path planner; the first is planned (and truncated) as usual.
   const PlanResult leg =
       planner_.plan({input.plan_start, path.waypoints.front(), input.max_plan_length_me, false},

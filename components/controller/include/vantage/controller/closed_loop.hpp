@@ -56,6 +56,9 @@ struct Metrics {
   std::uint64_t updates = 0;
   std::uint64_t plans_tried = 0;
   std::uint64_t plans_succeeded = 0;
+  std::uint64_t plans_via_path = 0;   // of plans_succeeded: around obstacles (lattice path)
+  std::uint64_t paths_gave_up = 0;    // failed plans whose lattice search ran out of budget
+  std::uint64_t paths_not_found = 0;  // failed plans with no lattice path
   double planning_success_rate = 1.0;
   double avg_update_time_s = 0.0;
   double p99_update_time_s = 0.0;

@@ -1,12 +1,12 @@
 // The lattice path planner: the fallback when the straight interpolation path to a viewing pose
 // is blocked (a target under a table, behind an object, around a corner). A* over a lattice of
-// camera positions (weighted A*, edge cell_m, anchored at the start so that the start is a node), 26-connected,
-// a node valid when the robot placed there is within bounds and collision-free in the map
-// (unseen space counts as occupied, as for InterpolationPlanner); an edge joins two valid nodes.
-// The lattice path is shortcut greedily and every remaining straight segment is checked exactly as
-// InterpolationPlanner checks a path (steps of at most one voxel), so what it returns is a path the
-// interpolation planner accepts leg by leg. Orientation is slerped from start to goal along the
-// path's length.
+// camera positions (weighted A*, edge cell_m, anchored at the start so that the start is a node),
+// 26-connected, a node valid when the robot placed there is within bounds and collision-free in the
+// map (unseen space counts as occupied, as for InterpolationPlanner); an edge joins two valid
+// nodes. The lattice path is shortcut greedily and every remaining straight segment is checked
+// exactly as InterpolationPlanner checks a path (steps of at most one voxel), so what it returns is
+// a path the interpolation planner accepts leg by leg. Orientation is slerped from start to goal
+// along the path's length.
 //
 // The lattice only makes sense where the camera position determines the robot's collision
 // geometry (the free-flyer); for other robots it is still correct (every leg is checked on the

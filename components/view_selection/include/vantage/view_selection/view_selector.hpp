@@ -86,6 +86,8 @@ struct ViewSelectionStats {
   std::uint64_t plans_tried = 0;
   std::uint64_t plans_succeeded = 0;
   std::uint64_t plans_via_path = 0;        // succeeded through the lattice path planner
+  std::uint64_t paths_gave_up = 0;         // failed: the lattice search ran out of budget
+  std::uint64_t paths_not_found = 0;       // failed: no path, or an invalid endpoint
   std::uint64_t targets_seen = 0;          // dropped because they became free (rechecking)
   std::uint64_t targets_unmeasurable = 0;  // reached but never measured
   double planning_success_rate() const {
