@@ -275,6 +275,62 @@ TEST(Mesh, TableSeenFromAboveHasFrontierUnderItsEdge) {
   EXPECT_GT(top, 50u);
 }
 
+// A 4 cm table top at 2 cm voxels with a 2-voxel truncation, seen from above and carved below by
+// rays that pass under it from the side: the field crosses zero at the underside although no ray
+// measured it. With unmeasured_jump_voxels that crossing is frontier until a view from below
+// measures it; without, it is surface from the start.
+TEST(Mesh, UnderSideOfAThinTopIsFrontierUntilMeasured) {
+  const Vec3 top_lo(-0.3, -0.3, 0.70), top_hi(0.3, 0.3, 0.74);
+  const auto scene = [&](const Vec3& o, const Vec3& d) {
+    return std::min({testing::hit_box_outside(o, d, top_lo, top_hi),
+                     testing::hit_plane(o, d, 2, 0.0), testing::hit_plane(o, d, 0, 1.4)});
+  };
+  const CameraIntrinsics K = small_camera(160, 120, 60.0, 0.1, 4.0);
+  const DepthFrame above = render(K, testing::pose_looking(Vec3(0, 0, 1.6), -Vec3::UnitZ()), scene);
+  const DepthFrame side =
+      render(K, testing::pose_looking(Vec3(-1.2, 0, 0.66), Vec3::UnitX()), scene);
+  const DepthFrame below =
+      render(K, testing::pose_looking(Vec3(0.05, 0.02, 0.15), Vec3::UnitZ()), scene);
+  // Underside triangles of the middle of the top: (frontier, surface).
+  auto underside = [&](const LabeledMesh& mesh) {
+    std::pair<std::size_t, std::size_t> n{0, 0};
+    for (const TriangleInfo& i : mesh.info) {
+      const Eigen::Vector3f& p = i.centroid_m;
+      if (std::abs(p.z() - 0.70f) > 0.015f || std::abs(p.x()) > 0.2f || std::abs(p.y()) > 0.2f ||
+          i.normal.z() > -0.9f) {
+        continue;
+      }
+      ++(i.label == TriangleLabel::kFrontier ? n.first : n.second);
+    }
+    return n;
+  };
+  for (const double jump : {0.0, 2.5}) {
+    MapConfig c;
+    c.voxel_size_m = 0.02;
+    c.truncation_voxels = 2;
+    c.unmeasured_jump_voxels = jump;
+    c.bounds_m = {Vec3(-1.5, -1.0, -0.1), Vec3(1.5, 1.0, 1.7)};
+    c.threads = 2;
+    TsdfMap map(c);
+    ASSERT_TRUE(map.integrate(above).ok());
+    ASSERT_TRUE(map.integrate(side).ok());
+    IncrementalMesher mesher;
+    const auto seen = underside(mesher.update(map.snapshot()));
+    EXPECT_EQ(seen, underside(mesh_whole_map(map.snapshot()))) << jump;
+    if (jump == 0.0) {
+      EXPECT_EQ(seen.first, 0u);
+      EXPECT_GT(seen.second, 100u);
+      continue;
+    }
+    EXPECT_GT(seen.first, 100u);
+    EXPECT_LT(seen.second, seen.first / 10);
+    ASSERT_TRUE(map.integrate(below).ok());
+    const auto measured = underside(mesher.update(map.snapshot()));
+    EXPECT_LT(measured.first, seen.first / 10);
+    EXPECT_GT(measured.second, 100u);
+  }
+}
+
 // --- bounds' faces are never frontier -----------------------------------------------------------
 
 TEST(Mesh, BoundsFacesAreNeverFrontier) {

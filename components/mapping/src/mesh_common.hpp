@@ -22,6 +22,14 @@ inline float field_value(const TsdfVoxel* v, float trunc) {
 inline bool observed(const TsdfVoxel* v) {
   return v && v->weight > 0.0f;
 }
+// Whether the crossing on the grid edge between voxels a and b (field values va, vb) is frontier:
+// an unseen end, or (max_jump_m > 0) a jump of the field larger than max_jump_m, a surface not
+// measured from its free side (MapConfig::unmeasured_jump_voxels).
+inline bool frontier_edge(const TsdfVoxel* a, const TsdfVoxel* b, float va, float vb,
+                          float max_jump_m) {
+  if (!observed(a) || !observed(b)) return true;
+  return max_jump_m > 0.0f && (va > vb ? va - vb : vb - va) > max_jump_m;
+}
 
 // The vertex on the grid edge from voxel a (global index) along `axis`, where the field goes from
 // va to vb (opposite signs).

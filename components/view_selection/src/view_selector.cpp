@@ -169,7 +169,8 @@ void ViewSelector::suggest_viewing_poses(const ViewTarget& target, std::uint32_t
 }
 
 bool ViewSelector::target_seen(const MapQueries& map, const ViewTarget& target) {
-  return !map.is_unseen(target.position_W - 0.5 * map.voxel_size_m() * target.normal_W);
+  return !map.is_unseen(target.position_W - 0.5 * map.voxel_size_m() * target.normal_W) &&
+         !map.is_unmeasured_surface(target.position_W, target.normal_W);
 }
 
 std::uint64_t ViewSelector::bin_of(const ViewTarget& target) const {
@@ -303,6 +304,9 @@ UpdateResult ViewSelector::select(const UpdateInput& input, UpdateResult result)
     const auto bin_it = selections_per_bin_.find(bin);
     const bool bin_exhausted =
         bin_it != selections_per_bin_.end() && bin_it->second >= config_.max_selections_per_bin;
+    // A surface never measured from its free side: what lies behind it is known (the band of
+    // a surface seen from elsewhere), so only the line of sight to its free side counts.
+    const bool unmeasured = input.map.is_unmeasured_surface(target.position_W, target.normal_W);
     poses.clear();
     for (std::uint32_t c = candidate_begin_[ti]; c < candidate_begin_[ti + 1]; ++c) {
       poses.emplace_back(pose_distance_me(T_W_C_start, candidates_[c].T_W_C), c);
@@ -342,10 +346,13 @@ UpdateResult ViewSelector::select(const UpdateInput& input, UpdateResult result)
         // straight line of sight.
         const double vs = input.map.voxel_size_m();
         const Vec3& cam = candidate.T_W_C.translation();
-        visible = input.map.cast_segment(cam, target.position_W - 1.5 * vs * target.normal_W) !=
-                      SegmentHit::kSurface &&
-                  (candidate.from_here ||
-                   input.map.is_segment_free(cam, target.position_W + 0.5 * vs * target.normal_W));
+        const Vec3 free_side = target.position_W + 0.5 * vs * target.normal_W;
+        visible =
+            unmeasured
+                ? input.map.is_segment_free(cam, free_side)
+                : input.map.cast_segment(cam, target.position_W - 1.5 * vs * target.normal_W) !=
+                          SegmentHit::kSurface &&
+                      (candidate.from_here || input.map.is_segment_free(cam, free_side));
       }
       if (!visible) {
         ++stats_.rejected.visibility;
