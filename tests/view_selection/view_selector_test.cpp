@@ -47,6 +47,22 @@ TEST_F(ViewSelectorTest, SelectsTheNearestTargetAndKeepsIt) {
   EXPECT_EQ(s.stats().view_targets, 1u);
 }
 
+TEST_F(ViewSelectorTest, ResetStartsANewSelection) {
+  map.known = Aabb{Vec3(-2, -2, 0), Vec3(1, 2, 2)};
+  const std::vector<FrontierTriangle> frontier = {{Vec3(1.0, 0.0, 1.0), -Vec3::UnitX(), 1e-3}};
+  ViewSelector s = make();
+  const UpdateResult first = s.update(input(frontier));
+  ASSERT_EQ(first.status, UpdateStatus::kSelected);
+  s.reset();
+  EXPECT_FALSE(s.current_target());
+  EXPECT_EQ(s.stats().updates, 0u);
+  const UpdateResult again = s.update(input(frontier));
+  EXPECT_EQ(again.status, UpdateStatus::kSelected);  // not kContinued
+  ASSERT_TRUE(again.plan && first.plan);
+  EXPECT_TRUE(again.plan->goal.isApprox(first.plan->goal));
+  EXPECT_EQ(s.stats().view_targets, 1u);
+}
+
 TEST_F(ViewSelectorTest, TargetBehindAnObstacleIsDroppedByVisibility) {
   map.known = Aabb{Vec3(-2, -2, 0), Vec3(1, 2, 2)};
   // A wall between every suggested pose and the target.

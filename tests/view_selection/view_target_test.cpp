@@ -48,5 +48,21 @@ TEST(ViewTargetTest, DropsSpecksBelowMinimumArea) {
   EXPECT_EQ(extract_view_targets(tris, 0.2, 0.0).size(), 2u);
 }
 
+TEST(ViewTargetTest, FrontierTrianglesOfAMeshSkipSurfaceAndDegenerateOnes) {
+  using mapping::TriangleLabel;
+  mapping::LabeledMesh mesh;
+  mesh.info = {
+      {Eigen::Vector3f(0, 0, 1), Eigen::Vector3f::UnitZ(), 1e-4f, TriangleLabel::kSurface},
+      {Eigen::Vector3f(1, 0, 1), Eigen::Vector3f::UnitX(), 2e-4f, TriangleLabel::kFrontier},
+      {Eigen::Vector3f(2, 0, 1), Eigen::Vector3f::Zero(), 0.0f, TriangleLabel::kFrontier},
+  };
+  std::vector<FrontierTriangle> out = {{}, {}, {}, {}};  // refilled, not appended to
+  EXPECT_EQ(extract_frontier_triangles(mesh, out), 2u);
+  ASSERT_EQ(out.size(), 1u);
+  EXPECT_EQ(out[0].centroid_W, Vec3(1, 0, 1));
+  EXPECT_EQ(out[0].normal_W, Vec3::UnitX());
+  EXPECT_NEAR(out[0].area_m2, 2e-4, 1e-9);
+}
+
 }  // namespace
 }  // namespace vantage::view_selection

@@ -42,17 +42,8 @@ bool ViewSelectionComponent::step(runtime::Context& context) {
     const auto t0 = std::chrono::steady_clock::now();
     mesher_.update(*snapshot_);
     meshed_integrations_ = snapshot_->integration_count();
-    frontier_.clear();
     const mapping::LabeledMesh& mesh = mesher_.mesh();
-    std::size_t frontier_labels = 0;
-    for (const mapping::TriangleInfo& info : mesh.info) {
-      if (info.label != mapping::TriangleLabel::kFrontier) continue;
-      ++frontier_labels;
-      if (info.normal.isZero()) continue;  // degenerate: no direction to view it from
-      frontier_.push_back(
-          {info.centroid_m.cast<double>(), info.normal.cast<double>(), info.area_m2});
-    }
-    surface_triangles_ = mesh.size() - frontier_labels;
+    surface_triangles_ = mesh.size() - extract_frontier_triangles(mesh, frontier_);
     rep.mesh_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   }
   rep.surface_triangles = surface_triangles_;

@@ -216,6 +216,12 @@ std::optional<Plan> ViewSelector::try_plan(const UpdateInput& input,
   return leg.plan;
 }
 
+void ViewSelector::reset() {
+  target_.reset();
+  selections_per_bin_.clear();
+  stats_ = {};
+}
+
 UpdateResult ViewSelector::update(const UpdateInput& input) {
   const auto t0 = Clock::now();
   ++stats_.updates;

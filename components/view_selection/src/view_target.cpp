@@ -34,6 +34,19 @@ struct Accumulator {
 
 }  // namespace
 
+std::size_t extract_frontier_triangles(const mapping::LabeledMesh& mesh,
+                                       std::vector<FrontierTriangle>& out) {
+  out.clear();
+  std::size_t frontier_labels = 0;
+  for (const mapping::TriangleInfo& info : mesh.info) {
+    if (info.label != mapping::TriangleLabel::kFrontier) continue;
+    ++frontier_labels;
+    if (info.normal.isZero()) continue;  // degenerate: no direction to view it from
+    out.push_back({info.centroid_m.cast<double>(), info.normal.cast<double>(), info.area_m2});
+  }
+  return frontier_labels;
+}
+
 std::vector<ViewTarget> extract_view_targets(std::span<const FrontierTriangle> triangles,
                                              double min_spacing_m, double min_area_m2) {
   std::unordered_map<Cell, Accumulator, CellHash> cells;

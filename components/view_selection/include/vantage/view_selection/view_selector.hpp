@@ -135,6 +135,10 @@ class ViewSelector {
   ViewSelector(ViewSelectionConfig config, std::unique_ptr<Valuation> valuation);
 
   UpdateResult update(const UpdateInput& input);
+  // Starts over as a new selector would (no current target, no measurability bins, zero
+  // statistics) but keeps the scratch buffers, so that the next update is a new selection at the
+  // cost it has in a running loop (benchmarks). The valuation keeps its own state.
+  void reset();
 
   const ViewSelectionStats& stats() const { return stats_; }
   const std::optional<CurrentTarget>& current_target() const { return target_; }

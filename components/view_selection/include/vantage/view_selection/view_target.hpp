@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "vantage/common/geometry.hpp"
+#include "vantage/mapping/mesh.hpp"
 
 namespace vantage::view_selection {
 
@@ -25,6 +26,13 @@ struct ViewTarget {
   double frontier_area_m2 = 0.0;  // total frontier area of the cell it represents
   std::uint32_t id = 0;           // index in the target list (stable for one update)
 };
+
+// The frontier triangles of a labeled mesh as view selection sees them (what the component
+// extracts after each re-mesh): `out` is cleared and refilled with every frontier triangle that
+// has a normal (degenerate ones give no direction to view from). Returns the number of
+// frontier-labeled triangles, degenerate ones included.
+std::size_t extract_frontier_triangles(const mapping::LabeledMesh& mesh,
+                                       std::vector<FrontierTriangle>& out);
 
 // Groups triangles into cubic cells of edge `min_spacing_m` and keeps, per cell, the triangle
 // closest to the cell's area-weighted centroid, with the cell's summed area and mean normal
