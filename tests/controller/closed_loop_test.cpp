@@ -21,6 +21,10 @@ void expect_completed(const RunOutcome& o) {
   EXPECT_GT(o.metrics.distance_traveled_m, 0.5);
   EXPECT_GT(o.metrics.view_targets, 0u);
   EXPECT_FALSE(o.series.empty());
+  // The final map and configuration are handed back (benchmarks pick up a run from them).
+  ASSERT_NE(o.final_map, nullptr);
+  EXPECT_EQ(o.final_map->integration_count(), o.metrics.iterations);
+  EXPECT_EQ(o.final_configuration.size(), 7);
 }
 
 TEST(ClosedLoopTest, DistanceToCamCompletesSimenv1Stepped) {

@@ -386,6 +386,8 @@ RunOutcome run_closed_loop(const RunConfig& config, const ProgressCallback& prog
       }
     }
     out.final_mesh = vsel.mesh();
+    out.final_map = final_map;
+    out.final_configuration = monitor.state().configuration;
     const std::size_t frontier = out.final_mesh.count(mapping::TriangleLabel::kFrontier);
     m.frontier_triangles_remaining = frontier;
     m.surface_triangles = out.final_mesh.size() - frontier;

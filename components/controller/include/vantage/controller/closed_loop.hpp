@@ -16,8 +16,10 @@
 #include <vector>
 
 #include "vantage/controller/run_config.hpp"
+#include "vantage/mapping/map_snapshot.hpp"
 #include "vantage/mapping/mesh.hpp"
 #include "vantage/runtime/run_result.hpp"
+#include "vantage/sim/robot_model.hpp"
 
 namespace vantage::controller {
 
@@ -80,6 +82,10 @@ struct RunOutcome {
   Metrics metrics;
   std::vector<SeriesRow> series;
   mapping::LabeledMesh final_mesh;
+  // The map the run ended with (the monitor's last snapshot; null if no frame was integrated)
+  // and the robot's configuration then: where benchmarks and tests pick up a run.
+  std::shared_ptr<const mapping::MapSnapshot> final_map;
+  sim::Configuration final_configuration;
   Aabb bounds;  // the scene's mapped volume
 };
 
