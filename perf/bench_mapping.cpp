@@ -15,14 +15,13 @@
 #include <tbb/global_control.h>
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
-#include <filesystem>
 #include <string>
 #include <vector>
 
+#include "bench_util.hpp"
 #include "vantage/mapping/mesh.hpp"
 #include "vantage/mapping/tsdf_map.hpp"
 #include "vantage/sim/depth_camera.hpp"
@@ -31,26 +30,9 @@
 namespace {
 
 using namespace vantage;
-using Clock = std::chrono::steady_clock;
-
-double ms_since(Clock::time_point t0) {
-  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
-}
-
-double median(std::vector<double> v) {
-  if (v.empty()) return 0.0;
-  std::sort(v.begin(), v.end());
-  const std::size_t n = v.size();
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
-
-std::filesystem::path scene_file() {
-  for (const char* base : {"config/scenes", "../config/scenes", "../../config/scenes"}) {
-    const std::filesystem::path p = std::filesystem::path(base) / "simenv1.yaml";
-    if (std::filesystem::exists(p)) return p;
-  }
-  return std::filesystem::path(VANTAGE_SOURCE_DIR) / "config/scenes/simenv1.yaml";
-}
+using perf::Clock;
+using perf::median;
+using perf::ms_since;
 
 std::vector<DepthFrame> record_frames(const sim::Scene& scene, int count) {
   const sim::DepthCamera camera(scene);
@@ -100,7 +82,7 @@ int main(int argc, char** argv) {
     return 2;
   }
   tbb::global_control threads(tbb::global_control::max_allowed_parallelism, 2);
-  const sim::Scene scene = sim::load_scene(scene_file());
+  const sim::Scene scene = sim::load_scene(perf::source_file("config/scenes/simenv1.yaml"));
   constexpr int kFrames = 24;
   constexpr int kOctomapFrames =
       6;  // OctoMap takes seconds per frame; the first frames of the same sequence

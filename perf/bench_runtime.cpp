@@ -23,6 +23,7 @@
 #include <thread>
 #include <vector>
 
+#include "bench_util.hpp"
 #include "vantage/runtime/runtime.hpp"
 
 namespace rt = vantage::runtime;
@@ -88,12 +89,7 @@ struct BoostQueue {
 
 std::map<std::string, std::vector<double>> g_results;
 
-double median(std::vector<double> v) {
-  if (v.empty()) return 0.0;
-  std::sort(v.begin(), v.end());
-  const std::size_t n = v.size();
-  return n % 2 == 1 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
+using vantage::perf::median;
 
 template <class Queue, class T>
 void BM_Throughput(benchmark::State& state, std::string key) {

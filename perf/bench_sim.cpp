@@ -11,6 +11,7 @@
 #include <filesystem>
 #include <vector>
 
+#include "bench_util.hpp"
 #include "vantage/sim/depth_camera.hpp"
 #include "vantage/sim/ground_truth.hpp"
 #include "vantage/sim/scene.hpp"
@@ -20,16 +21,7 @@ namespace {
 using namespace vantage;
 
 std::filesystem::path scene_file(const char* name) {
-  // Run from the repository root or from the build directory.
-  for (const char* base : {"config/scenes", "../config/scenes", "../../config/scenes"}) {
-    const std::filesystem::path p = std::filesystem::path(base) / name;
-    if (std::filesystem::exists(p)) return p;
-  }
-#ifdef VANTAGE_SOURCE_DIR
-  return std::filesystem::path(VANTAGE_SOURCE_DIR) / "config/scenes" / name;
-#else
-  return std::filesystem::path("config/scenes") / name;
-#endif
+  return perf::source_file(std::filesystem::path("config/scenes") / name);
 }
 
 struct Fixture {
