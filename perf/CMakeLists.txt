@@ -28,3 +28,15 @@ if(NOT VANTAGE_CONCURRENCY_TESTS_ONLY)
   target_include_directories(bench_mapping SYSTEM PRIVATE ${OCTOMAP_INCLUDE_DIRS})
   target_compile_definitions(bench_mapping PRIVATE VANTAGE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endif()
+
+# View selection: one update's breakdown on a partially explored SIMENV1 map (the closed loop,
+# modeled timing), and the interpolation planner vs OMPL's RRTConnect on the same pairs. Only
+# OMPL's own include directory goes on the path (as SYSTEM): OMPL_INCLUDE_DIRS also lists
+# /usr/include, which must not become a system directory ahead of the compiler's own.
+if(NOT VANTAGE_CONCURRENCY_TESTS_ONLY)
+  find_package(ompl REQUIRED)
+  vantage_add_executable(bench_view_selection SOURCES bench_view_selection.cpp
+                         DEPS vantage::controller benchmark::benchmark ${OMPL_LIBRARIES})
+  target_include_directories(bench_view_selection SYSTEM PRIVATE ${OMPL_INCLUDE_DIR})
+  target_compile_definitions(bench_view_selection PRIVATE VANTAGE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+endif()

@@ -1,0 +1,570 @@
+// bench_view_selection: one view-selection update on a partially explored SIMENV1 map at 2 cm
+// (640 x 480), its breakdown, and the interpolation planner side by side with OMPL's RRTConnect
+// (Debian's libompl-dev) on the same start/goal pairs and the same collision checker.
+//
+// The snapshot: the real closed loop (config/simenv1_free_flyer.yaml: distance-to-cam, stepped
+// executor) with modeled timing, so that it is the same map on every run, stopped after
+// kIterations mapping iterations. That is the representative case: about a third of the surface
+// observed and the map still full of frontier (a completed map has almost none, and an update on
+// it is cheap). The start configuration is where the closed loop left the robot.
+//
+// Measured (wall clock, two TBB threads, medians; the machine is shared and noisy):
+// - the update as ViewSelectionComponent::step does it: the labeled mesh (mesh_whole_map, the
+//   reference mesher, as the paper's whole-map re-mesh; IncrementalMesher's first, full mesh; and
+//   IncrementalMesher after the last frame: the blocks that frame changed are re-meshed and
+//   stitched), frontier extraction, then ViewSelector::update as a new
+//   selection (ViewSelector::reset before each, outside the timing: no current target to
+//   continue, but the scratch buffers warm, as in a running loop), split into UpdateTiming's
+//   parts; and the first update of a new selector, whose buffers are cold;
+// - planning from the start to kPairs viewing poses that pass the reachability and collision
+//   filters: InterpolationPlanner::plan (checked all the way, no length limit) and RRTConnect
+//   (SE3, the free-flyer's bounds, the same InterpolationPlanner::is_collision_free as state
+//   validity, motions checked at the same steps of at most one voxel, kRrtTimeLimitS per solve,
+//   time to the first solution, no simplification; kRrtRepeats solves per pair, seeded).
+// Ends with the `summary: <key> = <value>` lines.
+#include <benchmark/benchmark.h>
+#include <ompl/base/MotionValidator.h>
+#include <ompl/base/spaces/SE3StateSpace.h>
+#include <ompl/geometric/SimpleSetup.h>
+#include <ompl/geometric/planners/rrt/RRTConnect.h>
+#include <ompl/util/Console.h>
+#include <ompl/util/RandomNumbers.h>
+#include <tbb/global_control.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "bench_util.hpp"
+#include "vantage/controller/closed_loop.hpp"
+#include "vantage/controller/run_config.hpp"
+#include "vantage/mapping/mesh.hpp"
+#include "vantage/runtime/timing.hpp"
+#include "vantage/sim/free_flyer.hpp"
+#include "vantage/view_selection/planner.hpp"
+#include "vantage/view_selection/snapshot_queries.hpp"
+#include "vantage/view_selection/valuation.hpp"
+#include "vantage/view_selection/view_selector.hpp"
+
+namespace {
+
+using namespace vantage;
+using perf::Clock;
+using perf::median;
+using perf::ms_since;
+namespace ob = ompl::base;
+namespace og = ompl::geometric;
+namespace vs = view_selection;
+
+constexpr std::uint64_t kIterations = 250;  // mapping iterations of the closed loop
+constexpr int kPairs = 50;                  // start/goal pairs of the planner comparison
+constexpr double kRrtTimeLimitS = 5.0;      // per RRTConnect solve
+constexpr int kRrtRepeats = 3;              // RRTConnect solves per pair (random: a median)
+constexpr int kInterpRepeats = 7;           // interpolation plans per pair (a median)
+constexpr int kUpdateRepeats = 15;          // fresh updates behind the summary medians
+
+// The closed loop's map after kIterations, and what view selection derives from it.
+struct Fixture {
+  controller::RunConfig config;
+  controller::RunOutcome outcome;
+  std::shared_ptr<const sim::FreeFlyer> robot;
+  std::unique_ptr<vs::SnapshotQueries> queries;
+  mapping::LabeledMesh mesh;
+  std::vector<vs::FrontierTriangle> frontier;
+  std::vector<mapping::BlockIndex> last_frame_blocks;  // blocks the last frame changed
+  double d_planmax_me = 0.0;
+
+  Fixture() {
+    config = controller::load_run_config(perf::source_file("config/simenv1_free_flyer.yaml"),
+                                         {"limits.max_iterations=" + std::to_string(kIterations),
+                                          "timing.mode=modeled", "telemetry.enabled=false"});
+    const auto t0 = Clock::now();
+    outcome = controller::run_closed_loop(config);
+    const mapping::MapSnapshot& map = *outcome.final_map;
+    std::printf(
+        "snapshot: closed loop of %llu iterations (%.1f s wall), coverage %.3f, free-space "
+        "completeness %.3f, %zu blocks\n",
+        static_cast<unsigned long long>(map.integration_count()), ms_since(t0) * 1e-3,
+        outcome.metrics.surface_coverage, outcome.metrics.free_space_completeness,
+        map.block_count());
+    sim::FreeFlyerConfig ff;
+    ff.bounds = outcome.bounds;
+    ff.radius_m = config.robot_radius_m;
+    robot = std::make_shared<const sim::FreeFlyer>(ff);
+    queries = std::make_unique<vs::SnapshotQueries>(outcome.final_map);
+    mesh = mapping::mesh_whole_map(map);
+    vs::extract_frontier_triangles(mesh, frontier);
+    map.layer().for_each([&](const mapping::TsdfLayer::Entry& e) {
+      if (e.modified_count == map.integration_count()) last_frame_blocks.push_back(e.index);
+    });
+    // As the component computes D_planmax under modeled timing (T_plan = the modeled duration).
+    d_planmax_me =
+        std::max(runtime::plan_length_limit(config.timing.modeled_update_s, config.timing.t_map_s,
+                                            config.timing.d_map_me),
+                 config.timing.d_map_me);
+  }
+
+  const mapping::MapSnapshot& map() const { return *outcome.final_map; }
+  const sim::Configuration& start() const { return outcome.final_configuration; }
+
+  std::unique_ptr<vs::ViewSelector> make_selector() const {
+    return std::make_unique<vs::ViewSelector>(
+        config.view_selection,
+        vs::ValuationRegistry::instance().create(config.valuation, {config.seed, config.camera}));
+  }
+
+  // One update, as ViewSelectionComponent::step calls it (the robot not settled).
+  vs::UpdateResult update(vs::ViewSelector& selector) const {
+    return selector.update({*queries, frontier, *robot, start(), d_planmax_me, false, &mesh});
+  }
+};
+
+Fixture& fixture() {
+  static Fixture f;
+  return f;
+}
+
+// --- Mesh and update benchmarks
+
+void BM_MeshWholeMap(benchmark::State& state) {
+  const Fixture& f = fixture();
+  std::size_t triangles = 0;
+  for (auto _ : state) {
+    const mapping::LabeledMesh m = mapping::mesh_whole_map(f.map());
+    triangles = m.size();
+  }
+  state.counters["triangles"] = static_cast<double>(triangles);
+  state.counters["frontier_triangles"] = static_cast<double>(f.frontier.size());
+}
+BENCHMARK(BM_MeshWholeMap)->Unit(benchmark::kMillisecond)->Iterations(5)->UseRealTime();
+
+// A new IncrementalMesher (two threads): its first update meshes the whole map; the next
+// re-meshes the pieces of the blocks that the last frame changed (the same pieces, hence the
+// same work, as an update from the previous snapshot) and stitches them in.
+struct MeshTimes {
+  double full_ms = 0.0, incremental_ms = 0.0;
+};
+MeshTimes mesh_times(const Fixture& f) {
+  mapping::IncrementalMesher mesher(2);
+  MeshTimes t;
+  auto t0 = Clock::now();
+  mesher.update(f.map());
+  t.full_ms = ms_since(t0);
+  t0 = Clock::now();
+  mesher.update(f.map(), f.last_frame_blocks);
+  t.incremental_ms = ms_since(t0);
+  return t;
+}
+
+void BM_MeshIncrementalLastFrame(benchmark::State& state) {
+  const Fixture& f = fixture();
+  for (auto _ : state) {
+    state.PauseTiming();
+    mapping::IncrementalMesher mesher(2);
+    mesher.update(f.map());
+    state.ResumeTiming();
+    mesher.update(f.map(), f.last_frame_blocks);
+  }
+  state.counters["changed_blocks"] = static_cast<double>(f.last_frame_blocks.size());
+}
+BENCHMARK(BM_MeshIncrementalLastFrame)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(10)
+    ->UseRealTime();
+
+void BM_FrontierExtraction(benchmark::State& state) {
+  const Fixture& f = fixture();
+  std::vector<vs::FrontierTriangle> frontier;
+  for (auto _ : state) {
+    vs::extract_frontier_triangles(f.mesh, frontier);
+    benchmark::DoNotOptimize(frontier.data());
+  }
+}
+BENCHMARK(BM_FrontierExtraction)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// ViewSelector::update with distance-to-cam, each a new selection: reset (outside the timing)
+// after a first, untimed update that warms the scratch buffers. Counters: UpdateTiming's parts,
+// ms per update.
+void BM_UpdateDistanceToCam(benchmark::State& state) {
+  const Fixture& f = fixture();
+  vs::UpdateTiming sum;
+  std::size_t targets = 0;
+  vs::UpdateStatus status = vs::UpdateStatus::kNoFrontier;
+  const auto selector = f.make_selector();
+  (void)f.update(*selector);
+  for (auto _ : state) {
+    state.PauseTiming();
+    selector->reset();
+    state.ResumeTiming();
+    const vs::UpdateResult r = f.update(*selector);
+    const vs::UpdateTiming& t = r.timing;
+    for (auto [acc, x] : {std::pair{&sum.targets_s, t.targets_s},
+                          {&sum.suggestion_s, t.suggestion_s},
+                          {&sum.valuation_s, t.valuation_s},
+                          {&sum.reachability_s, t.reachability_s},
+                          {&sum.collision_s, t.collision_s},
+                          {&sum.visibility_s, t.visibility_s},
+                          {&sum.measurability_s, t.measurability_s},
+                          {&sum.planning_s, t.planning_s},
+                          {&sum.total_s, t.total_s}}) {
+      *acc += x;
+    }
+    targets = r.view_target_count;
+    status = r.status;
+  }
+  auto avg_ms = [](double s) {
+    return benchmark::Counter(1e3 * s, benchmark::Counter::kAvgIterations);
+  };
+  state.counters["targets_ms"] = avg_ms(sum.targets_s);
+  state.counters["suggest_ms"] = avg_ms(sum.suggestion_s);
+  state.counters["value_ms"] = avg_ms(sum.valuation_s);
+  state.counters["reach_ms"] = avg_ms(sum.reachability_s);
+  state.counters["collide_ms"] = avg_ms(sum.collision_s);
+  state.counters["visible_ms"] = avg_ms(sum.visibility_s);
+  state.counters["measure_ms"] = avg_ms(sum.measurability_s);
+  state.counters["plan_ms"] = avg_ms(sum.planning_s);
+  state.counters["view_targets"] = static_cast<double>(targets);
+  state.SetLabel(std::string(vs::to_string(status)));
+}
+BENCHMARK(BM_UpdateDistanceToCam)->Unit(benchmark::kMillisecond)->Iterations(10)->UseRealTime();
+
+// --- Planner comparison
+
+struct PlannerPair {
+  sim::Configuration goal;
+  double distance_me = 0.0;
+};
+
+// Viewing poses of the update's targets that pass static reachability and collision (visibility
+// and measurability are about the view, not the motion), spread over the targets: every k-th of
+// them in target order (targets are sorted by spatial cell). Look-from-here poses are left out:
+// they are rotations in place, not a planning problem.
+std::vector<PlannerPair> planner_pairs(const Fixture& f) {
+  const auto selector = f.make_selector();
+  const std::vector<vs::ViewTarget> targets =
+      vs::extract_view_targets(f.frontier, f.config.view_selection.target_min_spacing_m,
+                               f.config.view_selection.target_min_area_m2);
+  const Isometry3 T_W_C_start = f.robot->camera_pose(f.start());
+  std::vector<vs::CandidatePose> candidates;
+  for (std::uint32_t i = 0; i < targets.size(); ++i)
+    selector->suggest_viewing_poses(targets[i], i, T_W_C_start, candidates);
+  std::vector<PlannerPair> feasible;
+  std::vector<sim::CollisionSphere> scratch;
+  for (const vs::CandidatePose& c : candidates) {
+    if (c.from_here) continue;
+    const auto q = f.robot->configuration_for_camera_pose(c.T_W_C, f.start());
+    if (!q || !vs::InterpolationPlanner::is_collision_free(*f.robot, *f.queries, *q, scratch))
+      continue;
+    feasible.push_back({*q, f.robot->distance(f.start(), *q)});
+  }
+  std::vector<PlannerPair> pairs;
+  const std::size_t stride = std::max<std::size_t>(1, feasible.size() / kPairs);
+  for (std::size_t i = 0; i < feasible.size() && pairs.size() < kPairs; i += stride)
+    pairs.push_back(feasible[i]);
+  std::printf("planner pairs: %zu of %zu feasible poses (%zu suggested for %zu targets)\n",
+              pairs.size(), feasible.size(), candidates.size(), targets.size());
+  return pairs;
+}
+
+const std::vector<PlannerPair>& pairs() {
+  static const std::vector<PlannerPair> p = planner_pairs(fixture());
+  return p;
+}
+
+// No length limit: the whole straight path, checked to the goal.
+vs::PlanResult interp_plan(const Fixture& f, const PlannerPair& p,
+                           const sim::Configuration& start) {
+  return vs::InterpolationPlanner().plan(
+      {start, p.goal, std::max(p.distance_me, f.queries->voxel_size_m()), true}, *f.robot,
+      *f.queries);
+}
+vs::PlanResult interp_plan(const Fixture& f, const PlannerPair& p) {
+  return interp_plan(f, p, f.start());
+}
+
+void BM_InterpolationPlanner(benchmark::State& state) {
+  const Fixture& f = fixture();
+  (void)pairs();  // collected before the timing
+  int solved = 0;
+  for (auto _ : state) {
+    solved = 0;
+    for (const PlannerPair& p : pairs())
+      solved += interp_plan(f, p).status == vs::PlanStatus::kSuccess ? 1 : 0;
+  }
+  state.counters["pairs"] = static_cast<double>(pairs().size());
+  state.counters["solved"] = solved;
+  state.counters["s_per_pair"] =
+      benchmark::Counter(static_cast<double>(pairs().size()) * state.iterations(),
+                         benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+}
+BENCHMARK(BM_InterpolationPlanner)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// The free-flyer's configuration [x, y, z, qw, qx, qy, qz] <-> an SE3 state.
+sim::Configuration to_configuration(const ob::State* s) {
+  const auto* se3 = s->as<ob::SE3StateSpace::StateType>();
+  const auto& r = se3->rotation();
+  sim::Configuration q(7);
+  q << se3->getX(), se3->getY(), se3->getZ(), r.w, r.x, r.y, r.z;
+  return q;
+}
+
+void to_state(const sim::Configuration& q, ob::State* s) {
+  auto* se3 = s->as<ob::SE3StateSpace::StateType>();
+  se3->setXYZ(q[0], q[1], q[2]);
+  auto& r = se3->rotation();
+  r.w = q[3];
+  r.x = q[4];
+  r.y = q[5];
+  r.z = q[6];
+}
+
+// The same validity test as the interpolation planner's steps: static reachability, then every
+// collision sphere known free in the map.
+class MapValidityChecker final : public ob::StateValidityChecker {
+ public:
+  MapValidityChecker(const ob::SpaceInformationPtr& si, const Fixture& f)
+      : ob::StateValidityChecker(si), f_(f) {}
+  bool isValid(const ob::State* s) const override {
+    const sim::Configuration q = to_configuration(s);
+    return f_.robot->within_bounds(q) &&
+           vs::InterpolationPlanner::is_collision_free(*f_.robot, *f_.queries, q, scratch_);
+  }
+
+ private:
+  const Fixture& f_;
+  mutable std::vector<sim::CollisionSphere> scratch_;
+};
+
+// Checks a motion at the interpolation planner's steps: ceil(distance / voxel) states along
+// OMPL's SE3 interpolation (lerp + slerp, as the free-flyer's), the end included, the start not.
+// (OMPL's DiscreteMotionValidator steps each subspace at a fraction of its own extent and cannot
+// bound the sum of translation and rotation per step as ours does.)
+class VoxelStepMotionValidator final : public ob::MotionValidator {
+ public:
+  VoxelStepMotionValidator(const ob::SpaceInformationPtr& si, double step_me)
+      : ob::MotionValidator(si), step_me_(step_me) {}
+
+  bool checkMotion(const ob::State* s1, const ob::State* s2) const override {
+    std::pair<ob::State*, double> last_valid{nullptr, 0.0};
+    return checkMotion(s1, s2, last_valid);
+  }
+
+  bool checkMotion(const ob::State* s1, const ob::State* s2,
+                   std::pair<ob::State*, double>& last_valid) const override {
+    const int steps = std::max(1, static_cast<int>(std::ceil(si_->distance(s1, s2) / step_me_)));
+    const ob::StateSpacePtr& space = si_->getStateSpace();
+    ob::State* q = si_->allocState();
+    bool ok = true;
+    for (int s = 1; s <= steps && ok; ++s) {
+      space->interpolate(s1, s2, static_cast<double>(s) / steps, q);
+      if (si_->isValid(q)) continue;
+      ok = false;
+      last_valid.second = static_cast<double>(s - 1) / steps;
+      if (last_valid.first != nullptr)
+        space->interpolate(s1, s2, last_valid.second, last_valid.first);
+    }
+    si_->freeState(q);
+    ok ? ++valid_ : ++invalid_;
+    return ok;
+  }
+
+ private:
+  double step_me_;
+};
+
+struct PairResult {
+  double interp_ms = 0.0, rrt_ms = 0.0;            // medians over the repeats
+  bool interp_solved = false, rrt_solved = false;  // RRTConnect: every solve succeeded
+  double rrt_path_over_straight = 0.0;  // RRTConnect's path length / the straight distance
+  int rrt_segments = 0, rrt_segments_refuted = 0;  // re-planned by the interpolation planner
+};
+
+std::vector<PairResult> compare_planners(const Fixture& f) {
+  // SE3 distance = translation + the SO3 arc length (half the rotation angle): the
+  // meter-equivalents of our D_p (checked on the first pair below).
+  auto space = std::make_shared<ob::SE3StateSpace>();
+  ob::RealVectorBounds bounds(3);
+  const double r = f.config.robot_radius_m;
+  for (int i = 0; i < 3; ++i) {
+    bounds.setLow(i, f.outcome.bounds.min_m[i] + r);  // where the sphere's centre may be
+    bounds.setHigh(i, f.outcome.bounds.max_m[i] - r);
+  }
+  space->setBounds(bounds);
+  og::SimpleSetup ss(space);
+  const ob::SpaceInformationPtr& si = ss.getSpaceInformation();
+  ss.setStateValidityChecker(std::make_shared<MapValidityChecker>(si, f));
+  si->setMotionValidator(std::make_shared<VoxelStepMotionValidator>(si, f.queries->voxel_size_m()));
+  ss.setPlanner(std::make_shared<og::RRTConnect>(si));
+  ss.setup();
+
+  std::vector<PairResult> results;
+  ob::ScopedState<ob::SE3StateSpace> start(space), goal(space);
+  to_state(f.start(), start.get());
+  bool checked_metric = false;
+  for (const PlannerPair& p : pairs()) {
+    PairResult res;
+    std::vector<double> interp;
+    for (int rep = 0; rep < kInterpRepeats; ++rep) {
+      const auto t0 = Clock::now();
+      res.interp_solved = interp_plan(f, p).status == vs::PlanStatus::kSuccess;
+      interp.push_back(ms_since(t0));
+    }
+    res.interp_ms = median(interp);
+
+    to_state(p.goal, goal.get());
+    if (!checked_metric) {
+      checked_metric = true;
+      std::printf("metric, first pair: OMPL SE3 distance %.4f, ours %.4f me\n",
+                  space->distance(start.get(), goal.get()), p.distance_me);
+    }
+    std::vector<double> rrt;
+    res.rrt_solved = true;
+    for (int rep = 0; rep < kRrtRepeats; ++rep) {
+      ss.clear();
+      ss.setStartAndGoalStates(start, goal);
+      const auto t0 = Clock::now();
+      const ob::PlannerStatus status = ss.solve(kRrtTimeLimitS);
+      rrt.push_back(ms_since(t0));
+      res.rrt_solved = res.rrt_solved && status == ob::PlannerStatus::EXACT_SOLUTION;
+    }
+    res.rrt_ms = median(rrt);
+    if (res.rrt_solved) {  // the last solve's path
+      const og::PathGeometric& path = ss.getSolutionPath();
+      res.rrt_path_over_straight = path.length() / p.distance_me;
+      // Every segment of the path must pass our own planner's check too.
+      for (std::size_t i = 1; i < path.getStateCount(); ++i) {
+        const sim::Configuration a = to_configuration(path.getState(i - 1));
+        const sim::Configuration b = to_configuration(path.getState(i));
+        ++res.rrt_segments;
+        res.rrt_segments_refuted +=
+            interp_plan(f, {b, f.robot->distance(a, b)}, a).status == vs::PlanStatus::kSuccess ? 0
+                                                                                               : 1;
+      }
+    }
+    results.push_back(res);
+  }
+  return results;
+}
+
+void print_summary() {
+  const Fixture& f = fixture();
+  // Update: new selections on a warm selector, and the first update of new selectors.
+  std::vector<double> targets, suggestion, valuation, reach, collision, visibility, measure,
+      planning, total, cold;
+  vs::UpdateStatus status = vs::UpdateStatus::kNoFrontier;
+  for (int i = 0; i < 5; ++i) cold.push_back(1e3 * f.update(*f.make_selector()).timing.total_s);
+  const auto selector = f.make_selector();
+  (void)f.update(*selector);
+  for (int i = 0; i < kUpdateRepeats; ++i) {
+    selector->reset();
+    const vs::UpdateResult r = f.update(*selector);
+    status = r.status;
+    const vs::UpdateTiming& t = r.timing;
+    targets.push_back(1e3 * t.targets_s);
+    suggestion.push_back(1e3 * t.suggestion_s);
+    valuation.push_back(1e3 * t.valuation_s);
+    reach.push_back(1e3 * t.reachability_s);
+    collision.push_back(1e3 * t.collision_s);
+    visibility.push_back(1e3 * t.visibility_s);
+    measure.push_back(1e3 * t.measurability_s);
+    planning.push_back(1e3 * t.planning_s);
+    total.push_back(1e3 * t.total_s);
+  }
+  // Meshes.
+  std::vector<double> whole_ms, full_ms, incremental_ms, frontier_ms;
+  for (int i = 0; i < 5; ++i) {
+    const auto t0 = Clock::now();
+    const mapping::LabeledMesh m = mapping::mesh_whole_map(f.map());
+    whole_ms.push_back(ms_since(t0));
+  }
+  for (int i = 0; i < 9; ++i) {
+    const MeshTimes t = mesh_times(f);
+    full_ms.push_back(t.full_ms);
+    incremental_ms.push_back(t.incremental_ms);
+  }
+  std::vector<vs::FrontierTriangle> frontier;  // reused, as the component's
+  for (int i = 0; i < 21; ++i) {
+    const auto t0 = Clock::now();
+    vs::extract_frontier_triangles(f.mesh, frontier);
+    frontier_ms.push_back(ms_since(t0));
+  }
+  // Planners.
+  const std::vector<PairResult> results = compare_planners(f);
+  std::vector<double> interp_all, interp_both, rrt_both, rrt_solved_ms, rrt_detour;
+  int interp_solved = 0, rrt_solved = 0, rrt_rescued = 0, segments = 0, refuted = 0;
+  for (const PairResult& r : results) {
+    segments += r.rrt_segments;
+    refuted += r.rrt_segments_refuted;
+    interp_all.push_back(r.interp_ms);
+    interp_solved += r.interp_solved;
+    rrt_solved += r.rrt_solved;
+    rrt_rescued += r.rrt_solved && !r.interp_solved;
+    if (r.rrt_solved) {
+      rrt_solved_ms.push_back(r.rrt_ms);
+      rrt_detour.push_back(r.rrt_path_over_straight);
+    }
+    if (r.interp_solved && r.rrt_solved) {
+      interp_both.push_back(r.interp_ms);
+      rrt_both.push_back(r.rrt_ms);
+    }
+  }
+
+  std::printf("\nupdate (fresh selection, distance-to-cam): %s, %zu view targets\n",
+              std::string(vs::to_string(status)).c_str(),
+              vs::extract_view_targets(f.frontier, f.config.view_selection.target_min_spacing_m,
+                                       f.config.view_selection.target_min_area_m2)
+                  .size());
+  std::printf("mesh: %zu triangles, %zu frontier; last frame changed %zu blocks\n", f.mesh.size(),
+              f.frontier.size(), f.last_frame_blocks.size());
+  std::printf(
+      "planners on %zu pairs: interpolation solved %d, RRTConnect solved %d (%d where "
+      "interpolation failed), time limit %.0f s\n",
+      results.size(), interp_solved, rrt_solved, rrt_rescued, kRrtTimeLimitS);
+  std::printf("RRTConnect paths: %d segments, %d refuted by the interpolation planner's check\n",
+              segments, refuted);
+  std::printf("summary: update_distance_to_cam_ms = %.3f\n", median(total));
+  std::printf("summary: update_targets_ms = %.3f\n", median(targets));
+  std::printf("summary: update_suggestion_ms = %.3f\n", median(suggestion));
+  std::printf("summary: update_valuation_ms = %.3f\n", median(valuation));
+  std::printf("summary: update_reachability_ms = %.3f\n", median(reach));
+  std::printf("summary: update_collision_ms = %.3f\n", median(collision));
+  std::printf("summary: update_visibility_ms = %.3f\n", median(visibility));
+  std::printf("summary: update_measurability_ms = %.3f\n", median(measure));
+  std::printf("summary: update_planning_ms = %.3f\n", median(planning));
+  std::printf("summary: update_cold_selector_ms = %.3f\n", median(cold));
+  std::printf("summary: update_mesh_whole_map_ms = %.3f\n", median(whole_ms));
+  std::printf("summary: update_mesh_full_ms = %.3f\n", median(full_ms));
+  std::printf("summary: update_mesh_incremental_ms = %.3f\n", median(incremental_ms));
+  std::printf("summary: update_frontier_extraction_ms = %.3f\n", median(frontier_ms));
+  // interp_plan_ms: every pair (a failed plan stops at the first blocked step, as in view
+  // selection). The ratio counts only the pairs that both planners solved: a failure is not a
+  // time to compare (the interpolation gives up at the first collision, RRTConnect at its time
+  // limit).
+  std::printf("summary: interp_plan_ms = %.4f\n", median(interp_all));
+  std::printf("summary: interp_plan_solved_ms = %.4f\n", median(interp_both));
+  std::printf("summary: rrtconnect_plan_ms = %.3f\n", median(rrt_solved_ms));
+  std::printf("summary: rrtconnect_path_over_straight_ratio = %.2f\n", median(rrt_detour));
+  std::printf("summary: planner_pairs = %zu\n", results.size());
+  std::printf("summary: interp_solved_pairs = %d\n", interp_solved);
+  std::printf("summary: rrtconnect_solved_pairs = %d\n", rrt_solved);
+  std::printf("summary: rrtconnect_over_interp_ratio = %.1f\n",
+              interp_both.empty() ? 0.0 : median(rrt_both) / median(interp_both));
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  tbb::global_control threads(tbb::global_control::max_allowed_parallelism, 2);
+  ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
+  ompl::RNG::setSeed(1);  // before any planner exists: the same RRTConnect runs every time
+  (void)fixture();        // the closed loop runs before the benchmark table
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  print_summary();
+  return 0;
+}
