@@ -20,7 +20,8 @@
 //   filters: InterpolationPlanner::plan (checked all the way, no length limit) and RRTConnect
 //   (SE3, the free-flyer's bounds, the same InterpolationPlanner::is_collision_free as state
 //   validity, motions checked at the same steps of at most one voxel, kRrtTimeLimitS per solve,
-//   time to the first solution, no simplification; kRrtRepeats solves per pair, seeded).
+//   time to the first solution, no simplification; kRrtRepeats solves per pair, seeded); and,
+//   where the straight path is blocked, view selection's fallback, the lattice path planner.
 // Ends with the `summary: <key> = <value>` lines.
 #include <benchmark/benchmark.h>
 #include <ompl/base/MotionValidator.h>
@@ -44,6 +45,7 @@
 #include "vantage/mapping/mesh.hpp"
 #include "vantage/runtime/timing.hpp"
 #include "vantage/sim/free_flyer.hpp"
+#include "vantage/view_selection/path_planner.hpp"
 #include "vantage/view_selection/planner.hpp"
 #include "vantage/view_selection/snapshot_queries.hpp"
 #include "vantage/view_selection/valuation.hpp"
@@ -338,46 +340,45 @@ class MapValidityChecker final : public ob::StateValidityChecker {
   mutable std::vector<sim::CollisionSphere> scratch_;
 };
 
-// Checks a motion at the interpolation planner's steps: ceil(distance / voxel) states along
-// OMPL's SE3 interpolation (lerp + slerp, as the free-flyer's), the end included, the start not.
-// (OMPL's DiscreteMotionValidator steps each subspace at a fraction of its own extent and cannot
-// bound the sum of translation and rotation per step as ours does.)
-class VoxelStepMotionValidator final : public ob::MotionValidator {
+// Checks a motion with InterpolationPlanner::check_motion, the check of our own straight plans:
+// the free-flyer's interpolation at steps of at most one voxel of meter-equivalents, bounds then
+// collision at each. (OMPL's DiscreteMotionValidator steps each subspace at a fraction of its own
+// extent and cannot bound translation plus rotation per step as ours does.)
+class InterpolationMotionValidator final : public ob::MotionValidator {
  public:
-  VoxelStepMotionValidator(const ob::SpaceInformationPtr& si, double step_me)
-      : ob::MotionValidator(si), step_me_(step_me) {}
+  InterpolationMotionValidator(const ob::SpaceInformationPtr& si, const Fixture& f)
+      : ob::MotionValidator(si), f_(f) {}
 
   bool checkMotion(const ob::State* s1, const ob::State* s2) const override {
-    std::pair<ob::State*, double> last_valid{nullptr, 0.0};
-    return checkMotion(s1, s2, last_valid);
-  }
-
-  bool checkMotion(const ob::State* s1, const ob::State* s2,
-                   std::pair<ob::State*, double>& last_valid) const override {
-    const int steps = std::max(1, static_cast<int>(std::ceil(si_->distance(s1, s2) / step_me_)));
-    const ob::StateSpacePtr& space = si_->getStateSpace();
-    ob::State* q = si_->allocState();
-    bool ok = true;
-    for (int s = 1; s <= steps && ok; ++s) {
-      space->interpolate(s1, s2, static_cast<double>(s) / steps, q);
-      if (si_->isValid(q)) continue;
-      ok = false;
-      last_valid.second = static_cast<double>(s - 1) / steps;
-      if (last_valid.first != nullptr)
-        space->interpolate(s1, s2, last_valid.second, last_valid.first);
-    }
-    si_->freeState(q);
+    int checks = 0;
+    const bool ok = vs::InterpolationPlanner::check_motion(
+                        *f_.robot, *f_.queries, to_configuration(s1), to_configuration(s2), 1.0,
+                        scratch_, checks) == vs::PlanStatus::kSuccess;
     ok ? ++valid_ : ++invalid_;
     return ok;
   }
 
+  // Not used by RRTConnect; conservative: on failure the start is the last valid state.
+  bool checkMotion(const ob::State* s1, const ob::State* s2,
+                   std::pair<ob::State*, double>& last_valid) const override {
+    if (checkMotion(s1, s2)) return true;
+    if (last_valid.first != nullptr) si_->copyState(last_valid.first, s1);
+    last_valid.second = 0.0;
+    return false;
+  }
+
  private:
-  double step_me_;
+  const Fixture& f_;
+  mutable std::vector<sim::CollisionSphere> scratch_;
 };
 
 struct PairResult {
   double interp_ms = 0.0, rrt_ms = 0.0;            // medians over the repeats
   bool interp_solved = false, rrt_solved = false;  // RRTConnect: every solve succeeded
+  // View selection's fallback where the straight path is blocked (only tried there).
+  double lattice_ms = 0.0;
+  bool lattice_solved = false;
+  double lattice_path_over_straight = 0.0;
   double rrt_path_over_straight = 0.0;  // RRTConnect's path length / the straight distance
   int rrt_segments = 0, rrt_segments_refuted = 0;  // re-planned by the interpolation planner
 };
@@ -396,7 +397,7 @@ std::vector<PairResult> compare_planners(const Fixture& f) {
   og::SimpleSetup ss(space);
   const ob::SpaceInformationPtr& si = ss.getSpaceInformation();
   ss.setStateValidityChecker(std::make_shared<MapValidityChecker>(si, f));
-  si->setMotionValidator(std::make_shared<VoxelStepMotionValidator>(si, f.queries->voxel_size_m()));
+  si->setMotionValidator(std::make_shared<InterpolationMotionValidator>(si, f));
   ss.setPlanner(std::make_shared<og::RRTConnect>(si));
   ss.setup();
 
@@ -413,6 +414,19 @@ std::vector<PairResult> compare_planners(const Fixture& f) {
       interp.push_back(ms_since(t0));
     }
     res.interp_ms = median(interp);
+    if (!res.interp_solved) {
+      vs::LatticePathPlanner lattice(f.config.view_selection.path_planner);
+      std::vector<double> ms;
+      for (int rep = 0; rep < kInterpRepeats; ++rep) {
+        lattice.forget_map();  // as at the start of each update: the node cache is cold
+        const auto t0 = Clock::now();
+        const vs::PathResult path = lattice.plan(f.start(), p.goal, *f.robot, *f.queries);
+        ms.push_back(ms_since(t0));
+        res.lattice_solved = path.status == vs::PathStatus::kFound;
+        res.lattice_path_over_straight = path.length_me / p.distance_me;
+      }
+      res.lattice_ms = median(ms);
+    }
 
     to_state(p.goal, goal.get());
     if (!checked_metric) {
@@ -494,8 +508,19 @@ void print_summary() {
   // Planners.
   const std::vector<PairResult> results = compare_planners(f);
   std::vector<double> interp_all, interp_both, rrt_both, rrt_solved_ms, rrt_detour;
+  std::vector<double> lattice_tried, lattice_both, rrt_lattice_both, lattice_detour;
   int interp_solved = 0, rrt_solved = 0, rrt_rescued = 0, segments = 0, refuted = 0;
+  int lattice_solved = 0;
   for (const PairResult& r : results) {
+    if (!r.interp_solved) {
+      lattice_tried.push_back(r.lattice_ms);
+      lattice_solved += r.lattice_solved;
+      if (r.lattice_solved) lattice_detour.push_back(r.lattice_path_over_straight);
+      if (r.lattice_solved && r.rrt_solved) {
+        lattice_both.push_back(r.lattice_ms);
+        rrt_lattice_both.push_back(r.rrt_ms);
+      }
+    }
     segments += r.rrt_segments;
     refuted += r.rrt_segments_refuted;
     interp_all.push_back(r.interp_ms);
@@ -525,6 +550,8 @@ void print_summary() {
       results.size(), interp_solved, rrt_solved, rrt_rescued, kRrtTimeLimitS);
   std::printf("RRTConnect paths: %d segments, %d refuted by the interpolation planner's check\n",
               segments, refuted);
+  std::printf("lattice path planner where interpolation failed: solved %d of %zu\n", lattice_solved,
+              lattice_tried.size());
   std::printf("summary: update_distance_to_cam_ms = %.3f\n", median(total));
   std::printf("summary: update_targets_ms = %.3f\n", median(targets));
   std::printf("summary: update_suggestion_ms = %.3f\n", median(suggestion));
@@ -552,6 +579,13 @@ void print_summary() {
   std::printf("summary: rrtconnect_solved_pairs = %d\n", rrt_solved);
   std::printf("summary: rrtconnect_over_interp_ratio = %.1f\n",
               interp_both.empty() ? 0.0 : median(rrt_both) / median(interp_both));
+  // The lattice path planner (view selection's fallback) on the pairs where the straight path is
+  // blocked; its ratio over the pairs of those that both it and RRTConnect solved.
+  std::printf("summary: lattice_plan_ms = %.3f\n", median(lattice_tried));
+  std::printf("summary: lattice_solved_pairs = %d\n", lattice_solved);
+  std::printf("summary: lattice_path_over_straight_ratio = %.2f\n", median(lattice_detour));
+  std::printf("summary: rrtconnect_over_lattice_ratio = %.2f\n",
+              lattice_both.empty() ? 0.0 : median(rrt_lattice_both) / median(lattice_both));
 }
 
 }  // namespace
