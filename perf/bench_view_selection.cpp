@@ -4,7 +4,7 @@
 //
 // The snapshot: the real closed loop (config/simenv1_free_flyer.yaml: distance-to-cam, stepped
 // executor) with modeled timing, so that it is the same map on every run, stopped after
-// kIterations mapping iterations. That is the representative case: about a third of the surface
+// kIterations mapping iterations. That is the representative case: under 40 % of the surface
 // observed and the map still full of frontier (a completed map has almost none, and an update on
 // it is cheap). The start configuration is where the closed loop left the robot.
 //
