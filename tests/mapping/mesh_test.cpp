@@ -277,8 +277,8 @@ TEST(Mesh, TableSeenFromAboveHasFrontierUnderItsEdge) {
 
 // A 4 cm table top at 2 cm voxels with a 2-voxel truncation, seen from above and carved below by
 // rays that pass under it from the side: the field crosses zero at the underside although no ray
-// measured it. With unmeasured_jump_voxels that crossing is frontier until a view from below
-// measures it; without, it is surface from the start.
+// measured it. With unmeasured_surfaces_are_frontier that crossing is frontier until a view from
+// below measures it; without, it is surface from the start.
 TEST(Mesh, UnderSideOfAThinTopIsFrontierUntilMeasured) {
   const Vec3 top_lo(-0.3, -0.3, 0.70), top_hi(0.3, 0.3, 0.74);
   const auto scene = [&](const Vec3& o, const Vec3& d) {
@@ -304,11 +304,11 @@ TEST(Mesh, UnderSideOfAThinTopIsFrontierUntilMeasured) {
     }
     return n;
   };
-  for (const double jump : {0.0, 2.5}) {
+  for (const bool unmeasured : {false, true}) {
     MapConfig c;
     c.voxel_size_m = 0.02;
     c.truncation_voxels = 2;
-    c.unmeasured_jump_voxels = jump;
+    c.unmeasured_surfaces_are_frontier = unmeasured;
     c.bounds_m = {Vec3(-1.5, -1.0, -0.1), Vec3(1.5, 1.0, 1.7)};
     c.threads = 2;
     TsdfMap map(c);
@@ -316,8 +316,8 @@ TEST(Mesh, UnderSideOfAThinTopIsFrontierUntilMeasured) {
     ASSERT_TRUE(map.integrate(side).ok());
     IncrementalMesher mesher;
     const auto seen = underside(mesher.update(map.snapshot()));
-    EXPECT_EQ(seen, underside(mesh_whole_map(map.snapshot()))) << jump;
-    if (jump == 0.0) {
+    EXPECT_EQ(seen, underside(mesh_whole_map(map.snapshot()))) << unmeasured;
+    if (!unmeasured) {
       EXPECT_EQ(seen.first, 0u);
       EXPECT_GT(seen.second, 100u);
       continue;

@@ -27,11 +27,6 @@ void MapConfig::validate() const {
   require(std::isfinite(max_integration_range_m) && max_integration_range_m > 0.0,
           "max_integration_range_m: expected a value > 0 m");
   require(threads >= 0 && threads <= 1024, "threads: expected a value in [0, 1024]");
-  require(
-      std::isfinite(unmeasured_jump_voxels) &&
-          (unmeasured_jump_voxels == 0.0 ||
-           (unmeasured_jump_voxels >= 1.0 && unmeasured_jump_voxels <= 2.0 * truncation_voxels)),
-      "unmeasured_jump_voxels: expected 0 (off) or a value in [1, 2 * truncation_voxels]");
 }
 
 MapConfig read_map_config(YamlReader& reader) {
@@ -44,7 +39,7 @@ MapConfig read_map_config(YamlReader& reader) {
   reader.read("max_integration_range_m", c.max_integration_range_m, Range::positive());
   reader.read("threads", c.threads, Range{0.0, 1024.0});
   reader.read("integrate_color", c.integrate_color);
-  reader.read("unmeasured_jump_voxels", c.unmeasured_jump_voxels, Range{0.0, 64.0});
+  reader.read("unmeasured_surfaces_are_frontier", c.unmeasured_surfaces_are_frontier);
   reader.finish();
   if (!(c.bounds_m.max_m.array() > c.bounds_m.min_m.array()).all())
     reader.fail("bounds_max_m", "a point greater than bounds_min_m on every axis");

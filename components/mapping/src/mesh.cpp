@@ -135,7 +135,7 @@ bool build_piece(const MapSnapshot& snap, const BlockIndex& B, IncrementalMesher
   if (!any_block) return false;
   const float trunc = snap.truncation_m();
   const float vs = snap.voxel_size_m();
-  const float max_jump = static_cast<float>(snap.config().unmeasured_jump_voxels) * vs;
+  const bool unmeasured = snap.config().unmeasured_surfaces_are_frontier;
   constexpr std::uint16_t kAllNeg = (1u << kG) - 1;
   // Gather row by row: 8 voxels from one block (or none), the 9th from its +x neighbour.
   std::uint16_t rows_or = 0, rows_and = kAllNeg;
@@ -206,7 +206,7 @@ bool build_piece(const MapSnapshot& snap, const BlockIndex& B, IncrementalMesher
             const detail::McEdge& e = edges[mc.triangles[t][k]];
             const int ga = base + kCornerOffset[e.corner_a];
             const int gb = base + kCornerOffset[e.corner_b];
-            frontier |= frontier_edge(S.vox[ga], S.vox[gb], S.val[ga], S.val[gb], max_jump);
+            frontier |= frontier_edge(S.vox[ga], S.vox[gb], S.val[ga], unmeasured);
           }
           if (frontier && !inside) continue;
           std::array<std::uint16_t, 3> tri;
@@ -283,7 +283,7 @@ BoundsTest bounds_test(const MapConfig& config) {
 
 bool same_grid(const MapConfig& a, const MapConfig& b) {
   return a.voxel_size_m == b.voxel_size_m && a.truncation_voxels == b.truncation_voxels &&
-         a.unmeasured_jump_voxels == b.unmeasured_jump_voxels &&
+         a.unmeasured_surfaces_are_frontier == b.unmeasured_surfaces_are_frontier &&
          a.bounds_m.min_m == b.bounds_m.min_m && a.bounds_m.max_m == b.bounds_m.max_m;
 }
 
@@ -312,7 +312,7 @@ const LabeledMesh& IncrementalMesher::update(const MapSnapshot& snapshot) {
           const TsdfVoxel& a = old->voxels[i];
           const TsdfVoxel& b = e.block->voxels[i];
           same = (a.weight > 0.0f) == (b.weight > 0.0f) && a.sdf_m == b.sdf_m &&
-                 a.color == b.color && a.reserved == b.reserved;
+                 a.color == b.color && a.flags == b.flags;
         }
         if (same) return;
       }
@@ -670,7 +670,7 @@ LabeledMesh mesh_whole_map(const MapSnapshot& snapshot) {
   const auto deltas = corner_deltas();
   const float trunc = snapshot.truncation_m();
   const float vs = snapshot.voxel_size_m();
-  const float max_jump = static_cast<float>(snapshot.config().unmeasured_jump_voxels) * vs;
+  const bool unmeasured = snapshot.config().unmeasured_surfaces_are_frontier;
   const BoundsTest bounds = bounds_test(snapshot.config());
   std::unordered_map<std::uint64_t, std::uint32_t> vertex_of_edge;
   for (const BlockIndex& B : sorted) {
@@ -691,8 +691,8 @@ LabeledMesh mesh_whole_map(const MapSnapshot& snapshot) {
             bool frontier = false;
             for (int k = 0; k < 3; ++k) {
               const detail::McEdge& e = edges[mc.triangles[t][k]];
-              frontier |= frontier_edge(vox[e.corner_a], vox[e.corner_b], val[e.corner_a],
-                                        val[e.corner_b], max_jump);
+              frontier |=
+                  frontier_edge(vox[e.corner_a], vox[e.corner_b], val[e.corner_a], unmeasured);
             }
             if (frontier && !bounds.cube_inside(cube)) continue;
             std::array<std::uint32_t, 3> tri;

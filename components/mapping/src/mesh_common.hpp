@@ -13,7 +13,6 @@ namespace vantage::mapping::detail {
 
 inline constexpr Rgb8 kFrontierGreen = {0, 255, 0};
 inline constexpr Rgb8 kUncoloredGray = {170, 170, 170};
-inline constexpr std::uint8_t kVoxelHasColor = 1;
 
 // Field value meshed: sdf for observed voxels, -truncation for unseen (or missing) ones.
 inline float field_value(const TsdfVoxel* v, float trunc) {
@@ -22,13 +21,16 @@ inline float field_value(const TsdfVoxel* v, float trunc) {
 inline bool observed(const TsdfVoxel* v) {
   return v && v->weight > 0.0f;
 }
-// Whether the crossing on the grid edge between voxels a and b (field values va, vb) is frontier:
-// an unseen end, or (max_jump_m > 0) a jump of the field larger than max_jump_m, a surface not
-// measured from its free side (MapConfig::unmeasured_jump_voxels).
-inline bool frontier_edge(const TsdfVoxel* a, const TsdfVoxel* b, float va, float vb,
-                          float max_jump_m) {
+// Whether the crossing on the grid edge between voxels a and b (field values va, vb of opposite
+// signs) is frontier: an unseen end, or (when `unmeasured_is_frontier`) a positive end that no
+// ray saw in front of a measured surface (kVoxelFrontBand): a crossing inferred from views
+// elsewhere (MapConfig::unmeasured_surfaces_are_frontier).
+inline bool frontier_edge(const TsdfVoxel* a, const TsdfVoxel* b, float va,
+                          bool unmeasured_is_frontier) {
   if (!observed(a) || !observed(b)) return true;
-  return max_jump_m > 0.0f && (va > vb ? va - vb : vb - va) > max_jump_m;
+  if (!unmeasured_is_frontier) return false;
+  const TsdfVoxel* positive = va > 0.0f ? a : b;
+  return !(positive->flags & kVoxelFrontBand);
 }
 
 // The vertex on the grid edge from voxel a (global index) along `axis`, where the field goes from
@@ -43,7 +45,7 @@ inline Eigen::Vector3f edge_vertex(const VoxelIndex& a, int axis, float va, floa
 
 inline Rgb8 edge_color(const TsdfVoxel* a, const TsdfVoxel* b, float va, float vb) {
   if (!observed(a) || !observed(b)) return kFrontierGreen;
-  const bool ca = a->reserved & kVoxelHasColor, cb = b->reserved & kVoxelHasColor;
+  const bool ca = a->flags & kVoxelHasColor, cb = b->flags & kVoxelHasColor;
   if (!ca && !cb) return kUncoloredGray;
   if (!ca) return b->color;
   if (!cb) return a->color;

@@ -11,7 +11,6 @@ namespace vantage::mapping {
 
 namespace {
 constexpr int kTilePx = 16;
-constexpr std::uint8_t kHasColor = 1;
 }  // namespace
 
 std::string_view to_string(IntegrationStatus status) {
@@ -178,15 +177,16 @@ bool integrate_block(const FrameParams& P, const BlockIndex& b, TsdfBlock& blk) 
           }
         } else {
           // Band observation.
+          if (sdf > 0.0f) vox->flags |= kVoxelFrontBand;
           vox->sdf_m = (vox->sdf_m * w + sdf) / (w + 1.0f);
           vox->weight = std::min(w + 1.0f, max_w);
           if constexpr (kColor) {
             const std::array<std::uint8_t, 3>& c = P.color[pix];
-            const float cw = (vox->reserved & kHasColor) ? std::min(w, max_w) : 0.0f;
+            const float cw = (vox->flags & kVoxelHasColor) ? std::min(w, max_w) : 0.0f;
             for (int k = 0; k < 3; ++k)
               vox->color[k] =
                   static_cast<std::uint8_t>((vox->color[k] * cw + c[k]) / (cw + 1.0f) + 0.5f);
-            vox->reserved |= kHasColor;
+            vox->flags |= kVoxelHasColor;
           }
           changed = true;
         }

@@ -25,13 +25,12 @@ struct MapConfig {
   int threads = 0;
   // Whether voxel colors are integrated when a frame carries color.
   bool integrate_color = true;
-  // A zero crossing between two observed voxels whose distances differ by more than this many
-  // voxels was not measured from its free side: a consistent distance field changes by at most
-  // one voxel per voxel, and the free voxel holds the truncation (no surface measured near it)
-  // while the other holds the band behind a surface seen from elsewhere (a thin table top seen
-  // from above, carved below by rays passing under it). Such crossings are meshed as frontier,
-  // so that view selection goes to measure them. 0 disables (only unseen voxels make frontier).
-  double unmeasured_jump_voxels = 0.0;
+  // Mesh as frontier the zero crossings that no ray measured from their free side: the free
+  // voxel next to the crossing never lay in front of a measured surface (kVoxelFrontBand), the
+  // other holds the band behind a surface seen from elsewhere (a thin table top seen from
+  // above, carved below by rays passing under it). View selection then goes to measure them.
+  // Off: only unseen voxels make frontier (the paper's definition).
+  bool unmeasured_surfaces_are_frontier = false;
 
   float truncation_m() const { return static_cast<float>(truncation_voxels * voxel_size_m); }
   double block_size_m() const { return 8.0 * voxel_size_m; }

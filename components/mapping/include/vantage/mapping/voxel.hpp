@@ -30,7 +30,7 @@ struct TsdfVoxel {
   float sdf_m = 0.0f;   // truncated signed distance, metres (see states above)
   float weight = 0.0f;  // accumulated observation weight; 0 = unseen
   std::array<std::uint8_t, 3> color = {0, 0, 0};
-  std::uint8_t reserved = 0;
+  std::uint8_t flags = 0;  // kVoxelHasColor | kVoxelFrontBand
 
   VoxelState state(float truncation_m) const {
     if (weight <= 0.0f) return VoxelState::kUnseen;
@@ -38,6 +38,13 @@ struct TsdfVoxel {
   }
 };
 static_assert(sizeof(TsdfVoxel) == 12);
+
+// TsdfVoxel::flags.
+inline constexpr std::uint8_t kVoxelHasColor = 1;  // `color` holds an observed color
+// Some ray measured a surface less than the truncation distance behind this voxel: a zero
+// crossing next to it on its positive side was measured from this side. Without it, a crossing
+// comes from combining views from elsewhere (a thin top seen from above, carved below).
+inline constexpr std::uint8_t kVoxelFrontBand = 2;
 
 // Integer index of a block (or of a voxel, in global voxel coordinates).
 struct Index3 {

@@ -21,8 +21,8 @@ class MapQueries {
   // True when the map has no observation of the voxel containing p (or p is outside the map).
   virtual bool is_unseen(const Vec3& p_W) const = 0;
   // True when p lies on a surface that the map holds but never measured from the side n_W
-  // points to (mapping::MapConfig::unmeasured_jump_voxels): frontier although nothing near it is
-  // unseen. Maps without that notion keep the default.
+  // points to (mapping::MapConfig::unmeasured_surfaces_are_frontier): frontier although nothing
+  // near it is unseen. Maps without that notion keep the default.
   virtual bool is_unmeasured_surface(const Vec3& /*p_W*/, const Vec3& /*n_W*/) const {
     return false;
   }

@@ -19,14 +19,12 @@ class SnapshotQueries final : public MapQueries {
     return snapshot_->state_at(p_W) == mapping::VoxelState::kUnseen;
   }
   bool is_unmeasured_surface(const Vec3& p_W, const Vec3& n_W) const override {
+    if (!snapshot_->config().unmeasured_surfaces_are_frontier) return false;
     const double vs = snapshot_->voxel_size_m();
-    const double max_jump = snapshot_->config().unmeasured_jump_voxels * vs;
-    if (max_jump <= 0.0) return false;
-    const mapping::TsdfVoxel* front =
-        snapshot_->voxel(snapshot_->voxel_index(p_W + 0.5 * vs * n_W));
-    const mapping::TsdfVoxel* back = snapshot_->voxel(snapshot_->voxel_index(p_W - 0.5 * vs * n_W));
+    const auto* front = snapshot_->voxel(snapshot_->voxel_index(p_W + 0.5 * vs * n_W));
+    const auto* back = snapshot_->voxel(snapshot_->voxel_index(p_W - 0.5 * vs * n_W));
     return front && back && front->weight > 0.0f && back->weight > 0.0f && front->sdf_m > 0.0f &&
-           back->sdf_m < 0.0f && front->sdf_m - back->sdf_m > max_jump;
+           back->sdf_m < 0.0f && !(front->flags & mapping::kVoxelFrontBand);
   }
   bool is_ball_free(const Vec3& center_W, double radius_m) const override {
     return snapshot_->is_ball_free(center_W, radius_m);
