@@ -90,6 +90,28 @@ TEST(YamlReaderTest, SequenceOfMappingsHasIndexedPaths) {
   EXPECT_NE(msg.find("s.yaml:3: objects[1].sise"), std::string::npos) << msg;
 }
 
+TEST(YamlReaderTest, ListsOfStringsAndIntegersWithElementLocations) {
+  auto r = YamlReader::from_string(
+      "names: [a, b]\nseeds:\n  - 1\n  - 7\nbad_names: [a, [b]]\nbad_seeds: [1, -2]\n", "l.yaml");
+  std::vector<std::string> names, bad_names;
+  std::vector<std::uint64_t> seeds, bad_seeds;
+  EXPECT_TRUE(r.read("names", names));
+  EXPECT_TRUE(r.read("seeds", seeds));
+  EXPECT_EQ(names, (std::vector<std::string>{"a", "b"}));
+  EXPECT_EQ(seeds, (std::vector<std::uint64_t>{1, 7}));
+  EXPECT_EQ(r.where("seeds", 1), "l.yaml:4: seeds[1]");
+  EXPECT_EQ(r.where("names"), "l.yaml:1: names");
+  EXPECT_NE(error_of([&] {
+              r.read("bad_names", bad_names);
+            }).find("l.yaml:5: bad_names: expected a list of non-empty strings"),
+            std::string::npos);
+  EXPECT_NE(error_of([&] {
+              r.read("bad_seeds", bad_seeds);
+            }).find("l.yaml:6: bad_seeds: expected a list of non-negative integers"),
+            std::string::npos);
+  EXPECT_TRUE(bad_seeds.empty());
+}
+
 TEST(YamlReaderTest, MissingAndCorruptFiles) {
   EXPECT_NE(error_of([] {
               YamlReader::from_file("/nonexistent/x.yaml");

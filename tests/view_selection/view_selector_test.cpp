@@ -155,5 +155,23 @@ TEST_F(ViewSelectorTest, UnknownValuationNamesTheChoices) {
   }
 }
 
+TEST_F(ViewSelectorTest, CheckNameThrowsWhatCreateThrows) {
+  const ValuationRegistry& registry = ValuationRegistry::instance();
+  EXPECT_NO_THROW(registry.check_name("distance-to-cam"));
+  std::string created, checked;
+  try {
+    (void)registry.create("nope", {});
+  } catch (const std::invalid_argument& e) {
+    created = e.what();
+  }
+  try {
+    registry.check_name("nope");
+  } catch (const std::invalid_argument& e) {
+    checked = e.what();
+  }
+  EXPECT_FALSE(checked.empty());
+  EXPECT_EQ(created, checked);
+}
+
 }  // namespace
 }  // namespace vantage::view_selection

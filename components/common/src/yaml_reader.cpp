@@ -52,6 +52,22 @@ YAML::Node without_marks(const YAML::Node& n) {
   return YAML::Node();
 }
 
+bool decode_uint64(const YAML::Node& n, std::uint64_t& value) {
+  unsigned long long v = 0;
+  if (!n.IsScalar() || n.Scalar().starts_with('-') ||
+      !YAML::convert<unsigned long long>::decode(n, v)) {
+    return false;
+  }
+  value = v;
+  return true;
+}
+
+bool decode_string(const YAML::Node& n, std::string& value) {
+  if (!n.IsScalar() || n.Scalar().empty()) return false;
+  value = n.Scalar();
+  return true;
+}
+
 }  // namespace
 
 YamlReader YamlReader::from_file(const std::filesystem::path& file) {
@@ -102,10 +118,23 @@ std::string YamlReader::full_key(std::string_view key) const {
 void YamlReader::fail(std::string_view key, std::string_view expected) const {
   const YAML::Node& n = node_;
   const YAML::Node value = n[std::string(key)];
-  std::string msg = (value ? location(value) : location(node_)) + ": " + full_key(key) +
-                    ": expected " + std::string(expected);
+  std::string msg = where(key) + ": expected " + std::string(expected);
   if (value) msg += ", got " + scalar_text(value);
   throw ConfigError(msg);
+}
+
+std::string YamlReader::where(std::string_view key) const {
+  const YAML::Node& n = node_;
+  const YAML::Node value = n[std::string(key)];
+  return (value ? location(value) : location(node_)) + ": " + full_key(key);
+}
+
+std::string YamlReader::where(std::string_view key, std::size_t index) const {
+  const YAML::Node& n = node_;
+  const YAML::Node list = n[std::string(key)];
+  const YAML::Node element = list && list.IsSequence() && index < list.size() ? list[index] : list;
+  return (element ? location(element) : location(node_)) + ": " + full_key(key) + "[" +
+         std::to_string(index) + "]";
 }
 
 void YamlReader::fail_here(std::string_view expected) const {
@@ -140,12 +169,7 @@ bool YamlReader::read(std::string_view key, int& value, Range range) {
 bool YamlReader::read(std::string_view key, std::uint64_t& value) {
   const YAML::Node n = get(key);
   if (!n) return false;
-  unsigned long long v = 0;
-  if (!n.IsScalar() || n.Scalar().starts_with('-') ||
-      !YAML::convert<unsigned long long>::decode(n, v)) {
-    fail(key, "a non-negative integer");
-  }
-  value = v;
+  if (!decode_uint64(n, value)) fail(key, "a non-negative integer");
   return true;
 }
 
@@ -161,8 +185,7 @@ bool YamlReader::read(std::string_view key, bool& value) {
 bool YamlReader::read(std::string_view key, std::string& value) {
   const YAML::Node n = get(key);
   if (!n) return false;
-  if (!n.IsScalar() || n.Scalar().empty()) fail(key, "a non-empty string");
-  value = n.Scalar();
+  if (!decode_string(n, value)) fail(key, "a non-empty string");
   return true;
 }
 
@@ -192,6 +215,36 @@ bool YamlReader::read(std::string_view key, std::vector<double>& value, Range ra
     out.push_back(v);
   }
   value = std::move(out);
+  return true;
+}
+
+namespace {
+
+// A list whose every element `decode` accepts; false (value untouched) when it is not one.
+template <class T, class Decode>
+bool decode_list(const YAML::Node& n, std::vector<T>& value, Decode decode) {
+  if (!n.IsSequence()) return false;
+  std::vector<T> out(n.size());
+  for (std::size_t i = 0; i < n.size(); ++i) {
+    if (!decode(n[i], out[i])) return false;
+  }
+  value = std::move(out);
+  return true;
+}
+
+}  // namespace
+
+bool YamlReader::read(std::string_view key, std::vector<std::string>& value) {
+  const YAML::Node n = get(key);
+  if (!n) return false;
+  if (!decode_list(n, value, decode_string)) fail(key, "a list of non-empty strings");
+  return true;
+}
+
+bool YamlReader::read(std::string_view key, std::vector<std::uint64_t>& value) {
+  const YAML::Node n = get(key);
+  if (!n) return false;
+  if (!decode_list(n, value, decode_uint64)) fail(key, "a list of non-negative integers");
   return true;
 }
 

@@ -74,6 +74,14 @@ std::unique_ptr<Valuation> ValuationRegistry::create(const std::string& name,
   for (const auto& [n, f] : factories_) {
     if (n == name) return f(setup);
   }
+  check_name(name);  // throws: `name` is not registered
+  return nullptr;
+}
+
+void ValuationRegistry::check_name(const std::string& name) const {
+  for (const auto& [n, f] : factories_) {
+    if (n == name) return;
+  }
   std::string list;
   for (const auto& n : names()) list += (list.empty() ? "" : " | ") + n;
   throw std::invalid_argument("unknown valuation '" + name + "' (expected one of " + list + ")");

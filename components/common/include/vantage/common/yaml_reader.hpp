@@ -57,6 +57,9 @@ class YamlReader {
   bool read(std::string_view key, std::string& value);
   bool read(std::string_view key, Vec3& value, Range range = {});
   bool read(std::string_view key, std::vector<double>& value, Range range = {});
+  // Lists of non-empty strings and of non-negative integers (names, seeds).
+  bool read(std::string_view key, std::vector<std::string>& value);
+  bool read(std::string_view key, std::vector<std::uint64_t>& value);
   // A string that must be one of `choices`.
   bool read_choice(std::string_view key, std::string& value,
                    const std::vector<std::string>& choices);
@@ -81,6 +84,11 @@ class YamlReader {
   [[noreturn]] void fail(std::string_view key, std::string_view expected) const;
   // Same, for this mapping itself.
   [[noreturn]] void fail_here(std::string_view expected) const;
+
+  // "<file>:<line>: <path.key>" of the value at `key`, or of element `index` of the list there
+  // ("...: <path.key>[index]"): for messages about values checked after they were read.
+  std::string where(std::string_view key) const;
+  std::string where(std::string_view key, std::size_t index) const;
 
   const std::string& file() const { return file_; }
   const std::string& key_path() const { return path_; }

@@ -73,6 +73,9 @@ class ValuationRegistry {
   void add(const std::string& name, ValuationFactory factory);
   // Throws std::invalid_argument "unknown valuation 'x' (expected one of a | b)".
   std::unique_ptr<Valuation> create(const std::string& name, const ValuationSetup& setup) const;
+  // Throws what create() throws for an unknown name, without creating anything (for validating
+  // configs before a run starts).
+  void check_name(const std::string& name) const;
   std::vector<std::string> names() const;
 
  private:
