@@ -244,16 +244,26 @@ class MonitorComponent final : public runtime::Component {
   TelemetrySink telemetry_;
 };
 
+// The map config of a run: the config's, inside the scene's bounds; validated, like the camera.
+mapping::MapConfig checked_map_config(const RunConfig& config, const sim::Scene& scene) {
+  mapping::MapConfig map_config = config.map;
+  map_config.bounds_m = scene.bounds;
+  map_config.validate();
+  config.camera.validate();
+  return map_config;
+}
+
 }  // namespace
+
+void check_run_config(const RunConfig& config, const sim::Scene& scene) {
+  (void)checked_map_config(config, scene);
+}
 
 RunOutcome run_closed_loop(const RunConfig& config, const ProgressCallback& progress) {
   const auto wall_start = Clock::now();
   const sim::Scene scene = sim::load_scene(config.scene);
 
-  mapping::MapConfig map_config = config.map;
-  map_config.bounds_m = scene.bounds;
-  map_config.validate();
-  config.camera.validate();
+  const mapping::MapConfig map_config = checked_map_config(config, scene);
 
   sim::FreeFlyerConfig ff;
   ff.bounds = scene.bounds;

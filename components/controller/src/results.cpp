@@ -2,7 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <ctime>
 #include <iomanip>
+#include <iterator>
 #include <sstream>
 
 #include "vantage/common/file_io.hpp"
@@ -37,54 +39,82 @@ std::string num(double v) {
   return os.str();
 }
 
+// Text for an SVG element: the XML special characters escaped.
+std::string xml_text(const std::string& s) {
+  std::string out;
+  for (char c : s) {
+    switch (c) {
+      case '&':
+        out += "&amp;";
+        break;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      default:
+        out += c;
+    }
+  }
+  return out;
+}
+
 }  // namespace
+
+std::vector<MetricField> metric_fields(const Metrics& m) {
+  auto n = [](const char* key, double v) { return MetricField{key, num(v), false}; };
+  auto u = [](const char* key, std::uint64_t v) {
+    return MetricField{key, std::to_string(v), false};
+  };
+  auto t = [](const char* key, const std::string& v) { return MetricField{key, v, true}; };
+  return {t("config", m.config),
+          t("scene", m.scene),
+          t("valuation", m.valuation),
+          t("executor", m.executor),
+          u("seed", m.seed),
+          u("iterations", m.iterations),
+          n("runtime_virtual_s", m.runtime_virtual_s),
+          n("runtime_wall_s", m.runtime_wall_s),
+          n("distance_traveled_m", m.distance_traveled_m),
+          n("distance_traveled_me", m.distance_traveled_me),
+          u("view_targets", m.view_targets),
+          u("updates", m.updates),
+          u("plans_tried", m.plans_tried),
+          u("plans_succeeded", m.plans_succeeded),
+          u("plans_via_path", m.plans_via_path),
+          u("paths_gave_up", m.paths_gave_up),
+          u("paths_not_found", m.paths_not_found),
+          n("planning_success_rate", m.planning_success_rate),
+          n("avg_update_time_s", m.avg_update_time_s),
+          n("p99_update_time_s", m.p99_update_time_s),
+          n("surface_coverage", m.surface_coverage),
+          n("free_space_completeness", m.free_space_completeness),
+          u("frontier_triangles_remaining", m.frontier_triangles_remaining),
+          u("surface_triangles", m.surface_triangles),
+          u("rejected_reachability", m.rejected_reachability),
+          u("rejected_collision", m.rejected_collision),
+          u("rejected_visibility", m.rejected_visibility),
+          u("rejected_measurability", m.rejected_measurability),
+          u("targets_seen", m.targets_seen),
+          u("targets_unmeasurable", m.targets_unmeasurable),
+          t("terminated_because", m.terminated_because)};
+}
 
 std::string metrics_json(const Metrics& m) {
   std::ostringstream os;
   os << "{\n";
-  auto field = [&os, first = true](const char* key, const std::string& value) mutable {
-    os << (first ? "" : ",\n") << "  \"" << key << "\": " << value;
-    first = false;
-  };
-  field("config", json_string(m.config));
-  field("scene", json_string(m.scene));
-  field("valuation", json_string(m.valuation));
-  field("executor", json_string(m.executor));
-  field("seed", std::to_string(m.seed));
-  field("iterations", std::to_string(m.iterations));
-  field("runtime_virtual_s", num(m.runtime_virtual_s));
-  field("runtime_wall_s", num(m.runtime_wall_s));
-  field("distance_traveled_m", num(m.distance_traveled_m));
-  field("distance_traveled_me", num(m.distance_traveled_me));
-  field("view_targets", std::to_string(m.view_targets));
-  field("updates", std::to_string(m.updates));
-  field("plans_tried", std::to_string(m.plans_tried));
-  field("plans_succeeded", std::to_string(m.plans_succeeded));
-  field("plans_via_path", std::to_string(m.plans_via_path));
-  field("paths_gave_up", std::to_string(m.paths_gave_up));
-  field("paths_not_found", std::to_string(m.paths_not_found));
-  field("planning_success_rate", num(m.planning_success_rate));
-  field("avg_update_time_s", num(m.avg_update_time_s));
-  field("p99_update_time_s", num(m.p99_update_time_s));
-  field("surface_coverage", num(m.surface_coverage));
-  field("free_space_completeness", num(m.free_space_completeness));
-  field("frontier_triangles_remaining", std::to_string(m.frontier_triangles_remaining));
-  field("surface_triangles", std::to_string(m.surface_triangles));
-  field("rejected_reachability", std::to_string(m.rejected_reachability));
-  field("rejected_collision", std::to_string(m.rejected_collision));
-  field("rejected_visibility", std::to_string(m.rejected_visibility));
-  field("rejected_measurability", std::to_string(m.rejected_measurability));
-  field("targets_seen", std::to_string(m.targets_seen));
-  field("targets_unmeasurable", std::to_string(m.targets_unmeasurable));
-  field("terminated_because", json_string(m.terminated_because));
-  {
-    std::string by_object = "{";
-    for (const auto& [name, coverage] : m.coverage_by_object) {
-      by_object += (by_object.size() > 1 ? ", " : "") + json_string(name) + ": " + num(coverage);
-    }
-    field("coverage_by_object", by_object + "}");
+  for (const MetricField& f : metric_fields(m)) {
+    os << "  \"" << f.key << "\": " << (f.text ? json_string(f.value) : f.value) << ",\n";
   }
-  os << "\n}\n";
+  std::string by_object = "{";
+  for (const auto& [name, coverage] : m.coverage_by_object) {
+    by_object += (by_object.size() > 1 ? ", " : "") + json_string(name) + ": " + num(coverage);
+  }
+  os << "  \"coverage_by_object\": " << by_object << "}\n}\n";
   return os.str();
 }
 
@@ -121,19 +151,25 @@ std::string row_json(const SeriesRow& r) {
   return os.str();
 }
 
-std::string completeness_svg(const std::vector<SeriesRow>& rows, const std::string& title) {
+std::string fraction_plot_svg(const std::vector<PlotCurve>& curves, const std::string& title,
+                              const std::string& x_label) {
+  // Matplotlib's default cycle: distinct, readable on white.
+  static constexpr const char* kColors[] = {"#1f77b4", "#d62728", "#2ca02c", "#ff7f0e", "#9467bd",
+                                            "#8c564b", "#e377c2", "#7f7f7f", "#bcbd22", "#17becf"};
   const double w = 640, h = 400, left = 60, right = 20, top = 40, bottom = 50;
-  const double max_iter =
-      rows.empty() ? 1.0 : std::max<double>(1.0, static_cast<double>(rows.back().iteration));
-  auto x_of = [&](double it) { return left + (w - left - right) * it / max_iter; };
+  double max_x = 1.0;
+  for (const PlotCurve& c : curves) {
+    for (const auto& [x, y] : c.points_xy) max_x = std::max(max_x, x);
+  }
+  auto x_of = [&](double x) { return left + (w - left - right) * x / max_x; };
   auto y_of = [&](double f) { return top + (h - top - bottom) * (1.0 - f); };
   std::ostringstream os;
   os << std::fixed << std::setprecision(2);
   os << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << w << "\" height=\"" << h
      << "\" font-family=\"sans-serif\" font-size=\"12\">\n"
      << "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n"
-     << "<text x=\"" << w / 2 << "\" y=\"22\" text-anchor=\"middle\" font-size=\"14\">" << title
-     << "</text>\n";
+     << "<text x=\"" << w / 2 << "\" y=\"22\" text-anchor=\"middle\" font-size=\"14\">"
+     << xml_text(title) << "</text>\n";
   for (int i = 0; i <= 10; ++i) {
     const double f = i / 10.0;
     os << "<line x1=\"" << left << "\" x2=\"" << w - right << "\" y1=\"" << y_of(f) << "\" y2=\""
@@ -142,24 +178,37 @@ std::string completeness_svg(const std::vector<SeriesRow>& rows, const std::stri
        << "</text>\n";
   }
   for (int i = 0; i <= 5; ++i) {
-    const double it = max_iter * i / 5.0;
-    os << "<text x=\"" << x_of(it) << "\" y=\"" << h - bottom + 18 << "\" text-anchor=\"middle\">"
-       << std::setprecision(0) << it << std::setprecision(2) << "</text>\n";
+    const double x = max_x * i / 5.0;
+    os << "<text x=\"" << x_of(x) << "\" y=\"" << h - bottom + 18 << "\" text-anchor=\"middle\">"
+       << std::setprecision(0) << x << std::setprecision(2) << "</text>\n";
   }
   os << "<text x=\"" << (left + w - right) / 2 << "\" y=\"" << h - 12
-     << "\" text-anchor=\"middle\">mapping iteration</text>\n";
-  auto polyline = [&](auto value, const char* color) {
-    os << "<polyline fill=\"none\" stroke=\"" << color << "\" stroke-width=\"2\" points=\"";
-    for (const SeriesRow& r : rows) os << x_of(r.iteration) << ',' << y_of(value(r)) << ' ';
+     << "\" text-anchor=\"middle\">" << xml_text(x_label) << "</text>\n";
+  const std::size_t n_colors = std::size(kColors);
+  for (std::size_t i = 0; i < curves.size(); ++i) {
+    os << "<polyline fill=\"none\" stroke=\"" << kColors[i % n_colors]
+       << "\" stroke-width=\"2\" points=\"";
+    for (const auto& [x, y] : curves[i].points_xy) os << x_of(x) << ',' << y_of(y) << ' ';
     os << "\"/>\n";
-  };
-  polyline([](const SeriesRow& r) { return r.free_space_completeness; }, "#1f77b4");
-  polyline([](const SeriesRow& r) { return r.surface_coverage; }, "#d62728");
-  os << "<text x=\"" << left + 10 << "\" y=\"" << h - bottom - 30
-     << "\" fill=\"#1f77b4\">free-space completeness</text>\n"
-     << "<text x=\"" << left + 10 << "\" y=\"" << h - bottom - 14
-     << "\" fill=\"#d62728\">surface coverage</text>\n</svg>\n";
+  }
+  // The legend, bottom right (completeness curves rise from the left, that corner stays clear).
+  for (std::size_t i = 0; i < curves.size(); ++i) {
+    const double y = h - bottom - 14 - 16.0 * static_cast<double>(curves.size() - 1 - i);
+    os << "<text x=\"" << w - right - 10 << "\" y=\"" << y << "\" text-anchor=\"end\" fill=\""
+       << kColors[i % n_colors] << "\">" << xml_text(curves[i].label) << "</text>\n";
+  }
+  os << "</svg>\n";
   return os.str();
+}
+
+std::string completeness_svg(const std::vector<SeriesRow>& rows, const std::string& title) {
+  PlotCurve free{"free-space completeness", {}}, surface{"surface coverage", {}};
+  for (const SeriesRow& r : rows) {
+    const auto x = static_cast<double>(r.iteration);
+    free.points_xy.emplace_back(x, r.free_space_completeness);
+    surface.points_xy.emplace_back(x, r.surface_coverage);
+  }
+  return fraction_plot_svg({free, surface}, title, "mapping iteration");
 }
 
 void write_map_render(const std::filesystem::path& path, const mapping::LabeledMesh& mesh,
@@ -227,6 +276,15 @@ void write_results(const std::filesystem::path& dir, const RunOutcome& outcome) 
                                                              outcome.metrics.valuation + ")"));
   // Last: a metrics.json present means the run's results are complete.
   write_file_atomically(dir / "metrics.json", metrics_json(outcome.metrics));
+}
+
+std::filesystem::path timestamped_results_dir(const std::string& name) {
+  const std::time_t now = std::time(nullptr);
+  std::tm tm{};
+  gmtime_r(&now, &tm);
+  std::ostringstream os;
+  os << "results/" << name << "-" << std::put_time(&tm, "%Y%m%d-%H%M%S");
+  return os.str();
 }
 
 }  // namespace vantage::controller

@@ -1,10 +1,7 @@
 #include "vantage/controller/run_command.hpp"
 
-#include <chrono>
-#include <ctime>
 #include <iomanip>
 #include <iostream>
-#include <sstream>
 
 #include "vantage/common/yaml_reader.hpp"
 #include "vantage/controller/closed_loop.hpp"
@@ -12,19 +9,6 @@
 #include "vantage/runtime/stop_signal.hpp"
 
 namespace vantage::controller {
-
-namespace {
-
-std::filesystem::path default_out_dir(const std::string& name) {
-  const std::time_t now = std::time(nullptr);
-  std::tm tm{};
-  gmtime_r(&now, &tm);
-  std::ostringstream os;
-  os << "results/" << name << "-" << std::put_time(&tm, "%Y%m%d-%H%M%S");
-  return os.str();
-}
-
-}  // namespace
 
 int run_command(const RunCommandOptions& options, std::ostream& out, std::ostream& err) {
   RunConfig config;
@@ -35,7 +19,7 @@ int run_command(const RunCommandOptions& options, std::ostream& out, std::ostrea
     return 2;
   }
   const std::filesystem::path dir =
-      options.out_dir.empty() ? default_out_dir(config.name) : options.out_dir;
+      options.out_dir.empty() ? timestamped_results_dir(config.name) : options.out_dir;
 
   ProgressCallback progress;
   if (options.progress == ProgressStyle::kJsonl) {

@@ -20,6 +20,7 @@
 #include "vantage/mapping/mesh.hpp"
 #include "vantage/runtime/run_result.hpp"
 #include "vantage/sim/robot_model.hpp"
+#include "vantage/sim/scene.hpp"
 
 namespace vantage::controller {
 
@@ -94,5 +95,11 @@ using ProgressCallback = std::function<void(const SeriesRow&)>;
 // Loads the scene, builds the camera, the ground truth and the graph, runs to termination.
 // Throws ConfigError / std::runtime_error for bad input (before anything runs).
 RunOutcome run_closed_loop(const RunConfig& config, const ProgressCallback& progress = {});
+
+// The checks run_closed_loop makes on its input before it builds anything, given the run's scene
+// (sim::load_scene(config.scene)): the map config inside the scene's bounds and the camera are
+// valid. For validating many runs before the first one starts. Throws std::invalid_argument
+// ("MapConfig: ...", "camera.<key>: expected ...").
+void check_run_config(const RunConfig& config, const sim::Scene& scene);
 
 }  // namespace vantage::controller

@@ -7,14 +7,35 @@
 
 #include <filesystem>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "vantage/controller/closed_loop.hpp"
 #include "vantage/sim/scene.hpp"
 
 namespace vantage::controller {
 
+// One scalar figure of metrics.json: its key and its value as text (numbers in round-trip
+// precision; `text` marks strings, which are unquoted here).
+struct MetricField {
+  const char* key;
+  std::string value;
+  bool text = false;
+};
+// Every figure of metrics.json in file order, except coverage_by_object (a mapping).
+std::vector<MetricField> metric_fields(const Metrics& m);
 std::string metrics_json(const Metrics& m);
 std::string series_csv(const std::vector<SeriesRow>& rows);
+
+// A line plot of fractions in [0, 1] (y) over x >= 0: one colored polyline per curve, a legend
+// with the labels, x from 0 to the largest x of any curve.
+struct PlotCurve {
+  std::string label;
+  std::vector<std::pair<double, double>> points_xy;
+};
+std::string fraction_plot_svg(const std::vector<PlotCurve>& curves, const std::string& title,
+                              const std::string& x_label);
+// Free-space completeness and surface coverage over mapping iterations (one run).
 std::string completeness_svg(const std::vector<SeriesRow>& rows, const std::string& title);
 // The JSON object of one progress row (--jsonl).
 std::string row_json(const SeriesRow& row);
@@ -25,5 +46,8 @@ void write_map_render(const std::filesystem::path& path, const mapping::LabeledM
                       const Aabb& bounds, int width_px = 960, int height_px = 720);
 
 void write_results(const std::filesystem::path& dir, const RunOutcome& outcome);
+
+// results/<name>-<UTC date>-<UTC time>/, the default results folder of a command.
+std::filesystem::path timestamped_results_dir(const std::string& name);
 
 }  // namespace vantage::controller
