@@ -1,5 +1,6 @@
 vantage_add_library(controller
   SOURCES src/run_config.cpp src/closed_loop.cpp src/results.cpp src/run_command.cpp
+          src/experiment_suite.cpp src/experiment_report.cpp src/experiment_command.cpp
   PUBLIC_DEPS vantage::runtime vantage::sim vantage::mapping vantage::view_selection
               vantage::execution)
 if(VANTAGE_WITH_DDS)

@@ -1,3 +1,14 @@
 vantage_add_test(run_config_test SOURCES run_config_test.cpp DEPS vantage::controller)
 vantage_add_test(closed_loop_test SOURCES closed_loop_test.cpp DEPS vantage::controller)
 set_tests_properties(${closed_loop_test_TESTS} PROPERTIES TIMEOUT 900)
+vantage_add_test(experiment_suite_test SOURCES experiment_suite_test.cpp DEPS vantage::controller)
+vantage_add_test(experiment_report_test SOURCES experiment_report_test.cpp
+                 DEPS vantage::controller)
+vantage_add_test(experiment_command_test SOURCES experiment_command_test.cpp
+                 DEPS vantage::controller)
+# CI runs the smoke suite through the real binary, as a user would.
+add_test(NAME experiment_smoke_suite
+         COMMAND ${CMAKE_COMMAND} -DVANTAGE=$<TARGET_FILE:vantage>
+                 -DOUT=${CMAKE_CURRENT_BINARY_DIR}/experiment_smoke
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/experiment_smoke.cmake
+         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})

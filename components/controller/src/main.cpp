@@ -1,11 +1,13 @@
 // The `vantage` binary: the embedded robot controller's entry point.
 //   vantage run CONFIG.yaml [--set key=value]... [--out DIR] [--quiet | --jsonl]
+//   vantage experiment SUITE.yaml [--out DIR] [--jobs N]
 //   vantage render --scene FILE --pose x,y,z,roll,pitch,yaw --out DIR
 //   vantage telemetry [--topic T]... [--format text|jsonl] [--count N] [--timeout S]
 #include <CLI/CLI.hpp>
 
 #include <iostream>
 
+#include "vantage/controller/experiment_command.hpp"
 #include "vantage/controller/run_command.hpp"
 #include "vantage/sim/render_tool.hpp"
 #ifdef VANTAGE_WITH_DDS
@@ -25,6 +27,16 @@ int main(int argc, char** argv) {
   run_cmd->add_option("--out", out_dir, "results directory (default results/<config>-<time>)");
   auto* q = run_cmd->add_flag("--quiet", quiet, "print nothing while running");
   run_cmd->add_flag("--jsonl", jsonl, "print one JSON object per update")->excludes(q);
+
+  vantage::controller::ExperimentOptions experiment;
+  std::string experiment_out;
+  auto* experiment_cmd =
+      app.add_subcommand("experiment", "run a suite of closed loops, write the paper's tables");
+  experiment_cmd->add_option("suite", experiment.suite, "experiment suite (YAML)")->required();
+  experiment_cmd->add_option("--out", experiment_out,
+                             "results directory (default results/<suite>-<time>)");
+  experiment_cmd->add_option("--jobs", experiment.jobs, "runs at the same time (default 1)")
+      ->check(CLI::PositiveNumber);
 
   std::string scene, pose, render_out;
   auto* render_cmd = app.add_subcommand("render", "render a scene from a pose: depth, color, PNGs");
@@ -55,6 +67,10 @@ int main(int argc, char** argv) {
                    : jsonl ? vantage::controller::ProgressStyle::kJsonl
                            : vantage::controller::ProgressStyle::kStatusLine;
     return vantage::controller::run_command(run, std::cout, std::cerr);
+  }
+  if (*experiment_cmd) {
+    experiment.out_dir = experiment_out;
+    return vantage::controller::experiment_command(experiment, std::cout, std::cerr);
   }
   if (*render_cmd) return vantage::sim::render_command(scene, pose, render_out, std::cerr);
 #ifdef VANTAGE_WITH_DDS

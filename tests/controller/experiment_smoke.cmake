@@ -1,0 +1,23 @@
+# `vantage experiment config/experiments/smoke.yaml --out OUT` (run from the source tree), then
+# checks that it wrote the report with one runs.csv row per run of the suite.
+file(REMOVE_RECURSE "${OUT}")
+execute_process(COMMAND "${VANTAGE}" experiment config/experiments/smoke.yaml --out "${OUT}"
+                RESULT_VARIABLE rc)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "vantage experiment exited with ${rc}")
+endif()
+foreach(f table.md runs.csv completeness.svg)
+  if(NOT EXISTS "${OUT}/${f}")
+    message(FATAL_ERROR "vantage experiment did not write ${OUT}/${f}")
+  endif()
+endforeach()
+file(STRINGS "${OUT}/runs.csv" rows)
+list(LENGTH rows n)
+if(NOT n EQUAL 4)
+  message(FATAL_ERROR "runs.csv has ${n} lines, expected a header and 3 runs")
+endif()
+file(STRINGS "${OUT}/runs.csv" done REGEX ",done,")
+list(LENGTH done n_done)
+if(NOT n_done EQUAL 3)
+  message(FATAL_ERROR "runs.csv: ${n_done} of 3 runs done")
+endif()
