@@ -60,11 +60,12 @@ std::string progress_line(std::size_t done, std::size_t total, const RunRecord& 
     os << ": " << r.error;
   } else {
     const Metrics& m = r.metrics;
-    os << " (" << m.terminated_because << ")" << std::fixed << std::setprecision(1) << "  runtime "
-       << m.runtime_virtual_s << " s  distance " << m.distance_traveled_m << " m  targets "
-       << m.view_targets << "  planning " << std::setprecision(0) << 100.0 * m.planning_success_rate
-       << "%  update " << std::setprecision(4) << m.avg_update_time_s << " s  coverage "
-       << std::setprecision(3) << m.surface_coverage;
+    os << " (" << (r.status == RunRecordStatus::kDone ? m.terminated_because : "partial results")
+       << ")" << std::fixed << std::setprecision(1) << "  runtime " << m.runtime_virtual_s
+       << " s  distance " << m.distance_traveled_m << " m  targets " << m.view_targets
+       << "  planning " << std::setprecision(0) << 100.0 * m.planning_success_rate << "%  update "
+       << std::setprecision(4) << m.avg_update_time_s << " s  coverage " << std::setprecision(3)
+       << m.surface_coverage;
   }
   os << std::fixed << std::setprecision(1) << "  [wall " << wall_s << " s]\n";
   return os.str();
