@@ -125,6 +125,12 @@ TEST_F(TelemetryRunTest, EveryTopicArrivesAndAgreesWithTheResults) {
       EXPECT_EQ(a, b) << key;
     }
   }
+  // ... and the whole of it, every figure included.
+  std::string one_line;
+  for (const char c : metrics) {
+    if (c != '\n') one_line += c;
+  }
+  EXPECT_NE(summary.find("\"metrics\":" + one_line), std::string::npos) << summary;
 }
 
 TEST_F(TelemetryRunTest, PublishingWithoutSubscriberChangesNoResult) {

@@ -62,13 +62,14 @@ TEST(TelemetryFormat, JsonlUsesTheMetricsJsonKeys) {
   s.free_space_completeness = 0.875;
   s.frontier_triangles_remaining = 9;
   s.terminated_because = "no_frontier_left";
+  s.metrics_json = "{\n  \"iterations\": 12\n}\n";  // metrics.json, printed on one line
   EXPECT_EQ(format_jsonl(s),
             "{\"topic\":\"vantage/run_summary\",\"config\":\"a \\\"b\\\"\\\\c\\n\","
             "\"iterations\":12,\"runtime_virtual_s\":1.5,\"runtime_wall_s\":0.25,"
             "\"distance_traveled_m\":2,\"distance_traveled_me\":3,\"view_targets\":4,"
             "\"planning_success_rate\":0.5,\"avg_update_time_s\":0.125,\"surface_coverage\":0.75,"
             "\"free_space_completeness\":0.875,\"frontier_triangles_remaining\":9,"
-            "\"terminated_because\":\"no_frontier_left\"}");
+            "\"terminated_because\":\"no_frontier_left\",\"metrics\":{  \"iterations\": 12}}");
 }
 
 TEST(TelemetryFormat, NumbersReadBackToTheSameDouble) {

@@ -1,5 +1,7 @@
 #include "vantage/controller/closed_loop.hpp"
 
+#include "vantage/controller/results.hpp"
+
 #include <chrono>
 #include <stdexcept>
 
@@ -458,7 +460,8 @@ RunOutcome run_closed_loop(const RunConfig& config, const ProgressCallback& prog
                                         m.surface_coverage,
                                         m.free_space_completeness,
                                         m.frontier_triangles_remaining,
-                                        m.terminated_because};
+                                        m.terminated_because,
+                                        metrics_json(m)};
     hub->publish_run_summary(summary);
   }
 #endif

@@ -169,6 +169,7 @@ void to_dds(const RunSummarySample& s, vantage_RunSummary& d) {
   d.free_space_completeness = s.free_space_completeness;
   d.frontier_triangles_remaining = s.frontier_triangles_remaining;
   d.terminated_because = const_cast<char*>(s.terminated_because.c_str());
+  d.metrics_json = const_cast<char*>(s.metrics_json.c_str());
 }
 
 CameraPoseSample from_dds(const vantage_CameraPose& d) {
@@ -235,6 +236,7 @@ RunSummarySample from_dds(const vantage_RunSummary& d) {
   s.free_space_completeness = d.free_space_completeness;
   s.frontier_triangles_remaining = d.frontier_triangles_remaining;
   s.terminated_because = d.terminated_because != nullptr ? d.terminated_because : "";
+  s.metrics_json = d.metrics_json != nullptr ? d.metrics_json : "";
   return s;
 }
 

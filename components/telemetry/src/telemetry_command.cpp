@@ -69,6 +69,18 @@ void for_each_field(const ComponentTimingSample& s, F&& f) {
   f("ring_drops", s.ring_drops);
 }
 
+// JSON text printed as it is (an object in jsonl, after '=' in text), on one line.
+struct RawJson {
+  std::string_view text;
+};
+// JSON's line breaks are whitespace between tokens (its strings hold none): dropping them keeps
+// one sample per line.
+void append_one_line(std::string& out, std::string_view json) {
+  for (const char c : json) {
+    if (c != '\n' && c != '\r') out += c;
+  }
+}
+
 template <class F>
 void for_each_field(const RunSummarySample& s, F&& f) {
   f("config", std::string_view(s.config));
@@ -84,6 +96,7 @@ void for_each_field(const RunSummarySample& s, F&& f) {
   f("free_space_completeness", s.free_space_completeness);
   f("frontier_triangles_remaining", s.frontier_triangles_remaining);
   f("terminated_because", std::string_view(s.terminated_because));
+  f("metrics", RawJson{s.metrics_json});
 }
 
 template <class T>
@@ -149,6 +162,11 @@ struct JsonField {
     key(k);
     out += v ? "true" : "false";
   }
+  void operator()(std::string_view k, RawJson v) {
+    key(k);
+    if (v.text.empty()) out += "null";
+    append_one_line(out, v.text);
+  }
   void operator()(std::string_view k, std::string_view v) {
     key(k);
     append_json_string(out, v);
@@ -179,6 +197,10 @@ struct TextField {
   void operator()(std::string_view k, bool v) {
     key(k);
     out += v ? "true" : "false";
+  }
+  void operator()(std::string_view k, RawJson v) {
+    key(k);
+    append_one_line(out, v.text);
   }
   void operator()(std::string_view k, std::string_view v) {
     key(k);

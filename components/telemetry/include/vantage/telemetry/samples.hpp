@@ -132,6 +132,7 @@ struct RunSummarySample {
   double free_space_completeness = 0.0;
   std::uint64_t frontier_triangles_remaining = 0;
   std::string terminated_because;
+  std::string metrics_json;  // the run's whole metrics.json (JSON object text)
 
   friend bool operator==(const RunSummarySample&, const RunSummarySample&) = default;
 };
