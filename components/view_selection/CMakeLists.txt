@@ -1,4 +1,4 @@
 vantage_add_library(view_selection
-  SOURCES src/view_target.cpp src/valuation.cpp src/planner.cpp src/path_planner.cpp src/view_selector.cpp
-          src/view_selection_component.cpp
+  SOURCES src/view_target.cpp src/valuation.cpp src/free_space_grid.cpp src/planner.cpp
+          src/path_planner.cpp src/view_selector.cpp src/view_selection_component.cpp
   PUBLIC_DEPS vantage::common vantage::sim vantage::mapping vantage::runtime)

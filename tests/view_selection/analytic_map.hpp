@@ -15,6 +15,7 @@ class AnalyticMap final : public MapQueries {
   double voxel_m = 0.05;
 
   double voxel_size_m() const override { return voxel_m; }
+  Aabb bounds_m() const override { return known; }
   bool is_unseen(const Vec3& p) const override { return !known.contains(p); }
   bool free_point(const Vec3& p) const {
     if (!known.contains(p)) return false;

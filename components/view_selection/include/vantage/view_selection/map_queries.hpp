@@ -6,6 +6,9 @@
 // is const and may be called concurrently.
 #pragma once
 
+#include <memory>
+#include <vector>
+
 #include "vantage/common/geometry.hpp"
 
 namespace vantage::view_selection {
@@ -18,6 +21,8 @@ class MapQueries {
   virtual ~MapQueries() = default;
   // Edge length of a map voxel: the resolution that collision steps and bins use.
   virtual double voxel_size_m() const = 0;
+  // The box the map covers; everything outside it reads as unseen.
+  virtual Aabb bounds_m() const = 0;
   // True when the map has no observation of the voxel containing p (or p is outside the map).
   virtual bool is_unseen(const Vec3& p_W) const = 0;
   // True when p lies on a surface that the map holds but never measured from the side n_W
@@ -37,6 +42,18 @@ class MapQueries {
   // What the segment from `from_W` to `to_W` meets first: a seen surface (or the map's edge),
   // unseen space, or nothing (kClear: only known-free voxels).
   virtual SegmentHit cast_segment(const Vec3& from_W, const Vec3& to_W) const = 0;
+
+  // Change tracking, for caches kept across maps (e.g. FreeSpaceGrid's cell validity).
+  // A handle on this map's current state that stays valid while it is held (for an immutable
+  // snapshot, a cheap copy); nullptr when the map cannot be kept (then nothing is cached).
+  virtual std::shared_ptr<const MapQueries> retain() const { return nullptr; }
+  // Appends world boxes that together cover every voxel whose state may differ between `older`
+  // (a retain() of an earlier map) and this map. Returns false when that is unknown (another kind
+  // of map, another grid): then anything may have changed.
+  virtual bool changed_regions_since(const MapQueries& /*older*/,
+                                     std::vector<Aabb>& /*regions*/) const {
+    return false;
+  }
 };
 
 }  // namespace vantage::view_selection

@@ -2,7 +2,9 @@
 // Thread safety: immutable; holds the snapshot alive for as long as it exists.
 #pragma once
 
+#include <algorithm>
 #include <memory>
+#include <vector>
 
 #include "vantage/mapping/map_snapshot.hpp"
 #include "vantage/view_selection/map_queries.hpp"
@@ -15,6 +17,7 @@ class SnapshotQueries final : public MapQueries {
       : snapshot_(std::move(snapshot)) {}
 
   double voxel_size_m() const override { return snapshot_->voxel_size_m(); }
+  Aabb bounds_m() const override { return snapshot_->config().bounds_m; }
   bool is_unseen(const Vec3& p_W) const override {
     return snapshot_->state_at(p_W) == mapping::VoxelState::kUnseen;
   }
@@ -53,9 +56,39 @@ class SnapshotQueries final : public MapQueries {
     }
     return SegmentHit::kSurface;
   }
+  std::shared_ptr<const MapQueries> retain() const override {
+    return std::make_shared<SnapshotQueries>(snapshot_);
+  }
+  // The boxes of the blocks that differ (by pointer: the map copies a block before changing it)
+  // from an older snapshot on the same grid with the same initial carve.
+  bool changed_regions_since(const MapQueries& older, std::vector<Aabb>& regions) const override {
+    const auto* o = dynamic_cast<const SnapshotQueries*>(&older);
+    if (o == nullptr || !same_grid(*o->snapshot_, *snapshot_)) return false;
+    const double block_m = mapping::kBlockSide * snapshot_->config().voxel_size_m;
+    for (const mapping::BlockIndex& b : snapshot_->changed_blocks_since(*o->snapshot_)) {
+      const Vec3 lo(b.x * block_m, b.y * block_m, b.z * block_m);
+      regions.push_back({lo, lo + Vec3::Constant(block_m)});
+    }
+    return true;
+  }
   const mapping::MapSnapshot& snapshot() const { return *snapshot_; }
 
  private:
+  static bool same_grid(const mapping::MapSnapshot& a, const mapping::MapSnapshot& b) {
+    const mapping::MapConfig &ca = a.config(), &cb = b.config();
+    const mapping::FreeRegion &fa = a.initial_carve(), &fb = b.initial_carve();
+    auto same_box = [](const Aabb& x, const Aabb& y) {
+      return x.min_m == y.min_m && x.max_m == y.max_m;
+    };
+    return ca.voxel_size_m == cb.voxel_size_m && ca.truncation_voxels == cb.truncation_voxels &&
+           same_box(ca.bounds_m, cb.bounds_m) &&
+           std::equal(fa.boxes.begin(), fa.boxes.end(), fb.boxes.begin(), fb.boxes.end(),
+                      same_box) &&
+           std::equal(fa.spheres.begin(), fa.spheres.end(), fb.spheres.begin(), fb.spheres.end(),
+                      [](const mapping::Sphere& x, const mapping::Sphere& y) {
+                        return x.center_m == y.center_m && x.radius_m == y.radius_m;
+                      });
+  }
   std::shared_ptr<const mapping::MapSnapshot> snapshot_;
 };
 

@@ -1,0 +1,71 @@
+#include "vantage/view_selection/snapshot_queries.hpp"
+
+#include <gtest/gtest.h>
+
+#include "analytic_map.hpp"
+#include "small_world.hpp"
+
+namespace vantage::view_selection {
+namespace {
+
+bool inside_any(const std::vector<Aabb>& boxes, const Vec3& p) {
+  for (const Aabb& b : boxes) {
+    if (b.contains(p)) return true;
+  }
+  return false;
+}
+
+TEST(SnapshotQueriesTest, ChangedRegionsCoverEveryVoxelThatChanged) {
+  const testing::SmallWorld& w = testing::small_world();
+  ASSERT_GE(w.snapshots.size(), 2u);
+  const SnapshotQueries older(w.snapshots[0]);
+  const auto kept = older.retain();
+  ASSERT_NE(kept, nullptr);
+  const SnapshotQueries newer(w.snapshots[1]);
+  std::vector<Aabb> regions;
+  ASSERT_TRUE(newer.changed_regions_since(*kept, regions));
+  EXPECT_FALSE(regions.empty());
+  const mapping::MapSnapshot& a = *w.snapshots[0];
+  const mapping::MapSnapshot& b = *w.snapshots[1];
+  const double vs = a.voxel_size_m();
+  std::size_t changed = 0, unchanged_outside = 0;
+  const Aabb bounds = newer.bounds_m();
+  for (double z = bounds.min_m.z() + 0.5 * vs; z < bounds.max_m.z(); z += vs) {
+    for (double y = bounds.min_m.y() + 0.5 * vs; y < bounds.max_m.y(); y += vs) {
+      for (double x = bounds.min_m.x() + 0.5 * vs; x < bounds.max_m.x(); x += vs) {
+        const Vec3 p(x, y, z);
+        const mapping::TsdfVoxel* va = a.voxel(a.voxel_index(p));
+        const mapping::TsdfVoxel* vb = b.voxel(b.voxel_index(p));
+        const bool differs = (va == nullptr) != (vb == nullptr) ||
+                             (va && (va->sdf_m != vb->sdf_m || va->weight != vb->weight));
+        if (differs) {
+          ++changed;
+          EXPECT_TRUE(inside_any(regions, p)) << p.transpose();
+        } else if (!inside_any(regions, p)) {
+          ++unchanged_outside;
+        }
+      }
+    }
+  }
+  EXPECT_GT(changed, 0u);
+  EXPECT_GT(unchanged_outside, 0u);  // the regions are not simply everything
+  // Nothing changed between a snapshot and itself.
+  regions.clear();
+  ASSERT_TRUE(newer.changed_regions_since(*newer.retain(), regions));
+  EXPECT_TRUE(regions.empty());
+}
+
+TEST(SnapshotQueriesTest, AnotherKindOfMapOrGridCannotBeCompared) {
+  const testing::SmallWorld& w = testing::small_world();
+  const SnapshotQueries map(w.snapshots[0]);
+  std::vector<Aabb> regions;
+  EXPECT_FALSE(map.changed_regions_since(testing::AnalyticMap{}, regions));
+  const SnapshotQueries other(std::make_shared<const mapping::MapSnapshot>());  // default grid
+  EXPECT_FALSE(map.changed_regions_since(other, regions));
+  EXPECT_EQ(testing::AnalyticMap{}.retain(), nullptr);
+  EXPECT_EQ(map.bounds_m().min_m, w.scene.bounds.min_m);
+  EXPECT_EQ(map.bounds_m().max_m, w.scene.bounds.max_m);
+}
+
+}  // namespace
+}  // namespace vantage::view_selection
