@@ -1,3 +1,5 @@
-foreach(unit view_target planner view_selector path_planner snapshot_queries free_space_grid)
+foreach(unit view_target planner view_selector path_planner snapshot_queries free_space_grid
+        info_gain_valuation traversal_cost_valuation info_traversal_valuation
+        valuation_conformance)
   vantage_add_test(${unit}_test SOURCES ${unit}_test.cpp DEPS vantage::view_selection)
 endforeach()

@@ -29,6 +29,10 @@ struct SmallWorld {
   std::unique_ptr<sim::FreeFlyer> robot;
   sim::Configuration start;
   Isometry3 T_W_C_start = Isometry3::Identity();
+
+  ValuationInput input() const {
+    return {*map, targets, candidates, candidate_begin, T_W_C_start, *robot, &mesh, &start};
+  }
 };
 
 // Frontier targets are subsampled at 15 cm (coarser than a run's 5 cm keeps the tests quick).

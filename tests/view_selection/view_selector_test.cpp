@@ -13,7 +13,7 @@ class ViewSelectorTest : public ::testing::Test {
   ViewSelector make(const std::string& valuation = "distance-to-cam") {
     ViewSelectionConfig c;
     c.look_from_here = false;
-    return ViewSelector(c, ValuationRegistry::instance().create(valuation, {7, {}}));
+    return ViewSelector(c, ValuationRegistry::instance().create(valuation, {7, {}, {}}));
   }
   UpdateInput input(std::span<const FrontierTriangle> frontier, bool settled = false) {
     return {map, frontier, robot, start, 0.1, settled, nullptr};
@@ -135,7 +135,8 @@ TEST_F(ViewSelectorTest, RandomFrontierIsSeededAndOrderIndependent) {
   std::vector<CandidatePose> candidates;
   std::vector<std::uint32_t> begin = {0, 0, 0};
   std::vector<double> va(2), vb(2), vc(2);
-  const ValuationInput in{map, targets, candidates, begin, Isometry3::Identity(), robot, nullptr};
+  const ValuationInput in{map,   targets, candidates, begin, Isometry3::Identity(),
+                          robot, nullptr, nullptr};
   a.evaluate(in, va);
   c.evaluate(in, vc);
   std::swap(targets[0], targets[1]);

@@ -281,7 +281,7 @@ RunOutcome run_closed_loop(const RunConfig& config, const ProgressCallback& prog
   vs.modeled_timing = config.timing.mode == TimingMode::kModeled;
   vs.modeled_update_s = config.timing.modeled_update_s;
   auto valuation = view_selection::ValuationRegistry::instance().create(
-      config.valuation, {config.seed, config.camera});
+      config.valuation, {config.seed, config.camera, config.valuation_options});
 
   mapping::MappingComponentConfig mc;
   mc.map = map_config;
@@ -368,6 +368,10 @@ RunOutcome run_closed_loop(const RunConfig& config, const ProgressCallback& prog
     m.rejected_measurability = st.rejected.measurability;
     m.targets_seen = st.targets_seen;
     m.targets_unmeasurable = st.targets_unmeasurable;
+    const view_selection::ValuationStats& vst = vsel.valuation_stats();
+    m.valuation_evaluations = vst.evaluations;
+    m.valuation_candidates = vst.candidates;
+    m.valuation_candidates_scored = vst.candidates_scored;
     if (final_map) {
       monitor.evaluate_figures(*final_map);
       m.surface_coverage = monitor.coverage();

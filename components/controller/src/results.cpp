@@ -76,6 +76,9 @@ std::string metrics_json(const Metrics& m) {
   field("rejected_measurability", std::to_string(m.rejected_measurability));
   field("targets_seen", std::to_string(m.targets_seen));
   field("targets_unmeasurable", std::to_string(m.targets_unmeasurable));
+  field("valuation_evaluations", std::to_string(m.valuation_evaluations));
+  field("valuation_candidates", std::to_string(m.valuation_candidates));
+  field("valuation_candidates_scored", std::to_string(m.valuation_candidates_scored));
   field("terminated_because", json_string(m.terminated_because));
   {
     std::string by_object = "{";

@@ -82,6 +82,7 @@ RunConfig load_run_config(const std::filesystem::path& file,
   if (auto m = r.optional_child("map")) c.map = mapping::read_map_config(*m);
   if (auto cam = r.optional_child("camera")) read_camera(*cam, c.camera, c.noise);
   if (auto vs = r.optional_child("view_selection")) c.view_selection.read(*vs);
+  if (auto vo = r.optional_child("valuation_options")) c.valuation_options.read(*vo);
   if (auto t = r.optional_child("timing")) read_timing(*t, c.timing);
   if (auto l = r.optional_child("limits")) read_limits(*l, c.limits);
   if (auto o = r.optional_child("output")) read_output(*o, c.output);

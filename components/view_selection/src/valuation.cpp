@@ -3,7 +3,14 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <limits>
+#include <numeric>
 #include <stdexcept>
+
+#include "vantage/view_selection/info_gain_valuation.hpp"
+#include "vantage/view_selection/info_traversal_valuation.hpp"
+#include "vantage/view_selection/planner.hpp"
+#include "vantage/view_selection/traversal_cost_valuation.hpp"
 
 namespace vantage::view_selection {
 
@@ -24,6 +31,75 @@ std::uint64_t bits_of(double v) {
 
 }  // namespace
 
+void Valuation::count_evaluation(std::size_t candidates, std::size_t scored) {
+  ++stats_.evaluations;
+  stats_.candidates += candidates;
+  stats_.candidates_scored += scored;
+  stats_.last_candidates = candidates;
+  stats_.last_candidates_scored = scored;
+}
+
+void ValuationOptions::read(YamlReader& r) {
+  if (auto ig = r.optional_child("info_gain")) {
+    ig->read("width_px", info_gain.width_px, Range{1, 4096});
+    ig->read("height_px", info_gain.height_px, Range{1, 4096});
+    ig->read("feasible_only", info_gain.feasible_only);
+    ig->read("max_renders", info_gain.max_renders, Range{0, 1e9});
+    ig->finish();
+  }
+  if (auto tc = r.optional_child("traversal_cost")) {
+    tc->read("grid_cell_m", traversal_cost.grid_cell_m, Range{0.02, 1.0});
+    tc->read("rotation_weight", traversal_cost.rotation_weight, Range::non_negative());
+    tc->finish();
+  }
+  if (auto it = r.optional_child("info_traversal")) {
+    it->read("alpha", info_traversal_alpha, Range::unit());
+    it->finish();
+  }
+  r.finish();
+}
+
+void ValuationOptions::validate() const {
+  auto check = [](bool ok, const char* field, const char* expected) {
+    if (!ok) {
+      throw std::invalid_argument(std::string("valuation_options.") + field + ": expected " +
+                                  expected);
+    }
+  };
+  check(info_gain.width_px >= 1 && info_gain.width_px <= 4096, "info_gain.width_px",
+        "an integer in [1, 4096]");
+  check(info_gain.height_px >= 1 && info_gain.height_px <= 4096, "info_gain.height_px",
+        "an integer in [1, 4096]");
+  check(info_gain.max_renders >= 0, "info_gain.max_renders", "an integer >= 0 (0: no limit)");
+  check(traversal_cost.grid_cell_m >= 0.02 && traversal_cost.grid_cell_m <= 1.0,
+        "traversal_cost.grid_cell_m", "a cell size in [0.02, 1] m");
+  check(std::isfinite(traversal_cost.rotation_weight) && traversal_cost.rotation_weight >= 0,
+        "traversal_cost.rotation_weight", "a weight >= 0 m per rad");
+  check(info_traversal_alpha >= 0 && info_traversal_alpha <= 1, "info_traversal.alpha",
+        "a weight in [0, 1]");
+}
+
+bool candidate_feasible(const ValuationInput& input, std::uint32_t c,
+                        std::vector<sim::CollisionSphere>& scratch) {
+  if (input.plan_start == nullptr) {
+    throw std::invalid_argument("valuation: the planning start configuration is required");
+  }
+  const auto q =
+      input.robot.configuration_for_camera_pose(input.candidates[c].T_W_C, *input.plan_start);
+  return q && InterpolationPlanner::is_collision_free(input.robot, input.map, *q, scratch);
+}
+
+void order_targets(const ValuationInput& input, std::span<const double> key,
+                   std::vector<std::uint32_t>& order) {
+  order.resize(input.targets.size());
+  std::iota(order.begin(), order.end(), 0u);
+  std::sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) {
+    if (key[a] != key[b]) return key[a] < key[b];
+    const Vec3 &pa = input.targets[a].position_W, &pb = input.targets[b].position_W;
+    return std::lexicographical_compare(pa.data(), pa.data() + 3, pb.data(), pb.data() + 3);
+  });
+}
+
 void DistanceToCamValuation::evaluate(const ValuationInput& input, std::span<double> values) {
   for (std::size_t i = 0; i < input.targets.size(); ++i) {
     double best = std::numeric_limits<double>::infinity();
@@ -32,10 +108,12 @@ void DistanceToCamValuation::evaluate(const ValuationInput& input, std::span<dou
     }
     values[i] = std::isfinite(best) ? std::exp(-best) : 0.0;
   }
+  count_evaluation(input.candidates.size(), input.candidates.size());
 }
 
 void RandomFrontierValuation::evaluate(const ValuationInput& input, std::span<double> values) {
   ++calls_;
+  count_evaluation(input.candidates.size(), 0);  // it values targets, not poses
   for (std::size_t i = 0; i < input.targets.size(); ++i) {
     const Vec3& p = input.targets[i].position_W;
     std::uint64_t h = splitmix64(seed_ ^ splitmix64(calls_));
@@ -51,6 +129,15 @@ ValuationRegistry::ValuationRegistry() {
       [](const ValuationSetup&) { return std::make_unique<DistanceToCamValuation>(); });
   add("random-frontier", [](const ValuationSetup& setup) {
     return std::make_unique<RandomFrontierValuation>(setup.seed);
+  });
+  add("info-gain", [](const ValuationSetup& setup) {
+    return std::make_unique<InfoGainValuation>(setup.camera, setup.options.info_gain);
+  });
+  add("traversal-cost", [](const ValuationSetup& setup) {
+    return std::make_unique<TraversalCostValuation>(setup.options.traversal_cost);
+  });
+  add("info-traversal", [](const ValuationSetup& setup) {
+    return std::make_unique<InfoTraversalValuation>(setup.camera, setup.options);
   });
 }
 

@@ -13,6 +13,7 @@ ViewSelectionComponent::ViewSelectionComponent(const ViewSelectionComponentConfi
                                                sim::Configuration start)
     : config_(config),
       robot_(std::move(robot)),
+      valuation_(valuation.get()),
       selector_(config.selection, std::move(valuation)),
       t_plan_(config.t_plan_prior_s, config.ewma_alpha),
       plan_end_(std::move(start)) {}
@@ -103,6 +104,7 @@ bool ViewSelectionComponent::step(runtime::Context& context) {
   rep.map_integrations = snapshot_->integration_count();
   rep.status = result.status;
   rep.stats = selector_.stats();
+  rep.valuation = valuation_->stats();
   rep.timing = result.timing;
   rep.view_target_candidates = result.view_target_count;
   if (selector_.current_target()) rep.target_W = selector_.current_target()->target.position_W;

@@ -288,9 +288,9 @@ UpdateResult ViewSelector::select(const UpdateInput& input, UpdateResult result)
   {
     ScopedTimer timer(timing.valuation_s);
     values_.assign(targets_.size(), 0.0);
-    valuation_->evaluate(
-        {input.map, targets_, candidates_, candidate_begin_, T_W_C_start, input.robot, input.mesh},
-        values_);
+    valuation_->evaluate({input.map, targets_, candidates_, candidate_begin_, T_W_C_start,
+                          input.robot, input.mesh, &input.plan_start},
+                         values_);
     order_.resize(targets_.size());
     std::iota(order_.begin(), order_.end(), 0u);
     std::stable_sort(order_.begin(), order_.end(),

@@ -47,6 +47,7 @@ struct RunConfig {
   std::string robot = "free_flyer";  // free_flyer
   double robot_radius_m = 0.1;       // free-flyer collision sphere
   std::string valuation = "distance-to-cam";
+  view_selection::ValuationOptions valuation_options;  // parameters of the built-in valuations
   ExecutorKind executor = ExecutorKind::kStepped;
   std::uint64_t seed = 1;
   double initial_free_cube_m = 0.4;  // side of the cube carved around the start pose

@@ -2,9 +2,10 @@
 // A valuation receives the map, its labeled mesh (surface + frontier triangles), the view
 // targets, each target's suggested camera poses, the camera pose at the start of planning and
 // the robot model, and returns one value per target;
-// targets are tried in decreasing order of value. Built in: "random-frontier" and
-// "distance-to-cam" (eq. 1). Users register their own with ValuationRegistry::add() before the
-// run starts (docs/view_selection.md shows how).
+// targets are tried in decreasing order of value. Built in: "random-frontier", "distance-to-cam"
+// (eq. 1), "info-gain" (eq. 2), "traversal-cost" (eq. 3) and "info-traversal" (eq. 4); see
+// info_gain_valuation.hpp and traversal_cost_valuation.hpp. Users register their own with
+// ValuationRegistry::add() before the run starts (docs/architecture.md shows how).
 //
 // Thread safety: a valuation instance is used by the view-selection thread only; the registry is
 // safe to read concurrently once registration is over (register at start-up).
@@ -19,6 +20,7 @@
 #include <vector>
 
 #include "vantage/common/camera.hpp"
+#include "vantage/common/yaml_reader.hpp"
 #include "vantage/mapping/mesh.hpp"
 #include "vantage/sim/robot_model.hpp"
 #include "vantage/view_selection/map_queries.hpp"
@@ -45,6 +47,22 @@ struct ValuationInput {
   // The labeled mesh of the same map (world frame); nullptr when the caller has none (analytic
   // test maps). Valuations that need it throw std::invalid_argument without it.
   const mapping::LabeledMesh* mesh = nullptr;
+  // The robot configuration at the start of planning (T_W_C_start's), the seed of inverse
+  // kinematics for valuations that check candidates as the filters do. Valuations that need it
+  // throw std::invalid_argument without it.
+  const sim::Configuration* plan_start = nullptr;
+};
+
+// Counters of one valuation instance over a run.
+struct ValuationStats {
+  std::uint64_t evaluations = 0;  // evaluate() calls
+  std::uint64_t candidates = 0;   // candidate poses given, summed over the calls
+  // Candidate poses that got the valuation's own per-pose computation: a render (info-gain,
+  // info-traversal), a path (traversal-cost), a pose distance (distance-to-cam); none for
+  // random-frontier, which values targets.
+  std::uint64_t candidates_scored = 0;
+  std::uint64_t last_candidates = 0;  // the same, for the last call
+  std::uint64_t last_candidates_scored = 0;
 };
 
 class Valuation {
@@ -54,13 +72,52 @@ class Valuation {
   // Writes values[i] for every target i (values.size() == targets.size()). Values must be
   // finite; targets with no candidate may get any value (they are skipped).
   virtual void evaluate(const ValuationInput& input, std::span<double> values) = 0;
+  // Zeros for a valuation that does not count (count_evaluation()).
+  const ValuationStats& stats() const { return stats_; }
+
+ protected:
+  // For evaluate(): one call over `candidates` poses, `scored` of which were valued.
+  void count_evaluation(std::size_t candidates, std::size_t scored);
+
+ private:
+  ValuationStats stats_;
 };
 
-// What a factory gets: the run's seed, so that randomized valuations are reproducible, and the
-// sensor, for valuations that predict what a view would see.
+// Parameters of the built-in valuations: the `valuation_options` section of a run config
+// (docs/config.md lists every key).
+struct InfoGainOptions {
+  // Size of the rendered image: the run's camera scaled to it (the field of view is kept).
+  int width_px = 160;
+  int height_px = 120;
+  // Render only candidates that pass static reachability and the robot's collision check (the
+  // filters view selection applies first and that reject the others anyway).
+  bool feasible_only = true;
+  // Renders per update at most (0: no limit). Targets are taken nearest first (see
+  // info_gain_valuation.hpp), each with all its candidates; the others are not scored.
+  int max_renders = 400;
+};
+struct TraversalCostOptions {
+  double grid_cell_m = 0.1;      // cell of the coarse free-space grid (map voxels are finer)
+  double rotation_weight = 0.5;  // meter-equivalents per radian of rotation (eq. 1)
+};
+struct ValuationOptions {
+  InfoGainOptions info_gain;
+  TraversalCostOptions traversal_cost;
+  double info_traversal_alpha = 0.4;  // eq. 4: alpha * U_ig + (1 - alpha) * U_tr
+  // Reads the `valuation_options.*` keys (info_gain.{width_px, height_px, feasible_only,
+  // max_renders},
+  // traversal_cost.{grid_cell_m, rotation_weight}, info_traversal.alpha); throws ConfigError.
+  void read(YamlReader& reader);
+  // Throws std::invalid_argument naming the field when a value is out of range.
+  void validate() const;
+};
+
+// What a factory gets: the run's seed, so that randomized valuations are reproducible, the
+// sensor, for valuations that predict what a view would see, and the built-ins' parameters.
 struct ValuationSetup {
   std::uint64_t seed = 0;
   CameraIntrinsics camera;  // the depth camera of the run (range limits included)
+  ValuationOptions options;
 };
 
 using ValuationFactory = std::function<std::unique_ptr<Valuation>(const ValuationSetup&)>;
@@ -79,6 +136,18 @@ class ValuationRegistry {
   ValuationRegistry();
   std::vector<std::pair<std::string, ValuationFactory>> factories_;
 };
+
+// Whether candidate c passes static reachability (inverse kinematics from input.plan_start) and
+// the robot's collision check in the map: the first two filters of view selection, which reject
+// the others. `scratch` is reused (one per thread). Throws std::invalid_argument without
+// input.plan_start.
+bool candidate_feasible(const ValuationInput& input, std::uint32_t c,
+                        std::vector<sim::CollisionSphere>& scratch);
+
+// The targets sorted by increasing `key` (one per target); ties are broken by position, so that
+// the order of equal keys does not depend on the order of the targets.
+void order_targets(const ValuationInput& input, std::span<const double> key,
+                   std::vector<std::uint32_t>& order);
 
 // U = e^{-D_p(X)}: D_p the pose distance (eq. 1) from the planning start to the best candidate
 // of the target.

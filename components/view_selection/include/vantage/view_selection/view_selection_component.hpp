@@ -48,6 +48,7 @@ struct ViewSelectionReport {
   std::uint64_t map_integrations = 0;  // frames in the snapshot the update used
   UpdateStatus status = UpdateStatus::kNoFrontier;
   ViewSelectionStats stats;
+  ValuationStats valuation;  // the valuation's counters (candidates scored, ...)
   UpdateTiming timing;
   double mesh_s = 0.0;      // wall time of the incremental re-mesh
   double duration_s = 0.0;  // the update's duration: measured, or modeled in modeled timing
@@ -72,6 +73,7 @@ class ViewSelectionComponent final : public runtime::Component {
 
   // After (or between) runs, on the stepping thread.
   const ViewSelector& selector() const { return selector_; }
+  const ValuationStats& valuation_stats() const { return valuation_->stats(); }
   const std::string& terminated_because() const { return terminated_because_; }
   const runtime::DurationStats& update_durations() const { return update_durations_; }
   const mapping::LabeledMesh& mesh() const { return mesher_.mesh(); }
@@ -80,6 +82,7 @@ class ViewSelectionComponent final : public runtime::Component {
  private:
   ViewSelectionComponentConfig config_;
   sim::RobotModelPtr robot_;
+  const Valuation* valuation_;  // owned by selector_
   ViewSelector selector_;
   mapping::IncrementalMesher mesher_;
   runtime::DurationEstimator t_plan_;

@@ -1,0 +1,190 @@
+#include "vantage/view_selection/info_gain_valuation.hpp"
+
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <cstring>
+#include <limits>
+#include <stdexcept>
+
+namespace vantage::view_selection {
+
+namespace {
+
+// The run's camera at another image size, with the same field of view.
+CameraIntrinsics render_intrinsics(const CameraIntrinsics& camera, const InfoGainOptions& o) {
+  if (o.width_px < 1 || o.height_px < 1) {
+    throw std::invalid_argument("info-gain: width_px and height_px must be >= 1");
+  }
+  camera.validate();
+  CameraIntrinsics k = camera;
+  const double sx = static_cast<double>(o.width_px) / camera.width_px;
+  const double sy = static_cast<double>(o.height_px) / camera.height_px;
+  k.width_px = o.width_px;
+  k.height_px = o.height_px;
+  k.fx_px = camera.fx_px * sx;
+  k.fy_px = camera.fy_px * sy;
+  // Pixel centres at integers: scale about the half-pixel offset.
+  k.cx_px = (camera.cx_px + 0.5) * sx - 0.5;
+  k.cy_px = (camera.cy_px + 0.5) * sy - 0.5;
+  return k;
+}
+
+}  // namespace
+
+InfoGainValuation::InfoGainValuation(const CameraIntrinsics& camera, InfoGainOptions options)
+    : camera_(render_intrinsics(camera, options)), options_(options) {}
+
+void InfoGainValuation::sync_scene(const mapping::LabeledMesh& mesh) {
+  const std::size_t nv = mesh.vertices_m.size(), nt = mesh.triangles.size();
+  static_assert(sizeof(Eigen::Vector3f) == 3 * sizeof(float));
+  static_assert(sizeof(mesh.triangles[0]) == 3 * sizeof(std::uint32_t));
+  const bool same = caster_.vertex_count() == nv && caster_.triangle_count() == nt &&
+                    (nv == 0 || std::memcmp(caster_.vertex_data(), mesh.vertices_m.data(),
+                                            nv * sizeof(Eigen::Vector3f)) == 0) &&
+                    (nt == 0 || std::memcmp(caster_.index_data(), mesh.triangles.data(),
+                                            nt * sizeof(mesh.triangles[0])) == 0);
+  if (!same) {
+    vertices_.resize(nv);
+    for (std::size_t i = 0; i < nv; ++i) vertices_[i] = mesh.vertices_m[i].cast<double>();
+    triangles_.resize(nt);
+    for (std::size_t i = 0; i < nt; ++i) {
+      const auto& t = mesh.triangles[i];
+      triangles_[i] =
+          sim::Triangle(static_cast<int>(t[0]), static_cast<int>(t[1]), static_cast<int>(t[2]));
+    }
+    caster_.set_mesh(vertices_, triangles_);
+    ++scene_builds_;
+  }
+  // Labels change without geometry (a surface crossing becoming a frontier one moves a vertex,
+  // but a label alone may flip): always refresh them.
+  frontier_.resize(nt);
+  frontier_count_ = 0;
+  for (std::size_t i = 0; i < nt; ++i) {
+    frontier_[i] = i < mesh.info.size() && mesh.info[i].label == mapping::TriangleLabel::kFrontier;
+    frontier_count_ += frontier_[i];
+  }
+}
+
+std::int64_t InfoGainValuation::frontier_pixels(const Isometry3& T_W_C,
+                                                std::int64_t need_more_than) const {
+  constexpr int kTile = 4;  // 4 x 4 pixels per packet
+  const CameraIntrinsics& K = camera_;
+  const int W = K.width_px, H = K.height_px;
+  const Eigen::Matrix3f R = T_W_C.linear().cast<float>();
+  const Eigen::Vector3f o = T_W_C.translation().cast<float>();
+  const float fx_inv = static_cast<float>(1.0 / K.fx_px),
+              fy_inv = static_cast<float>(1.0 / K.fy_px);
+  const float cx = static_cast<float>(K.cx_px), cy = static_cast<float>(K.cy_px);
+  const float min_z = static_cast<float>(K.min_range_m);
+  sim::RayPacket16 rays;
+  sim::HitPacket16 hits;
+  rays.org_x.fill(o.x());
+  rays.org_y.fill(o.y());
+  rays.org_z.fill(o.z());
+  rays.t_min.fill(0.0f);
+  // The direction has optical z = 1, so t is the z-depth: nothing beyond the range is measured.
+  rays.t_max.fill(static_cast<float>(K.max_range_m));
+  std::int64_t count = 0;
+  std::int64_t remaining = static_cast<std::int64_t>(W) * H;
+  std::uint64_t cast = 0;
+  for (int v0 = 0; v0 < H; v0 += kTile) {
+    float yc[kTile];
+    for (int r = 0; r < kTile; ++r) yc[r] = (static_cast<float>(v0 + r) - cy) * fy_inv;
+    for (int u0 = 0; u0 < W; u0 += kTile) {
+      for (int i = 0; i < 16; ++i) {
+        const int du = i & 3, dv = i >> 2;
+        const float x = (static_cast<float>(u0 + du) - cx) * fx_inv, y = yc[dv];
+        rays.valid[i] = (u0 + du < W && v0 + dv < H) ? -1 : 0;
+        rays.dir_x[i] = R(0, 0) * x + R(0, 1) * y + R(0, 2);
+        rays.dir_y[i] = R(1, 0) * x + R(1, 1) * y + R(1, 2);
+        rays.dir_z[i] = R(2, 0) * x + R(2, 1) * y + R(2, 2);
+      }
+      caster_.intersect16(rays, hits, true);
+      for (int i = 0; i < 16; ++i) {
+        const std::uint32_t p = hits.primitive[i];
+        count += rays.valid[i] && p != sim::kNoHit && frontier_[p] && hits.t[i] >= min_z;
+      }
+    }
+    const int rows = std::min(kTile, H - v0);
+    remaining -= static_cast<std::int64_t>(rows) * W;
+    cast += static_cast<std::uint64_t>(rows) * W;
+    if (count + remaining <= need_more_than) break;  // cannot exceed it any more
+  }
+  rays_.fetch_add(cast, std::memory_order_relaxed);
+  return count;
+}
+
+void InfoGainValuation::best_per_target(const ValuationInput& input,
+                                        std::span<const std::uint8_t> render,
+                                        std::vector<TargetBest>& best) {
+  if (input.mesh == nullptr) {
+    throw std::invalid_argument("info-gain: the labeled mesh of the map is required");
+  }
+  sync_scene(*input.mesh);
+  best.assign(input.targets.size(), TargetBest{});
+  if (frontier_count_ == 0) {
+    // Nothing to see: every count is 0; the first flagged candidate of a target stands for it.
+    for (std::size_t t = 0; t < input.targets.size(); ++t) {
+      for (std::uint32_t c = input.candidate_begin[t]; c < input.candidate_begin[t + 1]; ++c) {
+        if (render[c]) {
+          best[t].candidate = c;
+          break;
+        }
+      }
+    }
+    return;
+  }
+  tbb::parallel_for(
+      tbb::blocked_range<std::size_t>(0, input.targets.size(), 1),
+      [&](const tbb::blocked_range<std::size_t>& range) {
+        for (std::size_t t = range.begin(); t < range.end(); ++t) {
+          TargetBest b;
+          for (std::uint32_t c = input.candidate_begin[t]; c < input.candidate_begin[t + 1]; ++c) {
+            if (!render[c]) continue;
+            // The first flagged candidate is always counted in full (need_more_than = -1).
+            const std::int64_t n =
+                frontier_pixels(input.candidates[c].T_W_C,
+                                b.candidate == kNoCandidate ? -1 : std::int64_t{b.pixels});
+            if (b.candidate == kNoCandidate || n > b.pixels) {
+              b.pixels = static_cast<std::uint32_t>(n);
+              b.candidate = c;
+            }
+          }
+          best[t] = b;
+        }
+      });
+}
+
+void InfoGainValuation::evaluate(const ValuationInput& input, std::span<double> values) {
+  // Nearest targets first: the pose distance (eq. 1) of each target's nearest candidate.
+  nearest_me_.resize(input.targets.size());
+  tbb::parallel_for(
+      tbb::blocked_range<std::size_t>(0, input.targets.size(), 64),
+      [&](const tbb::blocked_range<std::size_t>& range) {
+        for (std::size_t t = range.begin(); t < range.end(); ++t) {
+          double d = std::numeric_limits<double>::infinity();
+          for (std::uint32_t c = input.candidate_begin[t]; c < input.candidate_begin[t + 1]; ++c) {
+            d = std::min(d, pose_distance_me(input.T_W_C_start, input.candidates[c].T_W_C));
+          }
+          nearest_me_[t] = d;
+        }
+      });
+  order_targets(input, nearest_me_, order_);
+  take_targets(
+      input, order_,
+      [&](std::uint32_t c) {
+        return !options_.feasible_only || candidate_feasible(input, c, spheres_);
+      },
+      render_);
+  best_per_target(input, render_, best_);
+  std::uint32_t max_pixels = 0;
+  for (const TargetBest& b : best_) max_pixels = std::max(max_pixels, b.pixels);
+  for (std::size_t t = 0; t < input.targets.size(); ++t) {
+    values[t] = max_pixels == 0 ? 0.0 : static_cast<double>(best_[t].pixels) / max_pixels;
+  }
+  count_evaluation(input.candidates.size(),
+                   static_cast<std::size_t>(std::count(render_.begin(), render_.end(), 1)));
+}
+
+}  // namespace vantage::view_selection
