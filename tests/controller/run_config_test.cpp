@@ -57,6 +57,37 @@ TEST(RunConfigTest, MissingSceneIsOneLine) {
   EXPECT_EQ(std::count(msg.begin(), msg.end(), '\n'), 1) << msg;
 }
 
+TEST(RunConfigTest, ValuationOptionsAreReadAndValidated) {
+  const RunConfig d = load_run_config(kReduced);
+  EXPECT_EQ(d.valuation_options.info_gain.width_px, 160);
+  EXPECT_EQ(d.valuation_options.info_gain.height_px, 120);
+  EXPECT_DOUBLE_EQ(d.valuation_options.traversal_cost.grid_cell_m, 0.1);
+  EXPECT_DOUBLE_EQ(d.valuation_options.traversal_cost.rotation_weight, 0.5);
+  EXPECT_DOUBLE_EQ(d.valuation_options.info_traversal_alpha, 0.4);
+  const RunConfig c = load_run_config(
+      kReduced, {"valuation=info-traversal", "valuation_options.info_gain.width_px=80",
+                 "valuation_options.info_gain.max_renders=0",
+                 "valuation_options.traversal_cost.grid_cell_m=0.2",
+                 "valuation_options.info_traversal.alpha=0.7"});
+  EXPECT_EQ(c.valuation_options.info_gain.width_px, 80);
+  EXPECT_EQ(c.valuation_options.info_gain.max_renders, 0);
+  EXPECT_DOUBLE_EQ(c.valuation_options.traversal_cost.grid_cell_m, 0.2);
+  EXPECT_DOUBLE_EQ(c.valuation_options.info_traversal_alpha, 0.7);
+  for (const char* bad :
+       {"valuation_options.info_traversal.alpha=1.5", "valuation_options.info_gain.width_px=0",
+        "valuation_options.traversal_cost.grid_cell_m=0.001",
+        "valuation_options.traversal_cost.rotation_weight=-1",
+        "valuation_options.info_gain.colour=1"}) {
+    try {
+      (void)load_run_config(kReduced, {bad});
+      ADD_FAILURE() << bad;
+    } catch (const ConfigError& e) {
+      const std::string key = std::string(bad).substr(0, std::string(bad).find('='));
+      EXPECT_NE(std::string(e.what()).find(key), std::string::npos) << e.what();
+    }
+  }
+}
+
 TEST(RunConfigTest, StandoffsOutsideTheCameraRangeAreRejected) {
   EXPECT_THROW(load_run_config(kReduced, {"view_selection.standoffs_m=[0.2]"}), ConfigError);
 }
