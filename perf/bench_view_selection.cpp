@@ -115,7 +115,8 @@ struct Fixture {
   std::unique_ptr<vs::ViewSelector> make_selector() const {
     return std::make_unique<vs::ViewSelector>(
         config.view_selection,
-        vs::ValuationRegistry::instance().create(config.valuation, {config.seed, config.camera}));
+        vs::ValuationRegistry::instance().create(
+            config.valuation, {config.seed, config.camera, config.valuation_options}));
   }
 
   // One update, as ViewSelectionComponent::step calls it (the robot not settled).
