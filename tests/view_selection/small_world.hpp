@@ -60,11 +60,7 @@ inline const SmallWorld& small_world() {
     w.map = std::make_unique<SnapshotQueries>(w.snapshots.back());
     w.mesh = mapping::mesh_whole_map(*w.snapshots.back());
     std::vector<FrontierTriangle> frontier;
-    for (const mapping::TriangleInfo& info : w.mesh.info) {
-      if (info.label != mapping::TriangleLabel::kFrontier || info.normal.isZero()) continue;
-      frontier.push_back(
-          {info.centroid_m.cast<double>(), info.normal.cast<double>(), info.area_m2});
-    }
+    extract_frontier_triangles(w.mesh, frontier);
     w.targets = extract_view_targets(frontier, 0.15);
     w.robot = std::make_unique<sim::FreeFlyer>(sim::FreeFlyerConfig{w.scene.bounds, 0.1});
     w.start = sim::FreeFlyer::configuration_from_pose(w.scene.start_pose);
