@@ -101,6 +101,9 @@ std::vector<MetricField> metric_fields(const Metrics& m) {
           u("rejected_measurability", m.rejected_measurability),
           u("targets_seen", m.targets_seen),
           u("targets_unmeasurable", m.targets_unmeasurable),
+          u("valuation_evaluations", m.valuation_evaluations),
+          u("valuation_candidates", m.valuation_candidates),
+          u("valuation_candidates_scored", m.valuation_candidates_scored),
           t("terminated_because", m.terminated_because)};
 }
 
