@@ -42,14 +42,15 @@ TEST(ExperimentSuiteTest, SmokeSuiteExpandsTheCrossProduct) {
   const Suite s = load_suite(kSmoke);
   EXPECT_EQ(s.name, "smoke");
   EXPECT_EQ(s.paper_table, PaperTable::kTable1);
-  ASSERT_EQ(s.runs.size(), 3u);
+  ASSERT_EQ(s.runs.size(), 6u);
   EXPECT_EQ(s.runs[0].name, "smoke_simenv1-random-frontier-s1");
   EXPECT_EQ(s.runs[1].name, "smoke_simenv1-random-frontier-s2");
   EXPECT_EQ(s.runs[2].name, "smoke_simenv1-distance-to-cam-s1");
+  EXPECT_EQ(s.runs[5].name, "smoke_simenv1-info-traversal-s1");
   EXPECT_EQ(s.runs[1].group, "random-frontier");
   EXPECT_EQ(s.runs[1].overrides, (std::vector<std::string>{"valuation=random-frontier", "seed=2"}));
   const std::vector<RunConfig> configs = validate_suite(s);
-  ASSERT_EQ(configs.size(), 3u);
+  ASSERT_EQ(configs.size(), 6u);
   EXPECT_EQ(configs[1].valuation, "random-frontier");
   EXPECT_EQ(configs[1].seed, 2u);
   EXPECT_EQ(configs[2].valuation, "distance-to-cam");
