@@ -112,11 +112,11 @@ struct Fixture {
   const mapping::MapSnapshot& map() const { return *outcome.final_map; }
   const sim::Configuration& start() const { return outcome.final_configuration; }
 
-  std::unique_ptr<vs::ViewSelector> make_selector() const {
+  std::unique_ptr<vs::ViewSelector> make_selector(const std::string& valuation = "") const {
     return std::make_unique<vs::ViewSelector>(
-        config.view_selection,
-        vs::ValuationRegistry::instance().create(
-            config.valuation, {config.seed, config.camera, config.valuation_options}));
+        config.view_selection, vs::ValuationRegistry::instance().create(
+                                   valuation.empty() ? config.valuation : valuation,
+                                   {config.seed, config.camera, config.valuation_options}));
   }
 
   // One update, as ViewSelectionComponent::step calls it (the robot not settled).
@@ -488,6 +488,27 @@ void print_summary() {
     planning.push_back(1e3 * t.planning_s);
     total.push_back(1e3 * t.total_s);
   }
+  // A whole update (fresh selection) with each of the paper's expensive valuations, on the same
+  // snapshot; info-gain's rate is the candidates it rendered over its valuation time.
+  struct ValuationUpdate {
+    const char* name;
+    const char* key;
+    std::vector<double> total_ms, views_per_s;
+  };
+  std::vector<ValuationUpdate> expensive = {{"info-gain", "update_info_gain_ms", {}, {}},
+                                            {"traversal-cost", "update_traversal_cost_ms", {}, {}},
+                                            {"info-traversal", "update_info_traversal_ms", {}, {}}};
+  for (ValuationUpdate& v : expensive) {
+    const auto s = f.make_selector(v.name);
+    (void)f.update(*s);
+    for (int i = 0; i < 5; ++i) {
+      s->reset();
+      const vs::UpdateResult r = f.update(*s);
+      v.total_ms.push_back(1e3 * r.timing.total_s);
+      v.views_per_s.push_back(static_cast<double>(s->valuation().stats().last_candidates_scored) /
+                              r.timing.valuation_s);
+    }
+  }
   // Meshes.
   std::vector<double> whole_ms, full_ms, incremental_ms, frontier_ms;
   for (int i = 0; i < 5; ++i) {
@@ -554,6 +575,9 @@ void print_summary() {
   std::printf("lattice path planner where interpolation failed: solved %d of %zu\n", lattice_solved,
               lattice_tried.size());
   std::printf("summary: update_distance_to_cam_ms = %.3f\n", median(total));
+  for (ValuationUpdate& v : expensive)
+    std::printf("summary: %s = %.3f\n", v.key, median(v.total_ms));
+  std::printf("summary: info_gain_views_per_s = %.0f\n", median(expensive[0].views_per_s));
   std::printf("summary: update_targets_ms = %.3f\n", median(targets));
   std::printf("summary: update_suggestion_ms = %.3f\n", median(suggestion));
   std::printf("summary: update_valuation_ms = %.3f\n", median(valuation));

@@ -144,6 +144,7 @@ class ViewSelector {
   const std::optional<CurrentTarget>& current_target() const { return target_; }
   const ViewSelectionConfig& config() const { return config_; }
   std::string_view valuation_name() const { return valuation_->name(); }
+  const Valuation& valuation() const { return *valuation_; }
 
   // Suggested camera poses for a target (SUGGESTVIEWINGPOSES): along the normal and tilted
   // around it at each standoff, looking at the target. Appends to `out`.
