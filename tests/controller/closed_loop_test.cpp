@@ -10,13 +10,19 @@ namespace {
 
 const std::filesystem::path kReduced = "tests/controller/data/reduced_simenv1.yaml";
 
-void expect_completed(const RunOutcome& o) {
+// Stepped runs are deterministic; threaded runs follow the machine's real-time scheduling (a 30 ms
+// T_map overruns on a loaded 2-core machine), so their coverage varies by a few percent
+// (0.947 was seen in a CI-like run while another build shared the cores).
+constexpr double kSteppedMinCoverage = 0.95;
+constexpr double kThreadedMinCoverage = 0.92;
+
+void expect_completed(const RunOutcome& o, double min_coverage = kSteppedMinCoverage) {
   EXPECT_TRUE(o.run.ok()) << o.run.error;
   // Ended by one of the map-completion conditions (paper §7), not by a limit.
   EXPECT_TRUE(o.metrics.terminated_because == "no frontier left" ||
               o.metrics.terminated_because == "no frontier that can be planned to")
       << o.metrics.terminated_because;
-  EXPECT_GE(o.metrics.surface_coverage, 0.95);
+  EXPECT_GE(o.metrics.surface_coverage, min_coverage);
   EXPECT_GE(o.metrics.free_space_completeness, 0.9);
   EXPECT_GT(o.metrics.distance_traveled_m, 0.5);
   EXPECT_GT(o.metrics.view_targets, 0u);
@@ -46,14 +52,17 @@ TEST(ClosedLoopTest, RandomFrontierCompletesSimenv1Stepped) {
 
 TEST(ClosedLoopTest, DistanceToCamCompletesSimenv1Threaded) {
   // Real time: T_map of 30 ms keeps the run short; plans still move D_map per iteration.
-  expect_completed(run_closed_loop(load_run_config(
-      kReduced, {"executor=threaded", "timing.t_map_s=0.03", "limits.max_virtual_time_s=300"})));
+  expect_completed(
+      run_closed_loop(load_run_config(
+          kReduced, {"executor=threaded", "timing.t_map_s=0.03", "limits.max_virtual_time_s=300"})),
+      kThreadedMinCoverage);
 }
 
 TEST(ClosedLoopTest, RandomFrontierCompletesSimenv1Threaded) {
-  expect_completed(run_closed_loop(
-      load_run_config(kReduced, {"executor=threaded", "valuation=random-frontier",
-                                 "timing.t_map_s=0.03", "limits.max_virtual_time_s=300"})));
+  expect_completed(run_closed_loop(load_run_config(
+                       kReduced, {"executor=threaded", "valuation=random-frontier",
+                                  "timing.t_map_s=0.03", "limits.max_virtual_time_s=300"})),
+                   kThreadedMinCoverage);
 }
 
 TEST(ClosedLoopTest, SameSeedAndModeledTimingGiveIdenticalMetrics) {
