@@ -21,6 +21,19 @@ namespace {
 
 const std::filesystem::path kSmoke = "config/experiments/smoke.yaml";
 
+// The smoke suite's first three runs (random-frontier x 2 seeds, distance-to-cam): the CTest test
+// experiment_smoke_suite runs all of it through the binary.
+std::filesystem::path write_three_run_suite() {
+  const std::string config =
+      std::filesystem::absolute("config/experiments/smoke_simenv1.yaml").string();
+  const auto path = std::filesystem::temp_directory_path() / "vantage_experiment_three_runs.yaml";
+  std::ofstream(path) << "name: smoke\npaper_table: table1\nruns:\n  - configs: [" << config
+                      << "]\n    valuations: [random-frontier]\n    seeds: [1, 2]\n"
+                      << "  - configs: [" << config
+                      << "]\n    valuations: [distance-to-cam]\n    seeds: [1]\n";
+  return path;
+}
+
 std::vector<std::string> split_csv_line(const std::string& line) {
   std::vector<std::string> out(1);
   bool quoted = false;
@@ -63,8 +76,9 @@ std::string cell(const std::vector<double>& v) {
 TEST(ExperimentCommandTest, SmokeSuiteWritesTableCsvAndPlotMatchingEachRun) {
   const auto dir = std::filesystem::temp_directory_path() / "vantage_experiment_command_test";
   std::filesystem::remove_all(dir);
+  const std::filesystem::path suite = write_three_run_suite();
   std::ostringstream out, err;
-  const int rc = experiment_command({kSmoke, dir, 1}, out, err);
+  const int rc = experiment_command({suite, dir, 1}, out, err);
   ASSERT_EQ(rc, 0) << err.str() << out.str();
   EXPECT_EQ(err.str(), "");
   // One progress line per run, then the summary.
@@ -114,7 +128,7 @@ TEST(ExperimentCommandTest, SmokeSuiteWritesTableCsvAndPlotMatchingEachRun) {
   dc << std::fixed << std::setprecision(1) << "| DISTANCE-TO-CAM | Vantage, 1 run | "
      << runtimes["distance-to-cam"][0] << " | " << distances["distance-to-cam"][0] << " | ";
   EXPECT_NE(table.find(dc.str()), std::string::npos) << dc.str() << "\n" << table;
-  EXPECT_NE(table.find("Made by `vantage experiment " + kSmoke.string()), std::string::npos);
+  EXPECT_NE(table.find("Made by `vantage experiment " + suite.string()), std::string::npos);
 
   const std::string svg = read_file(dir / "completeness.svg");
   EXPECT_NE(svg.find(">random-frontier (mean of 2)<"), std::string::npos);
