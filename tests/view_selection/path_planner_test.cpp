@@ -9,9 +9,7 @@
 namespace vantage::view_selection {
 namespace {
 
-sim::Configuration at(const Vec3& p, double yaw = 0.0) {
-  return sim::FreeFlyer::configuration_from_pose(make_pose(p, Vec3(0, 0, yaw)));
-}
+using testing::at;
 
 class PathPlannerTest : public ::testing::Test {
  protected:
