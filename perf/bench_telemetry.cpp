@@ -11,9 +11,11 @@
 //  3. the hub thread's CPU: on-CPU time and wake-ups (from /proc/self/task/<hub>/schedstat)
 //     during the 100 Hz stream and during 1 s with nothing reported.
 //
-// Usage: bench_telemetry [--samples N] [--domain D] [--poll] [--drain-period S]
+// Usage: bench_telemetry [--samples N] [--domain D] [--poll] [--drain-period S] [--cpu C]
+//                        [--dump FILE]
 // (defaults: 1000 samples at 100 Hz, domain 230, reports wake the hub; --poll: the hub polls
-// every drain period instead, wake_on_report = false)
+// every drain period instead, wake_on_report = false; --cpu: the hub's telemetry.cpu and the
+// child's --cpu, default 0, -1 leaves both unpinned; --dump: the latencies, one per line)
 // Final lines: summary: report_cost_us, e2e_latency_p50_us, e2e_latency_p99_us.
 #include <sys/wait.h>
 #include <time.h>
@@ -32,6 +34,7 @@
 #include <thread>
 #include <vector>
 
+#include "vantage/runtime/cpu_affinity.hpp"
 #include "vantage/telemetry/telemetry_hub.hpp"
 #include "vantage/telemetry/telemetry_subscriber.hpp"
 
@@ -100,9 +103,11 @@ constexpr int kWarmup = 50;  // samples (0.5 s) before measuring: discovery, fir
 
 // Child: receive poses tagged with `tag`, record latency of iterations kWarmup .. kWarmup+n-1,
 // write them (as doubles, seconds) to `fd`. Exits 0 on success.
-[[noreturn]] void run_child(int fd, int domain, double tag, int n, double timeout_s) {
+[[noreturn]] void run_child(int fd, int domain, int cpu, double tag, int n, double timeout_s) {
   int rc = 0;
   try {
+    // Like `vantage telemetry --cpu`: this thread and DDS's threads on the hub's CPU.
+    const vantage::runtime::ScopedCpuPin pin(cpu, "bench_telemetry child: --cpu");
     TelemetrySubscriber sub(domain, {Topic::kCameraPose});
     std::vector<double> latencies;
     latencies.reserve(static_cast<std::size_t>(n));
@@ -154,6 +159,10 @@ int main(int argc, char** argv) {
   int domain = 230;
   double drain_period_s = TelemetryConfig{}.drain_period_s;
   bool poll = false;
+  // The hub's telemetry.cpu and the subscriber's --cpu; -1: neither pinned. Default 0: one
+  // housekeeping CPU for DDS on both sides, as docs/telemetry.md recommends.
+  int cpu = 0;
+  std::string dump_path;
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
     if (arg == "--poll") {
@@ -171,10 +180,14 @@ int main(int argc, char** argv) {
       domain = std::atoi(argv[i]);
     } else if (arg == "--drain-period") {
       drain_period_s = std::atof(argv[i]);
+    } else if (arg == "--cpu") {
+      cpu = std::atoi(argv[i]);
+    } else if (arg == "--dump") {
+      dump_path = argv[i];
     } else {
       std::fprintf(stderr,
                    "usage: bench_telemetry [--samples N] [--domain D] [--poll] "
-                   "[--drain-period S]\n");
+                   "[--drain-period S] [--cpu C] [--dump FILE]\n");
       return 2;
     }
   }
@@ -197,7 +210,7 @@ int main(int argc, char** argv) {
   }
   if (child == 0) {
     close(fds[0]);
-    run_child(fds[1], domain, tag, samples, run_s + 10.0);
+    run_child(fds[1], domain, cpu, tag, samples, run_s + 10.0);
   }
   close(fds[1]);
 
@@ -206,11 +219,13 @@ int main(int argc, char** argv) {
   config.drain_period_s = drain_period_s;
   config.wake_on_report = !poll;
   config.camera_pose_rate_hz = 1000.0;  // a cap above the 100 Hz stream: no sample is held back
+  config.cpu = cpu;
   TelemetryHub hub(config);
-  std::printf("bench_telemetry: CYCLONEDDS_URI=%s domain=%d %s\n", std::getenv("CYCLONEDDS_URI"),
-              domain,
-              poll ? ("hub polls, drain_period_s=" + std::to_string(drain_period_s)).c_str()
-                   : "reports wake the hub");
+  std::printf(
+      "bench_telemetry: CYCLONEDDS_URI=%s domain=%d DDS on CPU %s (reporter not pinned), %s\n",
+      std::getenv("CYCLONEDDS_URI"), domain, cpu >= 0 ? std::to_string(cpu).c_str() : "any",
+      poll ? ("hub polls, drain_period_s=" + std::to_string(drain_period_s)).c_str()
+           : "reports wake the hub");
   std::this_thread::sleep_for(std::chrono::milliseconds(20));  // the hub thread names itself
   const long hub_tid = find_hub_thread();
 
@@ -258,6 +273,12 @@ int main(int argc, char** argv) {
   int status = 0;
   waitpid(child, &status, 0);
   for (double& l : latencies) l *= 1e6;  // us
+  if (!dump_path.empty()) {
+    // One latency (us) per line, in the order received: shows whether the tail is spread out or
+    // comes in bursts.
+    std::ofstream dump(dump_path);
+    for (double l : latencies) dump << l << '\n';
+  }
 
   // --- 1. report cost on the caller's thread, hub draining concurrently.
   std::vector<double> batch_ns;

@@ -2,6 +2,7 @@
 # executors, signals and timing control. Generic: nothing here knows about maps or robots.
 vantage_add_library(runtime
   SOURCES
+    src/cpu_affinity.cpp
     src/graph.cpp
     src/run_result.cpp
     src/stepped_executor.cpp

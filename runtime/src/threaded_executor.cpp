@@ -10,6 +10,7 @@
 #include <memory>
 #include <stdexcept>
 
+#include "vantage/runtime/cpu_affinity.hpp"
 #include "vantage/runtime/stop_signal.hpp"
 
 namespace vantage::runtime {
@@ -143,13 +144,10 @@ void ThreadedExecutor::apply_thread_settings() {
   for (auto& w : workers_) {
     const pthread_t handle = w->thread.native_handle();
     if (w->schedule.cpu >= 0) {
-      cpu_set_t set;
-      CPU_ZERO(&set);
-      CPU_SET(w->schedule.cpu, &set);
-      const int rc = pthread_setaffinity_np(handle, sizeof set, &set);
-      if (rc != 0) {
+      const std::string reason = pin_thread_to_cpu(handle, w->schedule.cpu);
+      if (!reason.empty()) {
         refused += (refused.empty() ? "" : "; ") + w->component.name() + ": cpu " +
-                   std::to_string(w->schedule.cpu) + " (" + std::strerror(rc) + ")";
+                   std::to_string(w->schedule.cpu) + " (" + reason + ")";
       }
     }
     if (w->schedule.fifo_priority > 0) {

@@ -19,6 +19,19 @@ std::filesystem::path write_config(const std::string& name, const std::string& t
   return dir / name;
 }
 
+// Each "key=value" override is rejected with an error naming the key.
+void expect_each_override_rejected(std::initializer_list<const char*> overrides) {
+  for (const char* bad : overrides) {
+    try {
+      (void)load_run_config(kReduced, {bad});
+      ADD_FAILURE() << bad;
+    } catch (const ConfigError& e) {
+      const std::string key = std::string(bad).substr(0, std::string(bad).find('='));
+      EXPECT_NE(std::string(e.what()).find(key), std::string::npos) << e.what();
+    }
+  }
+}
+
 TEST(RunConfigTest, LoadsTheShippedConfigs) {
   for (const char* f : {"config/simenv0_free_flyer.yaml", "config/simenv1_free_flyer.yaml",
                         "config/simenv2_free_flyer.yaml"}) {
@@ -73,19 +86,29 @@ TEST(RunConfigTest, ValuationOptionsAreReadAndValidated) {
   EXPECT_EQ(c.valuation_options.info_gain.max_renders, 0);
   EXPECT_DOUBLE_EQ(c.valuation_options.traversal_cost.grid_cell_m, 0.2);
   EXPECT_DOUBLE_EQ(c.valuation_options.info_traversal_alpha, 0.7);
-  for (const char* bad :
-       {"valuation_options.info_traversal.alpha=1.5", "valuation_options.info_gain.width_px=0",
-        "valuation_options.traversal_cost.grid_cell_m=0.001",
-        "valuation_options.traversal_cost.rotation_weight=-1",
-        "valuation_options.info_gain.colour=1"}) {
-    try {
-      (void)load_run_config(kReduced, {bad});
-      ADD_FAILURE() << bad;
-    } catch (const ConfigError& e) {
-      const std::string key = std::string(bad).substr(0, std::string(bad).find('='));
-      EXPECT_NE(std::string(e.what()).find(key), std::string::npos) << e.what();
-    }
-  }
+  expect_each_override_rejected({"valuation_options.info_traversal.alpha=1.5",
+                                 "valuation_options.info_gain.width_px=0",
+                                 "valuation_options.traversal_cost.grid_cell_m=0.001",
+                                 "valuation_options.traversal_cost.rotation_weight=-1",
+                                 "valuation_options.info_gain.colour=1"});
+}
+
+// Every key of docs/telemetry.md's table is a run-config key (the hub's TelemetryConfig reads the
+// same set), validated the same way.
+TEST(RunConfigTest, TelemetryKeysAreReadAndValidated) {
+  const RunConfig d = load_run_config(kReduced);
+  EXPECT_TRUE(d.telemetry_wake_on_report);
+  EXPECT_DOUBLE_EQ(d.telemetry_drain_period_s, 0.0005);
+  EXPECT_EQ(d.telemetry_cpu, -1);
+  const RunConfig c =
+      load_run_config(kReduced, {"telemetry.wake_on_report=false", "telemetry.drain_period_s=0.002",
+                                 "telemetry.cpu=0", "telemetry.domain_id=7"});
+  EXPECT_FALSE(c.telemetry_wake_on_report);
+  EXPECT_DOUBLE_EQ(c.telemetry_drain_period_s, 0.002);
+  EXPECT_EQ(c.telemetry_cpu, 0);
+  EXPECT_EQ(c.telemetry_domain_id, 7);
+  expect_each_override_rejected({"telemetry.cpu=-2", "telemetry.cpu=100000",
+                                 "telemetry.drain_period_s=0", "telemetry.wake_on_report=often"});
 }
 
 TEST(RunConfigTest, StandoffsOutsideTheCameraRangeAreRejected) {

@@ -14,6 +14,7 @@ vantage_add_test(duration_estimator_test SOURCES duration_estimator_test.cpp
                  DEPS vantage::runtime)
 vantage_add_test(plan_length_limit_test SOURCES plan_length_limit_test.cpp DEPS vantage::runtime)
 vantage_add_test(plan_queue_test SOURCES plan_queue_test.cpp DEPS vantage::runtime)
+vantage_add_test(cpu_affinity_test SOURCES cpu_affinity_test.cpp DEPS vantage::runtime)
 
 # An outside CMake project (tests/install_consumer) must find_package(vantage) after
 # `cmake --install` of this build, link vantage::runtime, build and run.

@@ -134,6 +134,13 @@ TEST(TelemetryCommand, RejectsBadOptions) {
   o.format = "jsonl";
   o.timeout_s = -1;
   EXPECT_EQ(telemetry_command(o, out, err), kTelemetryExitUsage);
+
+  err.str("");
+  o.timeout_s = 0;
+  o.cpu = -2;
+  EXPECT_EQ(telemetry_command(o, out, err), kTelemetryExitUsage);
+  EXPECT_NE(err.str().find("--cpu: expected -1 .. "), std::string::npos) << err.str();
+  EXPECT_EQ(lines_of(err.str()).size(), 1u);
   EXPECT_TRUE(out.str().empty());
 }
 

@@ -25,6 +25,7 @@ TEST(TelemetryConfig, DefaultsStandWhenKeysAreAbsent) {
   EXPECT_EQ(c.timing_rate_hz, 1.0);
   EXPECT_TRUE(c.wake_on_report);
   EXPECT_EQ(c.drain_period_s, 0.0005);
+  EXPECT_EQ(c.cpu, -1);
 }
 
 TEST(TelemetryConfig, ReadsEveryKey) {
@@ -37,7 +38,8 @@ TEST(TelemetryConfig, ReadsEveryKey) {
       "  view_selection_rate_hz: 1\n"
       "  timing_rate_hz: 0.5\n"
       "  wake_on_report: false\n"
-      "  drain_period_s: 0.002\n");
+      "  drain_period_s: 0.002\n"
+      "  cpu: 0\n");
   EXPECT_FALSE(c.enabled);
   EXPECT_EQ(c.domain_id, 17);
   EXPECT_EQ(c.camera_pose_rate_hz, 100.0);
@@ -46,6 +48,7 @@ TEST(TelemetryConfig, ReadsEveryKey) {
   EXPECT_EQ(c.timing_rate_hz, 0.5);
   EXPECT_FALSE(c.wake_on_report);
   EXPECT_EQ(c.drain_period_s, 0.002);
+  EXPECT_EQ(c.cpu, 0);
 }
 
 void expect_error(const std::string& yaml, const std::string& key) {
@@ -71,6 +74,9 @@ TEST(TelemetryConfig, RejectsUnknownKeysAndOutOfRangeValues) {
   expect_error("telemetry:\n  drain_period_s: 1\n", "telemetry.drain_period_s");
   expect_error("telemetry:\n  enabled: maybe\n", "telemetry.enabled");
   expect_error("telemetry:\n  wake_on_report: sometimes\n", "telemetry.wake_on_report");
+  expect_error("telemetry:\n  cpu: -2\n", "telemetry.cpu");
+  expect_error("telemetry:\n  cpu: 4096\n", "telemetry.cpu");
+  expect_error("telemetry:\n  cpu: 0.5\n", "telemetry.cpu");
 }
 
 }  // namespace

@@ -10,10 +10,12 @@
 #include <fstream>
 #include <memory>
 #include <new>
+#include <set>
 #include <string>
 #include <thread>
 
 #include "test_support.hpp"
+#include "vantage/runtime/cpu_affinity.hpp"
 #include "vantage/telemetry/telemetry_subscriber.hpp"
 
 // Allocation counter: counts operator new calls made on a thread while its t_counting is set.
@@ -311,6 +313,62 @@ TEST(TelemetryHub, BadProfileIsAOneLineErrorAtConstruction) {
   }
   expect_start_error("file://" + bad.string(), test_domain(true));
   std::filesystem::remove(bad);
+}
+
+// CPU set of thread `tid` of this process, as /proc prints it ("0", "0-1", ...).
+std::string cpus_allowed(const std::string& tid) {
+  std::ifstream status("/proc/self/task/" + tid + "/status");
+  std::string line;
+  while (std::getline(status, line)) {
+    if (line.rfind("Cpus_allowed_list:", 0) == 0)
+      return line.substr(line.find_first_not_of(" \t", 18));
+  }
+  return "";
+}
+
+// telemetry.cpu pins the hub thread and every thread DDS starts for it, and leaves the caller's
+// CPU set alone; a CPU the machine lacks is a one-line error naming the key.
+TEST(TelemetryHub, CpuPinsTheHubAndDdsThreadsButNotTheCaller) {
+  use_loopback_profile();
+  std::set<std::string> before;
+  for (const auto& e : std::filesystem::directory_iterator("/proc/self/task")) {
+    before.insert(e.path().filename().string());
+  }
+  const std::string caller_cpus = cpus_allowed(std::to_string(::gettid()));
+  TelemetryConfig config = fast_config(test_domain());
+  config.cpu = runtime::cpu_count() - 1;
+  {
+    TelemetryHub hub(config);
+    Reporter reporter = hub.make_reporter("pinned");
+    ASSERT_TRUE(reporter.report(camera_pose(1)));
+    ASSERT_TRUE(hub.flush(5.0));
+    EXPECT_EQ(hub.stats().written[0], 1u);
+    std::size_t started = 0;
+    bool saw_hub = false;
+    for (const auto& e : std::filesystem::directory_iterator("/proc/self/task")) {
+      const std::string tid = e.path().filename().string();
+      if (before.count(tid) != 0) continue;
+      std::ifstream comm("/proc/self/task/" + tid + "/comm");
+      std::string name;
+      std::getline(comm, name);
+      saw_hub = saw_hub || name == kHubThreadName;
+      ++started;
+      EXPECT_EQ(cpus_allowed(tid), std::to_string(config.cpu)) << "thread " << name;
+    }
+    EXPECT_TRUE(saw_hub);
+    EXPECT_GE(started, 3u) << "the hub and DDS's receive and event threads at least";
+    EXPECT_EQ(cpus_allowed(std::to_string(::gettid())), caller_cpus);
+  }
+  config.cpu = runtime::cpu_count() + 5;
+  try {
+    TelemetryHub hub(config);
+    ADD_FAILURE() << "no error for CPU " << config.cpu;
+  } catch (const std::runtime_error& e) {
+    const std::string what = e.what();
+    EXPECT_EQ(what.rfind("telemetry.cpu: cannot run on CPU ", 0), 0u) << what;
+    EXPECT_EQ(what.find('\n'), std::string::npos) << what;
+  }
+  EXPECT_EQ(cpus_allowed(std::to_string(::gettid())), caller_cpus);
 }
 
 // A report to a sleeping hub must wake it: with nothing pending the hub sleeps without a time

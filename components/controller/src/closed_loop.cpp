@@ -312,6 +312,9 @@ RunOutcome run_closed_loop(const RunConfig& config, const ProgressCallback& prog
     tc.map_stats_rate_hz = config.telemetry_map_stats_rate_hz;
     tc.view_selection_rate_hz = config.telemetry_view_selection_rate_hz;
     tc.timing_rate_hz = config.telemetry_timing_rate_hz;
+    tc.wake_on_report = config.telemetry_wake_on_report;
+    tc.drain_period_s = config.telemetry_drain_period_s;
+    tc.cpu = config.telemetry_cpu;
     hub = std::make_unique<telemetry::TelemetryHub>(tc);
     sink = TelemetrySink(hub->make_reporter("monitor", 1024));
   }

@@ -54,6 +54,7 @@ int main(int argc, char** argv) {
   tele_cmd->add_option("--count", tele.count, "exit 0 after N samples of each topic");
   tele_cmd->add_option("--timeout", tele.timeout_s, "seconds; non-zero exit on time-out");
   tele_cmd->add_option("--domain", tele.domain_id, "DDS domain id")->check(CLI::Range(0, 232));
+  tele_cmd->add_option("--cpu", tele.cpu, "CPU for the subscriber and DDS's threads; -1: any");
 #endif
 
   try {

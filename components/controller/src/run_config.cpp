@@ -1,5 +1,7 @@
 #include "vantage/controller/run_config.hpp"
 
+#include "vantage/runtime/cpu_affinity.hpp"
+
 namespace vantage::controller {
 
 namespace {
@@ -94,6 +96,9 @@ RunConfig load_run_config(const std::filesystem::path& file,
     t->read("map_stats_rate_hz", c.telemetry_map_stats_rate_hz, rate);
     t->read("view_selection_rate_hz", c.telemetry_view_selection_rate_hz, rate);
     t->read("timing_rate_hz", c.telemetry_timing_rate_hz, rate);
+    t->read("wake_on_report", c.telemetry_wake_on_report);
+    t->read("drain_period_s", c.telemetry_drain_period_s, Range{1e-5, 0.1});
+    t->read("cpu", c.telemetry_cpu, Range{-1.0, static_cast<double>(runtime::cpu_count() - 1)});
 #ifndef VANTAGE_WITH_DDS
     if (c.telemetry_enabled) t->fail("enabled", "false (this build has no Cyclone DDS)");
 #endif

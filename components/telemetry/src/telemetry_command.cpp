@@ -8,6 +8,8 @@
 #include <ostream>
 #include <string_view>
 
+#include "vantage/runtime/cpu_affinity.hpp"
+
 namespace vantage::telemetry {
 
 namespace {
@@ -263,8 +265,16 @@ int telemetry_command(const TelemetryCommandOptions& options, std::ostream& out,
     return kTelemetryExitUsage;
   }
 
+  if (options.cpu < -1 || options.cpu >= runtime::cpu_count()) {
+    err << "telemetry: --cpu: expected -1 .. " << runtime::cpu_count() - 1 << ", got "
+        << options.cpu << "\n";
+    return kTelemetryExitUsage;
+  }
+
   try {
     const auto start = std::chrono::steady_clock::now();
+    // This thread waits for the samples; DDS's threads, started now, inherit the CPU.
+    const runtime::ScopedCpuPin pin(options.cpu, "telemetry: --cpu");
     TelemetrySubscriber subscriber(options.domain_id, topics);
     std::array<std::uint64_t, kTopicCount> got{};
     auto complete = [&] {

@@ -1,5 +1,7 @@
 #include "vantage/telemetry/telemetry_config.hpp"
 
+#include "vantage/runtime/cpu_affinity.hpp"
+
 namespace vantage::telemetry {
 
 void TelemetryConfig::read(YamlReader& reader) {
@@ -12,6 +14,7 @@ void TelemetryConfig::read(YamlReader& reader) {
   reader.read("timing_rate_hz", timing_rate_hz, rate);
   reader.read("wake_on_report", wake_on_report);
   reader.read("drain_period_s", drain_period_s, Range{1e-5, 0.1});
+  reader.read("cpu", cpu, Range{-1.0, static_cast<double>(runtime::cpu_count() - 1)});
   reader.finish();
 }
 

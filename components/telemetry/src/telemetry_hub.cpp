@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "dds_support.hpp"
+#include "vantage/runtime/cpu_affinity.hpp"
 
 #if defined(__linux__)
 #include <linux/futex.h>
@@ -120,7 +121,11 @@ TelemetryHub::TelemetryHub(const TelemetryConfig& config) : config_(config) {
 
   auto dds = std::make_unique<Dds>();
   for (int i = 0; i < 4; ++i) dds->period[i] = seconds_to_duration(1.0 / rates[i]);
-  dds->participant = detail::create_participant(config_.domain_id);
+  {
+    // The threads DDS starts for the domain inherit this thread's CPU set.
+    const runtime::ScopedCpuPin pin(config_.cpu, "telemetry.cpu");
+    dds->participant = detail::create_participant(config_.domain_id);
+  }
   const dds_entity_t participant = dds->participant.get();
   for (Topic topic : all_topics()) {
     const dds_entity_t t = dds_create_topic(participant, detail::descriptor(topic),
@@ -207,6 +212,8 @@ void TelemetryHub::run() {
   // latency (and, when polling, to every sample's).
   prctl(PR_SET_TIMERSLACK, 1UL, 0UL, 0UL, 0UL);
   pthread_setname_np(pthread_self(), kHubThreadName);  // for top -H, perf, bench_telemetry
+  // Checked by the constructor (the same CPU), so this cannot fail.
+  if (config_.cpu >= 0) runtime::pin_thread_to_cpu(pthread_self(), config_.cpu);
 #endif
   detail::Doorbell& bell = *doorbell_;
   std::unique_lock lock(wake_mutex_);

@@ -1,5 +1,6 @@
 // Standalone subscriber for testing without the vantage binary:
 //   vantage_telemetry [--topic T]... [--format text|jsonl] [--count N] [--timeout S] [--domain D]
+//                     [--cpu C]
 // Same behaviour and exit codes as `vantage telemetry` (see telemetry_command.hpp).
 #include <cstdlib>
 #include <iostream>
@@ -13,7 +14,7 @@ namespace {
 int usage(std::string_view problem) {
   std::cerr << "vantage_telemetry: " << problem
             << "\nusage: vantage_telemetry [--topic T]... [--format text|jsonl] [--count N] "
-               "[--timeout S] [--domain D]\n";
+               "[--timeout S] [--domain D] [--cpu C]\n";
   return vantage::telemetry::kTelemetryExitUsage;
 }
 
@@ -55,6 +56,11 @@ int main(int argc, char** argv) {
         return usage("--domain: expected an integer, got '" + value + "'");
       }
       options.domain_id = static_cast<int>(number);
+    } else if (arg == "--cpu") {
+      if (!parse_number(value, number) || number != static_cast<double>(static_cast<int>(number))) {
+        return usage("--cpu: expected an integer, got '" + value + "'");
+      }
+      options.cpu = static_cast<int>(number);
     } else {
       return usage("unknown option '" + std::string(arg) + "'");
     }

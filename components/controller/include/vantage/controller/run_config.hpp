@@ -65,6 +65,9 @@ struct RunConfig {
   double telemetry_map_stats_rate_hz = 5.0;
   double telemetry_view_selection_rate_hz = 5.0;
   double telemetry_timing_rate_hz = 1.0;
+  bool telemetry_wake_on_report = true;
+  double telemetry_drain_period_s = 0.0005;
+  int telemetry_cpu = -1;  // CPU for the hub and DDS's threads, -1: not pinned
 };
 
 // Loads a run config, applying `overrides` ("key=value", like --set) first. Throws ConfigError

@@ -36,6 +36,9 @@ struct TelemetryCommandOptions {
   // count == 0 (then the timeout is simply the duration of the recording).
   double timeout_s = 0.0;
   int domain_id = 0;  // DDS domain, 0 .. 232
+  // CPU for this subscriber and DDS's threads (-1: not pinned); the same CPU as the publisher's
+  // `telemetry.cpu` keeps the latency tail of cross-CPU wake-ups away (docs/telemetry.md).
+  int cpu = -1;
 };
 
 // Runs the subscriber until done; prints samples to `out` (flushed after every line) and errors

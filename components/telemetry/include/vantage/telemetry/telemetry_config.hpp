@@ -26,6 +26,11 @@ struct TelemetryConfig {
   // (bounds the time a sample waits between report() and the DDS write, plus any rate limit);
   // with wake_on_report == true only while a sample is held back by its rate limit.
   double drain_period_s = 0.0005;
+  // CPU for the hub thread and the threads DDS starts (receive, delivery, timed events), -1: not
+  // pinned. On a VM, waking a DDS thread on another idle vCPU can add milliseconds to a sample's
+  // latency; one housekeeping CPU for the hub (and the subscriber, `vantage telemetry --cpu`)
+  // avoids it. Component threads (the reporters) stay where they are.
+  int cpu = -1;
 
   // Reads the keys of a `telemetry:` mapping (absent keys keep their defaults) and rejects
   // unknown keys. Throws ConfigError (one line, naming file, line and key) on a bad value.
