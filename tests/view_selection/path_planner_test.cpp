@@ -63,6 +63,21 @@ TEST_F(PathPlannerTest, AnEnclosedGoalHasNoPath) {
   EXPECT_EQ(r.status, PathStatus::kNoPath);
   EXPECT_TRUE(r.waypoints.empty());
   EXPECT_GT(r.expanded_nodes, 100);
+
+  // The search explored the start's whole component: another goal in the box is known to be out
+  // of reach (answered without a search), one outside it is not, nor is anything from another
+  // start or after the map changed.
+  const auto other_in_box = at(Vec3(0.5, 0.3, 1.2));
+  const auto outside = at(Vec3(-0.6, 0.5, 0.6));
+  EXPECT_TRUE(planner.proven_unreachable(start, robot, Vec3(0.5, 0.3, 1.2)));
+  EXPECT_FALSE(planner.proven_unreachable(start, robot, Vec3(-0.6, 0.5, 0.6)));
+  EXPECT_FALSE(planner.proven_unreachable(at(Vec3(-0.6, 0.1, 1)), robot, Vec3(0.5, 0.3, 1.2)));
+  const PathResult again = planner.plan(start, other_in_box, robot, map);
+  EXPECT_EQ(again.status, PathStatus::kNoPath);
+  EXPECT_EQ(again.expanded_nodes, 0);
+  EXPECT_EQ(planner.plan(start, outside, robot, map).status, PathStatus::kFound);
+  planner.forget_map();
+  EXPECT_FALSE(planner.proven_unreachable(start, robot, Vec3(0.5, 0.3, 1.2)));
 }
 
 TEST_F(PathPlannerTest, GivesUpAfterItsBudget) {

@@ -76,6 +76,29 @@ LatticePathPlanner::LatticePathPlanner(PathPlannerConfig config) : config_(confi
   config_.validate();
 }
 
+bool LatticePathPlanner::proven_unreachable(const sim::Configuration& start,
+                                            const sim::RobotModel& robot,
+                                            const Vec3& goal_W) const {
+  if (component_.empty() || robot.camera_pose(start).translation() != origin_W_) return false;
+  const double cell = config_.cell_m;
+  const double connect_m = connect_distance_m();
+  const Vec3 g = (goal_W - origin_W_) / cell;
+  const int reach = static_cast<int>(std::ceil(connect_m / cell));
+  const Eigen::Vector3i c(static_cast<int>(std::lround(g.x())),
+                          static_cast<int>(std::lround(g.y())),
+                          static_cast<int>(std::lround(g.z())));
+  for (int dz = -reach; dz <= reach; ++dz) {
+    for (int dy = -reach; dy <= reach; ++dy) {
+      for (int dx = -reach; dx <= reach; ++dx) {
+        const Eigen::Vector3i o = c + Eigen::Vector3i(dx, dy, dz);
+        if ((origin_W_ + cell * o.cast<double>() - goal_W).norm() > connect_m) continue;
+        if (component_.count(key_of(o.x(), o.y(), o.z())) != 0) return false;
+      }
+    }
+  }
+  return true;
+}
+
 bool LatticePathPlanner::valid(std::uint64_t key, const Vec3& p_W, const sim::RobotModel& robot,
                                const MapQueries& map, const sim::Configuration& orientation_of) {
   const auto it = validity_.find(key);
@@ -98,14 +121,18 @@ PathResult LatticePathPlanner::plan(const sim::Configuration& start, const sim::
   const Vec3 goal_W = robot.camera_pose(goal).translation();
   if (start_W != origin_W_) {
     validity_.clear();
+    component_.clear();
     origin_W_ = start_W;
+  }
+  if (proven_unreachable(start, robot, goal_W)) {
+    result.status = PathStatus::kNoPath;
+    return result;
   }
   const double cell = config_.cell_m;
   auto position = [&](std::uint64_t key) -> Vec3 {
     return origin_W_ + cell * offsets_of(key).cast<double>();
   };
-  // Goal connection: a node within this distance tries a straight leg to the goal.
-  const double connect_m = 1.75 * cell;
+  const double connect_m = connect_distance_m();
   int checks = 0;
   auto leg_free = [&](const sim::Configuration& a, const sim::Configuration& b) {
     return InterpolationPlanner::check_motion(robot, map, a, b, 1.0, spheres_, checks) ==
@@ -175,6 +202,11 @@ PathResult LatticePathPlanner::plan(const sim::Configuration& start, const sim::
     }
   }
   if (!found) {
+    // The open list ran dry: every node reachable from the start is closed.
+    component_.clear();
+    for (const auto& [key, node] : nodes_) {
+      if (node.closed) component_.insert(key);
+    }
     result.status = PathStatus::kNoPath;
     return result;
   }

@@ -19,6 +19,7 @@
 #include <cstdint>
 #include <string_view>
 #include <unordered_map>
+#include <unordered_set>
 #include <vector>
 
 #include "vantage/common/yaml_reader.hpp"
@@ -60,11 +61,25 @@ class LatticePathPlanner {
  public:
   explicit LatticePathPlanner(PathPlannerConfig config = {});
 
-  // Drops the cached node validity (the map changed).
-  void forget_map() { validity_.clear(); }
+  // Drops the cached node validity and the known start component (the map changed).
+  void forget_map() {
+    validity_.clear();
+    component_.clear();
+  }
 
   PathResult plan(const sim::Configuration& start, const sim::Configuration& goal,
                   const sim::RobotModel& robot, const MapQueries& map);
+
+  // True when a plan from `start` to a goal with camera position goal_W ends in kNoPath: an
+  // earlier search from the same start on the same map (since forget_map()) closed every node it
+  // could reach (the start's lattice component, up to the rare node whose only tried edge failed
+  // its lazy check) without reaching its goal, and no node of that component lies within the
+  // goal-connection distance of goal_W. False when nothing is known. plan()
+  // answers such goals at once (still kNoPath, with no node expanded): the goals of one target
+  // usually share a pocket, and each would otherwise explore the same component again.
+  // Cost: up to 125 hash lookups.
+  bool proven_unreachable(const sim::Configuration& start, const sim::RobotModel& robot,
+                          const Vec3& goal_W) const;
 
   const PathPlannerConfig& config() const { return config_; }
 
@@ -74,6 +89,8 @@ class LatticePathPlanner {
     std::uint64_t parent = 0;
     bool closed = false;
   };
+  // A node within this distance of the goal tries a straight leg to it.
+  double connect_distance_m() const { return 1.75 * config_.cell_m; }
   bool valid(std::uint64_t key, const Vec3& p_W, const sim::RobotModel& robot,
              const MapQueries& map, const sim::Configuration& orientation_of);
 
@@ -81,6 +98,8 @@ class LatticePathPlanner {
   Vec3 origin_W_ = Vec3::Zero();                      // lattice anchor (the start position)
   std::unordered_map<std::uint64_t, bool> validity_;  // per lattice node, for origin_W_
   std::unordered_map<std::uint64_t, Node> nodes_;     // A* bookkeeping of one search
+  // The start's whole lattice component, kept from a search that exhausted it (for origin_W_).
+  std::unordered_set<std::uint64_t> component_;
   std::vector<sim::CollisionSphere> spheres_;
 };
 
