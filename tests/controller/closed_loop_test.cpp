@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include "vantage/controller/results.hpp"
+#include "vantage/mapping/completeness.hpp"
 
 namespace vantage::controller {
 namespace {
@@ -39,8 +40,8 @@ TEST(ClosedLoopTest, DistanceToCamCompletesSimenv1Stepped) {
   // The results are written and complete.
   const auto dir = std::filesystem::temp_directory_path() / "vantage_closed_loop_test";
   write_results(dir, o);
-  for (const char* f :
-       {"metrics.json", "series.csv", "final_map.ply", "render.png", "completeness.svg"}) {
+  for (const char* f : {"metrics.json", "series.csv", "final_map.ply", "unobserved.ply",
+                        "render.png", "completeness.svg"}) {
     EXPECT_TRUE(std::filesystem::exists(dir / f)) << f;
   }
   std::filesystem::remove_all(dir);
@@ -76,6 +77,29 @@ TEST(ClosedLoopTest, SameSeedAndModeledTimingGiveIdenticalMetrics) {
   for (auto& r : b.series) r.wall_time_s = 0;
   EXPECT_EQ(series_csv(a.series), series_csv(b.series));
   EXPECT_EQ(a.metrics.terminated_because, "iteration limit");
+}
+
+// What coverage misses is handed back and written: every sample in unobserved.ply is one the
+// final map has not observed.
+TEST(ClosedLoopTest, UnobservedSamplesAreWhatCoverageMisses) {
+  const RunOutcome o = run_closed_loop(load_run_config(kReduced, {"limits.max_iterations=60"}));
+  ASSERT_NE(o.final_map, nullptr);
+  ASSERT_FALSE(o.unobserved_samples.empty());
+  const auto observed = mapping::make_observed_predicate(*o.final_map);
+  std::size_t room_or_object = 0;
+  for (const sim::SurfaceSample& s : o.unobserved_samples) {
+    EXPECT_FALSE(observed(s.point_W, s.normal_W));
+    room_or_object += s.object >= 0;
+  }
+  EXPECT_EQ(room_or_object, o.unobserved_samples.size());
+  EXPECT_LT(o.metrics.surface_coverage, 1.0);
+
+  const std::string ply = unobserved_ply(o.unobserved_samples);
+  const std::string count_line =
+      "element vertex " + std::to_string(o.unobserved_samples.size()) + "\n";
+  EXPECT_NE(ply.find(count_line), std::string::npos);
+  const std::size_t body = ply.find("end_header\n") + 11;
+  EXPECT_EQ(ply.size() - body, o.unobserved_samples.size() * (6 * sizeof(float) + 4));
 }
 
 TEST(ClosedLoopTest, SurfaceWithoutDepthEndsByMeasurabilityInsteadOfLooping) {

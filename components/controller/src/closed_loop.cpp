@@ -396,7 +396,11 @@ RunOutcome run_closed_loop(const RunConfig& config, const ProgressCallback& prog
       for (const sim::SurfaceSample& sample : truth->observable_samples()) {
         if (sample.object < 0) continue;
         ++total[sample.object];
-        seen[sample.object] += observed(sample.point_W, sample.normal_W) ? 1 : 0;
+        if (observed(sample.point_W, sample.normal_W)) {
+          ++seen[sample.object];
+        } else {
+          out.unobserved_samples.push_back(sample);
+        }
       }
       for (std::size_t i = 0; i < scene.objects.size(); ++i) {
         if (total[i] == 0) continue;

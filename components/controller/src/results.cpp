@@ -1,6 +1,7 @@
 #include "vantage/controller/results.hpp"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <ctime>
 #include <iomanip>
@@ -269,10 +270,34 @@ void write_map_render(const std::filesystem::path& path, const mapping::LabeledM
   write_png_rgb8(path, K.width_px, K.height_px, pixels);
 }
 
+std::string unobserved_ply(const std::vector<sim::SurfaceSample>& samples) {
+  std::ostringstream header;
+  header << "ply\nformat binary_little_endian 1.0\n"
+         << "comment vantage: observable ground-truth samples the final map did not observe\n"
+         << "comment object: index into the scene's objects (metrics.json coverage_by_object)\n"
+         << "element vertex " << samples.size() << "\n"
+         << "property float x\nproperty float y\nproperty float z\n"
+         << "property float nx\nproperty float ny\nproperty float nz\n"
+         << "property int object\nend_header\n";
+  std::string out = header.str();
+  static_assert(std::endian::native == std::endian::little, "binary PLY is written as-is");
+  auto put = [&out](auto value) {
+    const char* bytes = reinterpret_cast<const char*>(&value);
+    out.append(bytes, sizeof value);
+  };
+  for (const sim::SurfaceSample& s : samples) {
+    for (int i = 0; i < 3; ++i) put(static_cast<float>(s.point_W[i]));
+    for (int i = 0; i < 3; ++i) put(static_cast<float>(s.normal_W[i]));
+    put(static_cast<std::int32_t>(s.object));
+  }
+  return out;
+}
+
 void write_results(const std::filesystem::path& dir, const RunOutcome& outcome) {
   std::filesystem::create_directories(dir);
   write_file_atomically(dir / "series.csv", series_csv(outcome.series));
   mapping::write_ply(dir / "final_map.ply", outcome.final_mesh);
+  write_file_atomically(dir / "unobserved.ply", unobserved_ply(outcome.unobserved_samples));
   write_map_render(dir / "render.png", outcome.final_mesh, outcome.bounds);
   write_file_atomically(dir / "completeness.svg",
                         completeness_svg(outcome.series, outcome.metrics.config + " (" +

@@ -19,6 +19,7 @@
 #include "vantage/mapping/map_snapshot.hpp"
 #include "vantage/mapping/mesh.hpp"
 #include "vantage/runtime/run_result.hpp"
+#include "vantage/sim/ground_truth.hpp"
 #include "vantage/sim/robot_model.hpp"
 #include "vantage/sim/scene.hpp"
 
@@ -92,6 +93,9 @@ struct RunOutcome {
   std::shared_ptr<const mapping::MapSnapshot> final_map;
   sim::Configuration final_configuration;
   Aabb bounds;  // the scene's mapped volume
+  // The observable ground-truth samples the final map has not observed (what surface coverage
+  // misses; unobserved.ply): where to look when a run ends short of full coverage.
+  std::vector<sim::SurfaceSample> unobserved_samples;
 };
 
 using ProgressCallback = std::function<void(const SeriesRow&)>;

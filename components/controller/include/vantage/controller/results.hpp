@@ -37,6 +37,8 @@ std::string fraction_plot_svg(const std::vector<PlotCurve>& curves, const std::s
                               const std::string& x_label);
 // Free-space completeness and surface coverage over mapping iterations (one run).
 std::string completeness_svg(const std::vector<SeriesRow>& rows, const std::string& title);
+// unobserved.ply: a binary point cloud of the samples (position, outward normal, object index).
+std::string unobserved_ply(const std::vector<sim::SurfaceSample>& samples);
 // The JSON object of one progress row (--jsonl).
 std::string row_json(const SeriesRow& row);
 
