@@ -305,13 +305,8 @@ TEST(Mesh, UnderSideOfAThinTopIsFrontierUntilMeasured) {
     return n;
   };
   for (const bool unmeasured : {false, true}) {
-    MapConfig c;
-    c.voxel_size_m = 0.02;
-    c.truncation_voxels = 2;
-    c.unmeasured_surfaces_are_frontier = unmeasured;
-    c.bounds_m = {Vec3(-1.5, -1.0, -0.1), Vec3(1.5, 1.0, 1.7)};
-    c.threads = 2;
-    TsdfMap map(c);
+    TsdfMap map(
+        testing::thin_object_config({Vec3(-1.5, -1.0, -0.1), Vec3(1.5, 1.0, 1.7)}, unmeasured));
     ASSERT_TRUE(map.integrate(above).ok());
     ASSERT_TRUE(map.integrate(side).ok());
     IncrementalMesher mesher;
@@ -360,8 +355,14 @@ TEST(Mesh, BoundsFacesAreNeverFrontier) {
 
 // --- incremental == whole ----------------------------------------------------------------------
 
-TEST(Mesh, IncrementalEqualsWholeAfterRandomFrames) {
+// With unmeasured surfaces as frontier, labels also read the face neighbours of a crossing's
+// voxels (one block further), and the incremental mesher must still agree with the whole-map one.
+class MeshIncremental : public ::testing::TestWithParam<bool> {};
+
+TEST_P(MeshIncremental, EqualsWholeAfterRandomFrames) {
+  const bool unmeasured = GetParam();
   MapConfig c;
+  c.unmeasured_surfaces_are_frontier = unmeasured;
   c.voxel_size_m = 0.05;
   c.bounds_m = {Vec3(-1.0, -1.0, 0.0), Vec3(1.0, 1.0, 1.8)};
   c.threads = 2;
@@ -386,7 +387,8 @@ TEST(Mesh, IncrementalEqualsWholeAfterRandomFrames) {
     const LabeledMesh& inc = incremental.update(snap);
     expect_consistent(inc);
     if (frame > 0) {
-      EXPECT_LT(incremental.last_stats().remeshed_pieces, map.block_count() * 8);
+      EXPECT_LT(incremental.last_stats().remeshed_pieces,
+                map.block_count() * (unmeasured ? 27 : 8));
     }
     if (frame % 3 == 2 || frame == 11) {
       const std::string what = "frame " + std::to_string(frame);
@@ -402,6 +404,29 @@ TEST(Mesh, IncrementalEqualsWholeAfterRandomFrames) {
   const LabeledMesh& m = incremental.mesh();
   EXPECT_GT(m.count(TriangleLabel::kSurface), 500u);
   EXPECT_GT(m.count(TriangleLabel::kFrontier), 100u);
+}
+INSTANTIATE_TEST_SUITE_P(Mesh, MeshIncremental, ::testing::Bool());
+
+// The vertical edge of a 4 cm leg whose two faces were measured (one view each) is surface, not
+// unmeasured frontier, with unmeasured surfaces as frontier (the edge's crossings have their
+// positive ends in front of the measured faces; the diagonal voxel off the edge, which no ray
+// ends in, is on no crossing). SnapshotQueriesTest checks the same edge as a view target sees it.
+TEST(Mesh, EdgeBetweenTwoMeasuredFacesIsNotUnmeasured) {
+  TsdfMap map(testing::thin_object_config(testing::kLegSceneBounds, true));
+  ASSERT_TRUE(testing::integrate_leg_seen_from_two_sides(map));
+  const LabeledMesh mesh = mesh_whole_map(map.snapshot());
+  // Triangles of the +x+y edge (between the two seen faces), in the middle third of the leg.
+  std::size_t edge_frontier = 0, edge_surface = 0;
+  for (const TriangleInfo& i : mesh.info) {
+    const Eigen::Vector3f& p = i.centroid_m;
+    if (p.z() < 0.25f || p.z() > 0.45f || p.x() < 0.0f || p.y() < 0.0f || p.x() > 0.05f ||
+        p.y() > 0.05f || i.normal.x() < 0.3f || i.normal.y() < 0.3f) {
+      continue;
+    }
+    ++(i.label == TriangleLabel::kFrontier ? edge_frontier : edge_surface);
+  }
+  EXPECT_GT(edge_surface, 5u);
+  EXPECT_EQ(edge_frontier, 0u);
 }
 
 // The room's walls lie on the bounds (as in SIMENV1): the frontier cubes at the bounds are

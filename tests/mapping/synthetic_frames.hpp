@@ -1,12 +1,14 @@
 // Analytic depth frames for the mapping tests: scenes as ray-hit functions, rendered exactly.
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 #include <functional>
 #include <limits>
 
 #include "vantage/common/camera.hpp"
 #include "vantage/common/geometry.hpp"
+#include "vantage/mapping/tsdf_map.hpp"
 
 namespace vantage::mapping::testing {
 
@@ -92,5 +94,32 @@ inline CameraIntrinsics small_camera(int width, int height, double hfov_deg, dou
   K.max_range_m = max_m;
   return K;
 }
+
+// The shipped configs' resolution for thin objects: 2 cm voxels, a 2-voxel band, two threads.
+inline MapConfig thin_object_config(const Aabb& bounds, bool unmeasured_surfaces_are_frontier) {
+  MapConfig c;
+  c.voxel_size_m = 0.02;
+  c.truncation_voxels = 2;
+  c.unmeasured_surfaces_are_frontier = unmeasured_surfaces_are_frontier;
+  c.bounds_m = bounds;
+  c.threads = 2;
+  return c;
+}
+
+// A 4 cm x 4 cm x 0.7 m table leg standing at the origin, a floor and walls at x, y = -1.4:
+// integrated from one view of its +x face and one of its +y face (its -x and -y faces are never
+// hit, but rays passing beside them carve the space in front of them). Bounds +-1.5 m. False
+// when a frame was rejected.
+inline bool integrate_leg_seen_from_two_sides(TsdfMap& map) {
+  const Vec3 leg_lo(-0.02, -0.02, 0.0), leg_hi(0.02, 0.02, 0.7);
+  const auto scene = [&](const Vec3& o, const Vec3& d) {
+    return std::min({hit_box_outside(o, d, leg_lo, leg_hi), hit_plane(o, d, 2, 0.0),
+                     hit_plane(o, d, 0, -1.4), hit_plane(o, d, 1, -1.4)});
+  };
+  const CameraIntrinsics K = small_camera(160, 120, 60.0, 0.1, 4.0);
+  return map.integrate(render(K, pose_looking(Vec3(1.0, 0, 0.35), -Vec3::UnitX()), scene)).ok() &&
+         map.integrate(render(K, pose_looking(Vec3(0, 1.0, 0.35), -Vec3::UnitY()), scene)).ok();
+}
+inline const Aabb kLegSceneBounds{Vec3(-1.5, -1.5, -0.1), Vec3(1.5, 1.5, 1.5)};
 
 }  // namespace vantage::mapping::testing

@@ -2,8 +2,10 @@
 
 #include <gtest/gtest.h>
 
+#include "../mapping/synthetic_frames.hpp"
 #include "analytic_map.hpp"
 #include "small_world.hpp"
+#include "vantage/mapping/tsdf_map.hpp"
 
 namespace vantage::view_selection {
 namespace {
@@ -53,6 +55,23 @@ TEST(SnapshotQueriesTest, ChangedRegionsCoverEveryVoxelThatChanged) {
   regions.clear();
   ASSERT_TRUE(newer.changed_regions_since(*newer.retain(), regions));
   EXPECT_TRUE(regions.empty());
+}
+
+// A 4 cm leg seen once from +x and once from +y. At the vertical edge between the two measured
+// faces, a target's normal is diagonal and the voxel in front of it lies off both faces, where no
+// ray ends: it counts as measured through its face neighbours (as the mesher labels it). The -x
+// face, carved in front by rays passing beside it but never hit, is unmeasured.
+TEST(SnapshotQueriesTest, EdgeOfTwoMeasuredFacesIsMeasuredButAnUnhitFaceIsNot) {
+  namespace mt = mapping::testing;
+  mapping::TsdfMap map(mt::thin_object_config(mt::kLegSceneBounds, true));
+  ASSERT_TRUE(mt::integrate_leg_seen_from_two_sides(map));
+  const SnapshotQueries q(std::make_shared<const mapping::MapSnapshot>(map.snapshot()));
+  const Vec3 diagonal = Vec3(1, 1, 0).normalized();
+  for (double z : {0.25, 0.35, 0.45}) {
+    EXPECT_FALSE(q.is_unmeasured_surface(Vec3(0.02, 0.02, z), diagonal)) << z;
+    EXPECT_FALSE(q.is_unmeasured_surface(Vec3(0.02, 0.0, z), Vec3::UnitX())) << z;
+    EXPECT_TRUE(q.is_unmeasured_surface(Vec3(-0.02, 0.0, z), -Vec3::UnitX())) << z;
+  }
 }
 
 TEST(SnapshotQueriesTest, AnotherKindOfMapOrGridCannotBeCompared) {

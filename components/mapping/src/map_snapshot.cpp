@@ -70,6 +70,16 @@ const TsdfVoxel* MapSnapshot::voxel(const VoxelIndex& v) const {
   return b ? &b->voxels[local_linear(v)] : nullptr;
 }
 
+bool MapSnapshot::face_neighbour_has_front_band(const VoxelIndex& v) const {
+  static constexpr int kFaces[6][3] = {{1, 0, 0},  {-1, 0, 0}, {0, 1, 0},
+                                       {0, -1, 0}, {0, 0, 1},  {0, 0, -1}};
+  for (const auto& d : kFaces) {
+    const TsdfVoxel* n = voxel(VoxelIndex{v.x + d[0], v.y + d[1], v.z + d[2]});
+    if (n && (n->flags & kVoxelFrontBand)) return true;
+  }
+  return false;
+}
+
 VoxelState MapSnapshot::state(const VoxelIndex& v) const {
   const TsdfVoxel* vox = voxel(v);
   return vox ? vox->state(truncation_m()) : VoxelState::kUnseen;

@@ -206,7 +206,11 @@ bool build_piece(const MapSnapshot& snap, const BlockIndex& B, IncrementalMesher
             const detail::McEdge& e = edges[mc.triangles[t][k]];
             const int ga = base + kCornerOffset[e.corner_a];
             const int gb = base + kCornerOffset[e.corner_b];
-            frontier |= frontier_edge(S.vox[ga], S.vox[gb], S.val[ga], unmeasured);
+            frontier |= frontier_edge(S.vox[ga], S.vox[gb], S.val[ga], unmeasured, [&](bool a) {
+              const auto& d = deltas[a ? e.corner_a : e.corner_b];
+              return snap.face_neighbour_has_front_band(
+                  VoxelIndex{cube.x + d[0], cube.y + d[1], cube.z + d[2]});
+            });
           }
           if (frontier && !inside) continue;
           std::array<std::uint16_t, 3> tri;
@@ -339,8 +343,13 @@ void IncrementalMesher::remesh(const MapSnapshot& snapshot, std::span<const Bloc
   std::vector<BlockIndex> work;
   {
     std::unordered_set<BlockIndex, Index3Hash> set;
+    // A piece reads the voxels of blocks B .. B+1; with unmeasured surfaces as frontier its labels
+    // also read the face neighbours of those voxels, i.e. blocks B-1 .. B+1.
+    const int reach = snapshot.config().unmeasured_surfaces_are_frontier ? 1 : 0;
     auto add_around = [&](const BlockIndex& c) {
-      for (int o = 0; o < 8; ++o) set.insert(c - BlockIndex{o & 1, (o >> 1) & 1, (o >> 2) & 1});
+      for (int dz = -reach; dz <= 1; ++dz)
+        for (int dy = -reach; dy <= 1; ++dy)
+          for (int dx = -reach; dx <= 1; ++dx) set.insert(c - BlockIndex{dx, dy, dz});
     };
     if (everything) {
       snapshot.layer().for_each([&](const TsdfLayer::Entry& e) { add_around(e.index); });
@@ -691,8 +700,12 @@ LabeledMesh mesh_whole_map(const MapSnapshot& snapshot) {
             bool frontier = false;
             for (int k = 0; k < 3; ++k) {
               const detail::McEdge& e = edges[mc.triangles[t][k]];
-              frontier |=
-                  frontier_edge(vox[e.corner_a], vox[e.corner_b], val[e.corner_a], unmeasured);
+              frontier |= frontier_edge(
+                  vox[e.corner_a], vox[e.corner_b], val[e.corner_a], unmeasured, [&](bool a) {
+                    const auto& d = deltas[a ? e.corner_a : e.corner_b];
+                    return snapshot.face_neighbour_has_front_band(
+                        VoxelIndex{cube.x + d[0], cube.y + d[1], cube.z + d[2]});
+                  });
             }
             if (frontier && !bounds.cube_inside(cube)) continue;
             std::array<std::uint32_t, 3> tri;

@@ -23,14 +23,19 @@ inline bool observed(const TsdfVoxel* v) {
 }
 // Whether the crossing on the grid edge between voxels a and b (field values va, vb of opposite
 // signs) is frontier: an unseen end, or (when `unmeasured_is_frontier`) a positive end that no
-// ray saw in front of a measured surface (kVoxelFrontBand): a crossing inferred from views
-// elsewhere (MapConfig::unmeasured_surfaces_are_frontier).
+// ray saw in front of a measured surface, neither itself nor any of its 6 face neighbours
+// (kVoxelFrontBand): a crossing inferred from views elsewhere
+// (MapConfig::unmeasured_surfaces_are_frontier). The neighbours count because at an edge or a
+// corner of a thin object the voxel in front of the crossing lies diagonally off every face that
+// rays measured; `neighbour_flagged()` answers for them and is called only when needed.
+template <class NeighbourFlagged>
 inline bool frontier_edge(const TsdfVoxel* a, const TsdfVoxel* b, float va,
-                          bool unmeasured_is_frontier) {
+                          bool unmeasured_is_frontier, NeighbourFlagged&& neighbour_flagged) {
   if (!observed(a) || !observed(b)) return true;
   if (!unmeasured_is_frontier) return false;
   const TsdfVoxel* positive = va > 0.0f ? a : b;
-  return !(positive->flags & kVoxelFrontBand);
+  if (positive->flags & kVoxelFrontBand) return false;
+  return !neighbour_flagged(positive == a);
 }
 
 // The vertex on the grid edge from voxel a (global index) along `axis`, where the field goes from

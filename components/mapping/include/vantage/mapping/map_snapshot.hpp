@@ -76,6 +76,11 @@ class MapSnapshot {
   const TsdfVoxel* voxel(const VoxelIndex& v) const;
   VoxelState state(const VoxelIndex& v) const;
   VoxelState state_at(const Vec3& p_W) const { return state(voxel_index(p_W)); }
+  // Whether one of the 6 face neighbours of v carries kVoxelFrontBand. The positive voxel of a
+  // crossing counts as measured when it or such a neighbour does
+  // (MapConfig::unmeasured_surfaces_are_frontier): at an edge or corner of a thin object the
+  // voxel in front of the crossing lies diagonally off the faces that rays measured.
+  bool face_neighbour_has_front_band(const VoxelIndex& v) const;
   // Trilinear interpolation of the signed distance (m) over the 8 voxel centres around p_W;
   // nullopt when any of them is unseen.
   std::optional<float> sdf_at(const Vec3& p_W) const;

@@ -24,10 +24,15 @@ class SnapshotQueries final : public MapQueries {
   bool is_unmeasured_surface(const Vec3& p_W, const Vec3& n_W) const override {
     if (!snapshot_->config().unmeasured_surfaces_are_frontier) return false;
     const double vs = snapshot_->voxel_size_m();
-    const auto* front = snapshot_->voxel(snapshot_->voxel_index(p_W + 0.5 * vs * n_W));
+    const mapping::VoxelIndex f = snapshot_->voxel_index(p_W + 0.5 * vs * n_W);
+    const auto* front = snapshot_->voxel(f);
     const auto* back = snapshot_->voxel(snapshot_->voxel_index(p_W - 0.5 * vs * n_W));
-    return front && back && front->weight > 0.0f && back->weight > 0.0f && front->sdf_m > 0.0f &&
-           back->sdf_m < 0.0f && !(front->flags & mapping::kVoxelFrontBand);
+    if (!(front && back && front->weight > 0.0f && back->weight > 0.0f && front->sdf_m > 0.0f &&
+          back->sdf_m < 0.0f && !(front->flags & mapping::kVoxelFrontBand))) {
+      return false;
+    }
+    // As the mesher labels it: a flagged face neighbour counts as measured.
+    return !snapshot_->face_neighbour_has_front_band(f);
   }
   bool is_ball_free(const Vec3& center_W, double radius_m) const override {
     return snapshot_->is_ball_free(center_W, radius_m);
