@@ -2,9 +2,6 @@
 # I/O types that every component and sim/ share.
 foreach(dir common mapping view_selection object_modeling execution telemetry controller)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
-    if(dir STREQUAL "telemetry" AND NOT VANTAGE_WITH_DDS)
-      continue()
-    endif()
     add_subdirectory(${dir})
   endif()
 endforeach()

@@ -97,16 +97,16 @@ TEST(RunConfigTest, ValuationOptionsAreReadAndValidated) {
 // same set), validated the same way.
 TEST(RunConfigTest, TelemetryKeysAreReadAndValidated) {
   const RunConfig d = load_run_config(kReduced);
-  EXPECT_TRUE(d.telemetry_wake_on_report);
-  EXPECT_DOUBLE_EQ(d.telemetry_drain_period_s, 0.0005);
-  EXPECT_EQ(d.telemetry_cpu, -1);
+  EXPECT_TRUE(d.telemetry.wake_on_report);
+  EXPECT_DOUBLE_EQ(d.telemetry.drain_period_s, 0.0005);
+  EXPECT_EQ(d.telemetry.cpu, -1);
   const RunConfig c =
       load_run_config(kReduced, {"telemetry.wake_on_report=false", "telemetry.drain_period_s=0.002",
                                  "telemetry.cpu=0", "telemetry.domain_id=7"});
-  EXPECT_FALSE(c.telemetry_wake_on_report);
-  EXPECT_DOUBLE_EQ(c.telemetry_drain_period_s, 0.002);
-  EXPECT_EQ(c.telemetry_cpu, 0);
-  EXPECT_EQ(c.telemetry_domain_id, 7);
+  EXPECT_FALSE(c.telemetry.wake_on_report);
+  EXPECT_DOUBLE_EQ(c.telemetry.drain_period_s, 0.002);
+  EXPECT_EQ(c.telemetry.cpu, 0);
+  EXPECT_EQ(c.telemetry.domain_id, 7);
   expect_each_override_rejected({"telemetry.cpu=-2", "telemetry.cpu=100000",
                                  "telemetry.drain_period_s=0", "telemetry.wake_on_report=often"});
 }

@@ -304,18 +304,8 @@ RunOutcome run_closed_loop(const RunConfig& config, const ProgressCallback& prog
   // DDS starts before anything runs, so a profile that cannot start is an error up front.
   std::unique_ptr<telemetry::TelemetryHub> hub;
   TelemetrySink sink;
-  if (config.telemetry_enabled) {
-    telemetry::TelemetryConfig tc;
-    tc.enabled = true;
-    tc.domain_id = config.telemetry_domain_id;
-    tc.camera_pose_rate_hz = config.telemetry_camera_pose_rate_hz;
-    tc.map_stats_rate_hz = config.telemetry_map_stats_rate_hz;
-    tc.view_selection_rate_hz = config.telemetry_view_selection_rate_hz;
-    tc.timing_rate_hz = config.telemetry_timing_rate_hz;
-    tc.wake_on_report = config.telemetry_wake_on_report;
-    tc.drain_period_s = config.telemetry_drain_period_s;
-    tc.cpu = config.telemetry_cpu;
-    hub = std::make_unique<telemetry::TelemetryHub>(tc);
+  if (config.telemetry.enabled) {
+    hub = std::make_unique<telemetry::TelemetryHub>(config.telemetry);
     sink = TelemetrySink(hub->make_reporter("monitor", 1024));
   }
 #else

@@ -1,7 +1,5 @@
 #include "vantage/controller/run_config.hpp"
 
-#include "vantage/runtime/cpu_affinity.hpp"
-
 namespace vantage::controller {
 
 namespace {
@@ -89,20 +87,10 @@ RunConfig load_run_config(const std::filesystem::path& file,
   if (auto l = r.optional_child("limits")) read_limits(*l, c.limits);
   if (auto o = r.optional_child("output")) read_output(*o, c.output);
   if (auto t = r.optional_child("telemetry")) {
-    t->read("enabled", c.telemetry_enabled);
-    t->read("domain_id", c.telemetry_domain_id, Range{0, 232});
-    const Range rate{0.0, 10000.0, true};
-    t->read("camera_pose_rate_hz", c.telemetry_camera_pose_rate_hz, rate);
-    t->read("map_stats_rate_hz", c.telemetry_map_stats_rate_hz, rate);
-    t->read("view_selection_rate_hz", c.telemetry_view_selection_rate_hz, rate);
-    t->read("timing_rate_hz", c.telemetry_timing_rate_hz, rate);
-    t->read("wake_on_report", c.telemetry_wake_on_report);
-    t->read("drain_period_s", c.telemetry_drain_period_s, Range{1e-5, 0.1});
-    t->read("cpu", c.telemetry_cpu, Range{-1.0, static_cast<double>(runtime::cpu_count() - 1)});
+    c.telemetry.read(*t);
 #ifndef VANTAGE_WITH_DDS
-    if (c.telemetry_enabled) t->fail("enabled", "false (this build has no Cyclone DDS)");
+    if (c.telemetry.enabled) t->fail("enabled", "false (this build has no Cyclone DDS)");
 #endif
-    t->finish();
   }
   r.finish();
   for (double s : c.view_selection.standoffs_m) {

@@ -12,6 +12,7 @@
 #include "vantage/common/camera.hpp"
 #include "vantage/mapping/map_config.hpp"
 #include "vantage/sim/depth_camera.hpp"
+#include "vantage/telemetry/telemetry_config.hpp"
 #include "vantage/view_selection/view_selector.hpp"
 
 namespace vantage::controller {
@@ -59,15 +60,7 @@ struct RunConfig {
   LimitsConfig limits;
   OutputConfig output;
   // telemetry.*: Cyclone DDS topics (docs/telemetry.md); off unless the config turns it on.
-  bool telemetry_enabled = false;
-  int telemetry_domain_id = 0;
-  double telemetry_camera_pose_rate_hz = 30.0;
-  double telemetry_map_stats_rate_hz = 5.0;
-  double telemetry_view_selection_rate_hz = 5.0;
-  double telemetry_timing_rate_hz = 1.0;
-  bool telemetry_wake_on_report = true;
-  double telemetry_drain_period_s = 0.0005;
-  int telemetry_cpu = -1;  // CPU for the hub and DDS's threads, -1: not pinned
+  telemetry::TelemetryConfig telemetry{.enabled = false};
 };
 
 // Loads a run config, applying `overrides` ("key=value", like --set) first. Throws ConfigError
