@@ -1,6 +1,10 @@
 #include "vantage/mapping/completeness.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <vector>
+
+#include "mesh_common.hpp"
 
 namespace vantage::mapping {
 
@@ -8,21 +12,48 @@ std::function<bool(const Vec3&, const Vec3&)> make_observed_predicate(MapSnapsho
                                                                       double radius_m) {
   const double vs = snapshot.voxel_size_m();
   const double r = radius_m > 0.0 ? radius_m : 1.5 * vs;
-  return [snap = std::move(snapshot), r, vs](const Vec3& p, const Vec3& n) {
+  // Integer offsets from the sample's voxel that can hold the start of a crossing within r,
+  // nearest first.
+  const int span = static_cast<int>(std::ceil((r + vs) / vs)) + 1;
+  std::vector<VoxelIndex> offsets;
+  for (int z = -span; z <= span; ++z)
+    for (int y = -span; y <= span; ++y)
+      for (int x = -span; x <= span; ++x) offsets.push_back({x, y, z});
+  const auto norm2 = [](const VoxelIndex& v) { return v.x * v.x + v.y * v.y + v.z * v.z; };
+  std::stable_sort(offsets.begin(), offsets.end(),
+                   [&](const VoxelIndex& a, const VoxelIndex& b) { return norm2(a) < norm2(b); });
+  return [snap = std::move(snapshot), r, vs, offsets = std::move(offsets)](const Vec3& p,
+                                                                           const Vec3& n) {
     const TsdfVoxel* front = snap.voxel(snap.voxel_index(p + 1.5 * vs * n));
     if (!front || front->weight <= 0.0f || front->sdf_m <= 0.0f) return false;
-    const VoxelIndex lo = snap.voxel_index(p - Vec3::Constant(r));
-    const VoxelIndex hi = snap.voxel_index(p + Vec3::Constant(r));
-    const float trunc = snap.truncation_m();
-    for (std::int32_t z = lo.z; z <= hi.z; ++z)
-      for (std::int32_t y = lo.y; y <= hi.y; ++y)
-        for (std::int32_t x = lo.x; x <= hi.x; ++x) {
-          const VoxelIndex v{x, y, z};
-          if ((snap.voxel_center(v) - p).squaredNorm() > r * r) continue;
-          const TsdfVoxel* vox = snap.voxel(v);
-          if (vox && vox->state(trunc) == VoxelState::kNearSurface && std::abs(vox->sdf_m) <= r)
-            return true;
-        }
+    // A crossing lies on the grid edge from a voxel centre to the next one along an axis, so
+    // every crossing within r of p starts at a centre within r + vs of p. Nearest centres first:
+    // an observed sample usually finds its crossing among the first few.
+    const double reach = r + vs;
+    const VoxelIndex base = snap.voxel_index(p);
+    const float fvs = static_cast<float>(vs);
+    for (const VoxelIndex& d : offsets) {
+      const VoxelIndex a = base + d;
+      if ((snap.voxel_center(a) - p).squaredNorm() > reach * reach) continue;
+      const TsdfVoxel* va = snap.voxel(a);
+      if (!detail::observed(va)) continue;
+      for (int axis = 0; axis < 3; ++axis) {
+        VoxelIndex b = a;
+        (axis == 0 ? b.x : axis == 1 ? b.y : b.z) += 1;
+        const TsdfVoxel* vb = snap.voxel(b);
+        if (!detail::observed(vb) || (va->sdf_m < 0.0f) == (vb->sdf_m < 0.0f)) continue;
+        // The surface faces from the negative end to the positive one: the sample's side.
+        const bool a_positive = va->sdf_m >= 0.0f;
+        if ((a_positive ? -n[axis] : n[axis]) <= 0.0) continue;
+        const Eigen::Vector3f vertex = detail::edge_vertex(a, axis, va->sdf_m, vb->sdf_m, fvs);
+        if ((vertex.cast<double>() - p).squaredNorm() > r * r) continue;
+        // Measured from the sample's side, by the mesher's rule for unmeasured surfaces.
+        const bool inferred = detail::frontier_edge(va, vb, va->sdf_m, true, [&](bool at_a) {
+          return snap.face_neighbour_has_front_band(at_a ? a : b);
+        });
+        if (!inferred) return true;
+      }
+    }
     return false;
   };
 }

@@ -33,7 +33,7 @@ inline bool frontier_edge(const TsdfVoxel* a, const TsdfVoxel* b, float va,
                           bool unmeasured_is_frontier, NeighbourFlagged&& neighbour_flagged) {
   if (!observed(a) || !observed(b)) return true;
   if (!unmeasured_is_frontier) return false;
-  const TsdfVoxel* positive = va > 0.0f ? a : b;
+  const TsdfVoxel* positive = va >= 0.0f ? a : b;
   if (positive->flags & kVoxelFrontBand) return false;
   return !neighbour_flagged(positive == a);
 }
