@@ -100,6 +100,17 @@ GroundTruth::GroundTruth(const Scene& scene, GroundTruthParams params)
     const Vec3 e1 = n.cross(helper).normalized();
     const Vec3 e2 = n.cross(e1);
     const Vec3 origin = s.point_W + kLift_m * n;
+    // A face in contact with another solid (the floor under a cabinet, the bottom of an object
+    // standing on it): the ray would start inside that solid, and a candidate inside it too would
+    // see no face in between.
+    // (Not its own solid: a primitive's faceted mesh lies inside its analytic shape.)
+    for (std::size_t i = 0; i < scene.objects.size(); ++i) {
+      const SceneObject& o = scene.objects[i];
+      if (static_cast<std::int32_t>(i) != s.object && !o.is_room() &&
+          o.bounds_W.contains(origin, 0.0) && o.contains(origin, 0.0)) {
+        return false;
+      }
+    }
     for (const Vec3& dl : dirs_local) {
       const Vec3 dir = dl.x() * e1 + dl.y() * e2 + dl.z() * n;
       // One ray per direction: candidates at or beyond its first hit are blocked.

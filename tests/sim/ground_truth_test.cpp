@@ -100,6 +100,27 @@ TEST(GroundTruth, ObservabilityExcludesContactFacesAndKeepsOpenSurfaces) {
   EXPECT_LT(gt.observable_count(), gt.samples().size());
 }
 
+// Faces in contact with a solid much larger than the robot sphere: a camera position inside the
+// cabinet would be clear of every triangle and see the face with nothing in between.
+TEST(GroundTruth, FacesUnderALargeSolidAreNotObservable) {
+  const Scene s = load_scene(scene_path("shelf_room.yaml"));
+  GroundTruthParams p = coarse();
+  p.compute_free_space = false;
+  const GroundTruth gt(s, p);
+  const SceneObject& cabinet = s.objects[s.find("cabinet")];
+  const auto under_cabinet = [&](const SurfaceSample& x) {
+    const Vec3 p(x.point_W.x(), x.point_W.y(), 0.5);  // its footprint, 1 cm in from the sides
+    return cabinet.bounds_W.contains(p, -0.01);
+  };
+  EXPECT_EQ(observable_fraction(gt, s.find("room_floor"), under_cabinet), 0.0);
+  EXPECT_EQ(observable_fraction(gt, s.find("pyramid"),
+                                [](const SurfaceSample& x) { return x.normal_W.z() < -0.9; }),
+            0.0);
+  EXPECT_GT(observable_fraction(gt, s.find("pyramid"),
+                                [](const SurfaceSample& x) { return x.normal_W.z() > 0.1; }),
+            0.99);
+}
+
 TEST(GroundTruth, CoverageFollowsThePredicate) {
   const Scene s = load_scene(scene_path("simenv2.yaml"));
   GroundTruthParams p = coarse();

@@ -16,8 +16,9 @@
 //     robot_radius_m around c touches no scene triangle (Embree point query);
 //   - the segment from the sample (lifted 0.1 mm off the surface) to c hits nothing (one Embree
 //     ray per direction; candidates at or beyond its first hit are blocked). Scene solids are
-//     closed, so a candidate inside an object or a sample on a face in contact (an object's
-//     bottom on a table, a leg's foot on the floor) is blocked.
+//     closed, so a candidate inside an object is blocked;
+//   - the sample is not on a face in contact with another solid (an object's bottom on a table,
+//     the floor under a cabinet): a point 0.1 mm off it lies inside that solid.
 //   Cost: SIMENV1 (~2.7e5 samples) about 0.2 s on two cores; free space at 2 cm another 0.1-0.2 s.
 //   Candidates are not checked for connectivity to the start pose (the room's free space is one
 //   piece for a 0.1 m sphere in SIMENV0/1/2).
