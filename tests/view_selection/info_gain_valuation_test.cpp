@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <numeric>
+#include <random>
 
 #include "analytic_map.hpp"
 #include "small_world.hpp"
@@ -145,6 +146,81 @@ TEST_F(InfoGainValuationTest, NeedsTheMesh) {
   std::vector<double> values(1);
   EXPECT_THROW(v.evaluate(in, values), std::invalid_argument);
   EXPECT_THROW(InfoGainValuation(camera, InfoGainOptions{0, 120, true, 0}), std::invalid_argument);
+}
+
+// A square of side 2 * half_m centred on c with unit normal n, appended to `mesh` with one label.
+void add_oriented_square(mapping::LabeledMesh& mesh, const Vec3& c, const Vec3& n, double half_m,
+                         TriangleLabel label) {
+  const Vec3 helper = std::abs(n.z()) < 0.9 ? Vec3::UnitZ() : Vec3::UnitX();
+  const Vec3 a = n.cross(helper).normalized() * half_m, b = n.cross(a).normalized() * half_m;
+  const auto base = static_cast<std::uint32_t>(mesh.vertices_m.size());
+  for (const Vec3& v : {Vec3(c - a - b), Vec3(c + a - b), Vec3(c + a + b), Vec3(c - a + b)}) {
+    mesh.vertices_m.push_back(v.cast<float>());
+    mesh.vertex_colors.push_back({0, 255, 0});
+  }
+  for (const std::array<std::uint32_t, 3>& t : {std::array<std::uint32_t, 3>{0, 1, 2}, {0, 2, 3}}) {
+    mesh.triangles.push_back({base + t[0], base + t[1], base + t[2]});
+    mapping::TriangleInfo info;
+    info.normal = n.cast<float>();
+    info.label = label;
+    mesh.info.push_back(info);
+  }
+}
+
+// Rays are cast only where a frontier sphere projects: the count must equal one ray per pixel,
+// including from poses inside the cloud of frontier (spheres reaching the camera plane), pixels
+// at the edge of a sphere's projection, and frontier closer than the minimum range.
+TEST_F(InfoGainValuationTest, CullingToFrontierSpheresChangesNoCount) {
+  mesh = {};
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> ux(0.2, 3.0), uy(-1.5, 1.5), uz(0.0, 2.0), un(-1.0, 1.0);
+  const auto random_normal = [&] {
+    Vec3 n(un(rng), un(rng), un(rng));
+    return n.norm() > 1e-3 ? Vec3(n.normalized()) : Vec3(Vec3::UnitX());
+  };
+  for (int i = 0; i < 300; ++i) {
+    add_oriented_square(mesh, Vec3(ux(rng), uy(rng), uz(rng)), random_normal(), 0.03,
+                        TriangleLabel::kFrontier);
+  }
+  for (int i = 0; i < 40; ++i) {
+    add_oriented_square(mesh, Vec3(ux(rng), uy(rng), uz(rng)), random_normal(), 0.15,
+                        TriangleLabel::kSurface);
+  }
+  InfoGainValuation v(camera);
+  (void)evaluate(v, input({here}));  // brings the scene up to the mesh
+  std::vector<Vec3> vertices;
+  for (const auto& x : mesh.vertices_m) vertices.push_back(x.cast<double>());
+  std::vector<sim::Triangle> triangles;
+  for (const auto& t : mesh.triangles)
+    triangles.emplace_back(static_cast<int>(t[0]), static_cast<int>(t[1]), static_cast<int>(t[2]));
+  const sim::RayCaster reference(vertices, triangles);
+  const CameraIntrinsics& K = v.render_camera();
+  std::int64_t total = 0;
+  for (int i = 0; i < 25; ++i) {
+    const Isometry3 T_W_C = camera_at(Vec3(ux(rng) - 0.5, uy(rng), uz(rng)), random_normal());
+    const Eigen::Matrix3f R = T_W_C.linear().cast<float>();
+    const Vec3 o = T_W_C.translation().cast<float>().cast<double>();
+    std::int64_t expected = 0;
+    for (int y = 0; y < K.height_px; ++y)
+      for (int x = 0; x < K.width_px; ++x) {
+        const Eigen::Vector3f d_C((static_cast<float>(x) - static_cast<float>(K.cx_px)) *
+                                      static_cast<float>(1.0 / K.fx_px),
+                                  (static_cast<float>(y) - static_cast<float>(K.cy_px)) *
+                                      static_cast<float>(1.0 / K.fy_px),
+                                  1.0f);
+        const sim::RayHit hit =
+            reference.intersect(o, (R * d_C).cast<double>(), 0.0, K.max_range_m);
+        expected += hit.hit() && mesh.info[hit.primitive].label == TriangleLabel::kFrontier &&
+                    hit.t >= static_cast<float>(K.min_range_m);
+      }
+    const std::int64_t n = v.frontier_pixels(T_W_C);
+    // Packets and single rays may disagree on a ray through a shared edge; culling would lose
+    // whole tiles.
+    EXPECT_NEAR(static_cast<double>(n), static_cast<double>(expected), 2.0 + 0.002 * expected)
+        << "pose " << i;
+    total += expected;
+  }
+  EXPECT_GT(total, 25 * 100);  // the poses see frontier
 }
 
 // Reference counts: for each target in `targets`, the largest N over its feasible candidates by

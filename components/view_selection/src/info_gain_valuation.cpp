@@ -3,9 +3,11 @@
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstring>
 #include <limits>
 #include <stdexcept>
+#include <unordered_map>
 
 namespace vantage::view_selection {
 
@@ -64,13 +66,89 @@ void InfoGainValuation::sync_scene(const mapping::LabeledMesh& mesh) {
     frontier_[i] = i < mesh.info.size() && mesh.info[i].label == mapping::TriangleLabel::kFrontier;
     frontier_count_ += frontier_[i];
   }
+  // Bounding spheres of the frontier triangles, grouped by the cell of their first vertex.
+  struct Box {
+    Eigen::Vector3f lo, hi;
+  };
+  std::unordered_map<std::uint64_t, std::uint32_t> cell_of;
+  std::vector<Box> boxes;
+  const float inv_cell = 1.0f / kFrontierCellM;
+  for (std::size_t i = 0; i < nt; ++i) {
+    if (!frontier_[i]) continue;
+    const auto& t = mesh.triangles[i];
+    const Eigen::Vector3f& a = mesh.vertices_m[t[0]];
+    const Eigen::Vector3f& b = mesh.vertices_m[t[1]];
+    const Eigen::Vector3f& c = mesh.vertices_m[t[2]];
+    std::uint64_t key = 0;
+    for (int k = 0; k < 3; ++k) {
+      const auto q = static_cast<std::int64_t>(std::floor(a[k] * inv_cell)) + (1 << 20);
+      key = (key << 21) | (static_cast<std::uint64_t>(q) & 0x1FFFFF);
+    }
+    const auto [it, inserted] = cell_of.try_emplace(key, static_cast<std::uint32_t>(boxes.size()));
+    if (inserted) boxes.push_back({a, a});
+    Box& box = boxes[it->second];
+    box.lo = box.lo.cwiseMin(a).cwiseMin(b).cwiseMin(c);
+    box.hi = box.hi.cwiseMax(a).cwiseMax(b).cwiseMax(c);
+  }
+  frontier_spheres_.clear();
+  for (const Box& box : boxes) {
+    // 0.1 mm more: float rounding of the centre and of the distances below.
+    frontier_spheres_.push_back(
+        {0.5f * (box.lo + box.hi), 0.5f * (box.hi - box.lo).norm() + 1e-4f});
+  }
+}
+
+std::int64_t InfoGainValuation::mark_frontier_tiles(const Isometry3& T_W_C, int tiles_x,
+                                                    int tiles_y,
+                                                    std::vector<std::uint8_t>& tiles) const {
+  const CameraIntrinsics& K = camera_;
+  const int W = K.width_px, H = K.height_px;
+  tiles.assign(static_cast<std::size_t>(tiles_x) * tiles_y, 0);
+  const Eigen::Matrix3f R_C_W = T_W_C.linear().transpose().cast<float>();
+  const Eigen::Vector3f o = T_W_C.translation().cast<float>();
+  const float fx = static_cast<float>(K.fx_px), fy = static_cast<float>(K.fy_px);
+  const float cx = static_cast<float>(K.cx_px), cy = static_cast<float>(K.cy_px);
+  const float min_z = static_cast<float>(K.min_range_m), max_z = static_cast<float>(K.max_range_m);
+  for (const FrontierSphere& s : frontier_spheres_) {
+    const Eigen::Vector3f p = R_C_W * (s.center_W - o);
+    const float r = s.radius_m;
+    if (p.z() + r < min_z || p.z() - r > max_z) continue;  // no hit there would count
+    if (p.z() - r < 1e-3f) {  // reaches the camera plane: no bounded projection
+      std::fill(tiles.begin(), tiles.end(), 1);
+      break;
+    }
+    // Every point of the sphere has x / z between these (and y / z likewise).
+    const float z_near = p.z() - r, z_far = p.z() + r;
+    const float x_lo = std::min((p.x() - r) / z_near, (p.x() - r) / z_far);
+    const float x_hi = std::max((p.x() + r) / z_near, (p.x() + r) / z_far);
+    const float y_lo = std::min((p.y() - r) / z_near, (p.y() - r) / z_far);
+    const float y_hi = std::max((p.y() + r) / z_near, (p.y() + r) / z_far);
+    // Pixels whose centre ray lies in that range, one more on each side for rounding.
+    const int u0 = std::max(0, static_cast<int>(std::floor(cx + fx * x_lo)) - 1);
+    const int u1 = std::min(W - 1, static_cast<int>(std::ceil(cx + fx * x_hi)) + 1);
+    const int v0 = std::max(0, static_cast<int>(std::floor(cy + fy * y_lo)) - 1);
+    const int v1 = std::min(H - 1, static_cast<int>(std::ceil(cy + fy * y_hi)) + 1);
+    if (u0 > u1 || v0 > v1) continue;
+    for (int ty = v0 / kTile; ty <= v1 / kTile; ++ty)
+      for (int tx = u0 / kTile; tx <= u1 / kTile; ++tx) tiles[ty * tiles_x + tx] = 1;
+  }
+  std::int64_t pixels = 0;
+  for (int ty = 0; ty < tiles_y; ++ty)
+    for (int tx = 0; tx < tiles_x; ++tx)
+      if (tiles[ty * tiles_x + tx])
+        pixels += std::min(kTile, W - tx * kTile) * std::min(kTile, H - ty * kTile);
+  return pixels;
 }
 
 std::int64_t InfoGainValuation::frontier_pixels(const Isometry3& T_W_C,
                                                 std::int64_t need_more_than) const {
-  constexpr int kTile = 4;  // 4 x 4 pixels per packet
   const CameraIntrinsics& K = camera_;
   const int W = K.width_px, H = K.height_px;
+  const int tiles_x = (W + kTile - 1) / kTile, tiles_y = (H + kTile - 1) / kTile;
+  // Only the tiles that some frontier sphere projects into can see frontier.
+  thread_local std::vector<std::uint8_t> tiles;
+  std::int64_t remaining = mark_frontier_tiles(T_W_C, tiles_x, tiles_y, tiles);
+  if (remaining <= need_more_than) return 0;  // cannot exceed it
   const Eigen::Matrix3f R = T_W_C.linear().cast<float>();
   const Eigen::Vector3f o = T_W_C.translation().cast<float>();
   const float fx_inv = static_cast<float>(1.0 / K.fx_px),
@@ -86,12 +164,15 @@ std::int64_t InfoGainValuation::frontier_pixels(const Isometry3& T_W_C,
   // The direction has optical z = 1, so t is the z-depth: nothing beyond the range is measured.
   rays.t_max.fill(static_cast<float>(K.max_range_m));
   std::int64_t count = 0;
-  std::int64_t remaining = static_cast<std::int64_t>(W) * H;
   std::uint64_t cast = 0;
-  for (int v0 = 0; v0 < H; v0 += kTile) {
+  for (int ty = 0; ty < tiles_y; ++ty) {
+    const int v0 = ty * kTile;
     float yc[kTile];
     for (int r = 0; r < kTile; ++r) yc[r] = (static_cast<float>(v0 + r) - cy) * fy_inv;
-    for (int u0 = 0; u0 < W; u0 += kTile) {
+    std::int64_t row_pixels = 0;
+    for (int tx = 0; tx < tiles_x; ++tx) {
+      if (!tiles[ty * tiles_x + tx]) continue;
+      const int u0 = tx * kTile;
       for (int i = 0; i < 16; ++i) {
         const int du = i & 3, dv = i >> 2;
         const float x = (static_cast<float>(u0 + du) - cx) * fx_inv, y = yc[dv];
@@ -105,10 +186,10 @@ std::int64_t InfoGainValuation::frontier_pixels(const Isometry3& T_W_C,
         const std::uint32_t p = hits.primitive[i];
         count += rays.valid[i] && p != sim::kNoHit && frontier_[p] && hits.t[i] >= min_z;
       }
+      row_pixels += std::min(kTile, W - u0) * std::min(kTile, H - v0);
     }
-    const int rows = std::min(kTile, H - v0);
-    remaining -= static_cast<std::int64_t>(rows) * W;
-    cast += static_cast<std::uint64_t>(rows) * W;
+    remaining -= row_pixels;
+    cast += static_cast<std::uint64_t>(row_pixels);
     if (count + remaining <= need_more_than) break;  // cannot exceed it any more
   }
   rays_.fetch_add(cast, std::memory_order_relaxed);

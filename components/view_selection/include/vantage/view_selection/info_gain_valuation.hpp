@@ -20,7 +20,9 @@
 // Cost control that changes no value: the Embree scene is rebuilt only when the mesh changed
 // (compared with the scene's buffers); a target's candidates are rendered one after another, each
 // row by row, and a render stops once its remaining pixels could not lift it above the best count
-// of its target; targets are rendered in parallel (TBB), 4 x 4 pixels per Embree packet.
+// of its target; targets are rendered in parallel (TBB), 4 x 4 pixels per Embree packet. Rays are
+// cast only in the packets that the bounding sphere of some frontier triangles (grouped in 0.1 m
+// cells) projects into: no other pixel can have a frontier first hit.
 //
 // Thread safety: an instance is used by one thread at a time (it parallelizes internally);
 // frontier_pixels() is const and may run concurrently after best_per_target().
@@ -90,12 +92,24 @@ class InfoGainValuation final : public Valuation {
   std::uint64_t scene_builds() const { return scene_builds_; }
 
  private:
+  static constexpr int kTile = 4;                // pixels per side of an Embree packet
+  static constexpr float kFrontierCellM = 0.1f;  // grouping of frontier triangles for culling
+  struct FrontierSphere {
+    Eigen::Vector3f center_W;
+    float radius_m;
+  };
   void sync_scene(const mapping::LabeledMesh& mesh);
+  // Flags the kTile x kTile tiles of the render that a frontier sphere in range projects into
+  // (conservatively); returns the number of pixels in them.
+  std::int64_t mark_frontier_tiles(const Isometry3& T_W_C, int tiles_x, int tiles_y,
+                                   std::vector<std::uint8_t>& tiles) const;
 
   CameraIntrinsics camera_;  // the run's camera scaled to the render size
   InfoGainOptions options_;
   sim::RayCaster caster_;
   std::vector<std::uint8_t> frontier_;  // per triangle of the scene
+  // Spheres that hold every frontier triangle, one per kFrontierCellM cell.
+  std::vector<FrontierSphere> frontier_spheres_;
   std::size_t frontier_count_ = 0;
   std::uint64_t scene_builds_ = 0;
   mutable std::atomic<std::uint64_t> rays_{0};
