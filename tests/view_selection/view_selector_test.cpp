@@ -103,6 +103,33 @@ TEST_F(ViewSelectorTest, BlockedStraightPathsGoRoundTheWallAndReachTheTarget) {
   EXPECT_EQ(s.stats().plans_succeeded, s.stats().plans_tried);
 }
 
+// A target beside the camera, facing it. Rotations in place are offered only when no other pose
+// can be planned to (inside a small known cube, like the initial carve); offered always, the
+// rotation wins as the nearest pose.
+TEST_F(ViewSelectorTest, LookFromHereOnlyWhenNothingElseCanBePlannedTo) {
+  const Vec3 here = robot.camera_pose(start).translation();
+  const std::vector<FrontierTriangle> frontier = {
+      {here + Vec3(0.0, 1.2, 0.0), -Vec3::UnitY(), 1e-3}};
+  ViewSelectionConfig c;
+  const auto run = [&](const ViewSelectionConfig& config, std::uint64_t& fallbacks) {
+    ViewSelector s(config, ValuationRegistry::instance().create("distance-to-cam", {7, {}, {}}));
+    const UpdateResult r = s.update(input(frontier));
+    fallbacks = s.stats().look_from_here_fallbacks;
+    EXPECT_EQ(r.status, UpdateStatus::kSelected);
+    return r.plan ? (robot.camera_pose(r.plan->end).translation() - here).norm() : -1.0;
+  };
+  std::uint64_t fallbacks = 0;
+  map.known = Aabb{here - Vec3::Constant(0.25), here + Vec3::Constant(0.25)};
+  EXPECT_LT(run(c, fallbacks), 1e-9);  // turned in place
+  EXPECT_EQ(fallbacks, 1u);
+  map.known = Aabb{Vec3(-2, -2, 0), Vec3(2, 2, 2)};
+  EXPECT_GT(run(c, fallbacks), 0.01);  // moved toward a pose along the normal
+  EXPECT_EQ(fallbacks, 0u);
+  c.look_from_here_only_when_stuck = false;
+  EXPECT_LT(run(c, fallbacks), 1e-9);
+  EXPECT_EQ(fallbacks, 0u);
+}
+
 TEST_F(ViewSelectorTest, SeenTargetIsDroppedAndAReachedUnmeasurableBinIsSkipped) {
   map.known = Aabb{Vec3(-2, -2, 0), Vec3(1, 2, 2)};
   const std::vector<FrontierTriangle> frontier = {{Vec3(1.0, 0, 1.0), -Vec3::UnitX(), 1e-3}};

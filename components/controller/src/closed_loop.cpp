@@ -373,6 +373,7 @@ RunOutcome run_closed_loop(const RunConfig& config, const ProgressCallback& prog
     m.rejected_measurability = st.rejected.measurability;
     m.targets_seen = st.targets_seen;
     m.targets_unmeasurable = st.targets_unmeasurable;
+    m.look_from_here_fallbacks = st.look_from_here_fallbacks;
     const view_selection::ValuationStats& vst = vsel.valuation_stats();
     m.valuation_evaluations = vst.evaluations;
     m.valuation_candidates = vst.candidates;

@@ -102,6 +102,7 @@ std::vector<MetricField> metric_fields(const Metrics& m) {
           u("rejected_measurability", m.rejected_measurability),
           u("targets_seen", m.targets_seen),
           u("targets_unmeasurable", m.targets_unmeasurable),
+          u("look_from_here_fallbacks", m.look_from_here_fallbacks),
           u("valuation_evaluations", m.valuation_evaluations),
           u("valuation_candidates", m.valuation_candidates),
           u("valuation_candidates_scored", m.valuation_candidates_scored),

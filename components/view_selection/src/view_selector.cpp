@@ -72,6 +72,7 @@ void ViewSelectionConfig::read(YamlReader& r) {
   r.read("measurability_bin_m", measurability_bin_m, Range::positive());
   r.read("min_target_value", min_target_value, Range::non_negative());
   r.read("look_from_here", look_from_here);
+  r.read("look_from_here_only_when_stuck", look_from_here_only_when_stuck);
   r.read("look_from_here_min_m", look_from_here_min_m, Range::non_negative());
   r.read("look_from_here_max_m", look_from_here_max_m, Range::positive());
   r.read("look_from_here_min_off_axis_rad", look_from_here_min_off_axis_rad, Range{0.0, 3.2});
@@ -119,29 +120,37 @@ ViewSelector::ViewSelector(ViewSelectionConfig config, std::unique_ptr<Valuation
   }
 }
 
+std::optional<CandidatePose> ViewSelector::look_from_here_pose(const ViewTarget& target,
+                                                               std::uint32_t target_index,
+                                                               const Isometry3& T_W_C_here) const {
+  if (!config_.look_from_here) return std::nullopt;
+  const Vec3 here_W = T_W_C_here.translation();
+  const Vec3 to_target = target.position_W - here_W;
+  const double d = to_target.norm();
+  // Not from behind the frontier.
+  // A target well inside the current view lies on an occlusion boundary, which is a ray
+  // surface through the camera: no rotation from here can see behind it.
+  const double off_axis =
+      std::acos(std::clamp(T_W_C_here.linear().col(2).dot(to_target) / d, -1.0, 1.0));
+  if (!(d >= config_.look_from_here_min_m && d <= config_.look_from_here_max_m &&
+        -to_target.dot(target.normal_W.normalized()) >= kMinLookIncidenceCos * d &&
+        off_axis >= config_.look_from_here_min_off_axis_rad)) {
+    return std::nullopt;
+  }
+  CandidatePose c;
+  c.target = target_index;
+  c.T_W_C.linear() = look_rotation_optical(to_target);
+  c.T_W_C.translation() = here_W;
+  c.from_here = true;
+  return c;
+}
+
 void ViewSelector::suggest_viewing_poses(const ViewTarget& target, std::uint32_t target_index,
                                          const Isometry3& T_W_C_here,
                                          std::vector<CandidatePose>& out) const {
-  const Vec3 here_W = T_W_C_here.translation();
   const Vec3 n = target.normal_W.normalized();
-  if (config_.look_from_here) {
-    const Vec3 to_target = target.position_W - here_W;
-    const double d = to_target.norm();
-    // Not from behind the frontier.
-    // A target well inside the current view lies on an occlusion boundary, which is a ray
-    // surface through the camera: no rotation from here can see behind it.
-    const double off_axis =
-        std::acos(std::clamp(T_W_C_here.linear().col(2).dot(to_target) / d, -1.0, 1.0));
-    if (d >= config_.look_from_here_min_m && d <= config_.look_from_here_max_m &&
-        -to_target.dot(n) >= kMinLookIncidenceCos * d &&
-        off_axis >= config_.look_from_here_min_off_axis_rad) {
-      CandidatePose c;
-      c.target = target_index;
-      c.T_W_C.linear() = look_rotation_optical(to_target);
-      c.T_W_C.translation() = here_W;
-      c.from_here = true;
-      out.push_back(c);
-    }
+  if (!config_.look_from_here_only_when_stuck) {
+    if (auto c = look_from_here_pose(target, target_index, T_W_C_here)) out.push_back(*c);
   }
   // An orthonormal pair perpendicular to the normal, for tilted view directions.
   const Vec3 helper = std::abs(n.z()) < 0.9 ? Vec3::UnitZ() : Vec3::UnitX();
@@ -319,11 +328,11 @@ UpdateResult ViewSelector::select(const UpdateInput& input, UpdateResult result)
     }
     std::sort(poses.begin(), poses.end());
     int plans_for_target = 0;
-    for (const auto& [distance, c] : poses) {
+    // Filters and planning for one pose (alg. 1's inner loop); true when it was selected.
+    const auto try_candidate = [&](const CandidatePose& candidate) {
       if (config_.max_plans_per_target > 0 && plans_for_target >= config_.max_plans_per_target) {
-        break;
+        return false;
       }
-      const CandidatePose& candidate = candidates_[c];
       std::optional<sim::Configuration> q;
       {
         ScopedTimer timer(timing.reachability_s);
@@ -331,7 +340,7 @@ UpdateResult ViewSelector::select(const UpdateInput& input, UpdateResult result)
       }
       if (!q) {
         ++stats_.rejected.reachability;
-        continue;
+        return false;
       }
       bool free = false;
       {
@@ -340,7 +349,7 @@ UpdateResult ViewSelector::select(const UpdateInput& input, UpdateResult result)
       }
       if (!free) {
         ++stats_.rejected.collision;
-        continue;
+        return false;
       }
       bool visible = false;
       {
@@ -362,21 +371,32 @@ UpdateResult ViewSelector::select(const UpdateInput& input, UpdateResult result)
       }
       if (!visible) {
         ++stats_.rejected.visibility;
-        continue;
+        return false;
       }
       if (bin_exhausted) {
         ScopedTimer timer(timing.measurability_s);
         ++stats_.rejected.measurability;
-        continue;
+        return false;
       }
       ++plans_for_target;
       via_.clear();
-      if (auto plan = try_plan(input, *q, *q, true, timing, via_)) {
-        target_ = CurrentTarget{target, *q, bin, via_};
-        ++selections_per_bin_[bin];
-        ++stats_.view_targets;
-        result.status = UpdateStatus::kSelected;
-        result.plan = std::move(plan);
+      auto plan = try_plan(input, *q, *q, true, timing, via_);
+      if (!plan) return false;
+      target_ = CurrentTarget{target, *q, bin, via_};
+      ++selections_per_bin_[bin];
+      ++stats_.view_targets;
+      result.status = UpdateStatus::kSelected;
+      result.plan = std::move(plan);
+      return true;
+    };
+    for (const auto& [distance, c] : poses) {
+      if (try_candidate(candidates_[c])) return result;
+    }
+    // Rotating in place toward the target, when nothing else of it can be planned to.
+    if (config_.look_from_here_only_when_stuck) {
+      const auto here = look_from_here_pose(target, ti, T_W_C_start);
+      if (here && try_candidate(*here)) {
+        ++stats_.look_from_here_fallbacks;
         return result;
       }
     }

@@ -77,6 +77,7 @@ struct Metrics {
   std::uint64_t rejected_reachability = 0, rejected_collision = 0, rejected_visibility = 0,
                 rejected_measurability = 0;
   std::uint64_t targets_seen = 0, targets_unmeasurable = 0;
+  std::uint64_t look_from_here_fallbacks = 0;  // selections redone with rotations in place
   // The valuation's work: evaluate() calls, candidate poses given and scored (e.g. rendered by
   // info-gain: the others failed reachability or collision).
   std::uint64_t valuation_evaluations = 0, valuation_candidates = 0,

@@ -44,6 +44,12 @@ struct ViewSelectionConfig {
   // a distance in [look_from_here_min_m, look_from_here_max_m]: the cheapest way to see what
   // surrounds the robot, and the only one while little free space is known.
   bool look_from_here = true;
+  // ... but only as a target's last resort, after every other pose of it failed the filters or
+  // planning (inside the initial carve at the start, or in a pocket of known free space), and
+  // unseen by the valuation. Rotations in place are the nearest poses of most targets at the
+  // edge of the view, so offered like the others they are chosen first, and each sees a
+  // sliver: more targets and more failed plans over a run.
+  bool look_from_here_only_when_stuck = true;
   double look_from_here_min_m = 0.5;
   double look_from_here_max_m = 2.5;
   // ... and only when the target is at least this far off the current optical axis: a target
@@ -85,11 +91,12 @@ struct ViewSelectionStats {
   FilterCounts rejected;
   std::uint64_t plans_tried = 0;
   std::uint64_t plans_succeeded = 0;
-  std::uint64_t plans_via_path = 0;        // succeeded through the lattice path planner
-  std::uint64_t paths_gave_up = 0;         // failed: the lattice search ran out of budget
-  std::uint64_t paths_not_found = 0;       // failed: no path, or an invalid endpoint
-  std::uint64_t targets_seen = 0;          // dropped because they became free (rechecking)
-  std::uint64_t targets_unmeasurable = 0;  // reached but never measured
+  std::uint64_t plans_via_path = 0;            // succeeded through the lattice path planner
+  std::uint64_t paths_gave_up = 0;             // failed: the lattice search ran out of budget
+  std::uint64_t paths_not_found = 0;           // failed: no path, or an invalid endpoint
+  std::uint64_t targets_seen = 0;              // dropped because they became free (rechecking)
+  std::uint64_t targets_unmeasurable = 0;      // reached but never measured
+  std::uint64_t look_from_here_fallbacks = 0;  // targets selected with a last-resort rotation
   double planning_success_rate() const {
     return plans_tried == 0 ? 1.0 : static_cast<double>(plans_succeeded) / plans_tried;
   }
@@ -148,12 +155,15 @@ class ViewSelector {
 
   // Suggested camera poses for a target (SUGGESTVIEWINGPOSES): along the normal and tilted
   // around it at each standoff, looking at the target. Appends to `out`.
-  // With look_from_here, `here_W` (the camera position at the start of planning) is one more
-  // candidate position.
-  // With look_from_here, the camera position of T_W_C_here (the pose at the start of planning)
-  // is one more candidate position.
+  // With look_from_here and not look_from_here_only_when_stuck, the camera position of
+  // T_W_C_here (the pose at the start of planning) is one more candidate position.
   void suggest_viewing_poses(const ViewTarget& target, std::uint32_t target_index,
                              const Isometry3& T_W_C_here, std::vector<CandidatePose>& out) const;
+  // The rotation in place toward the target from T_W_C_here, when look_from_here allows it for
+  // this target (distance, side, off the current axis).
+  std::optional<CandidatePose> look_from_here_pose(const ViewTarget& target,
+                                                   std::uint32_t target_index,
+                                                   const Isometry3& T_W_C_here) const;
   // Has the target moved off the frontier (TARGETINFREESPACE)? True when the voxel just behind
   // the frontier point is no longer unseen.
   static bool target_seen(const MapQueries& map, const ViewTarget& target);
