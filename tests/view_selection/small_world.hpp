@@ -1,7 +1,7 @@
 // A small, realistic view-selection case for the valuation tests: SIMENV1 mapped (5 cm voxels)
 // from a few frames taken while the free-flyer turns in place at its start pose, the labeled
-// mesh of that map, its frontier view targets and the poses a default ViewSelector suggests for
-// them. Built once per test binary (about a second).
+// mesh of that map, its frontier view targets and the poses a ViewSelector suggests for them
+// (rotations in place included). Built once per test binary (about a second).
 #pragma once
 
 #include <memory>
@@ -65,7 +65,11 @@ inline const SmallWorld& small_world() {
     w.robot = std::make_unique<sim::FreeFlyer>(sim::FreeFlyerConfig{w.scene.bounds, 0.1});
     w.start = sim::FreeFlyer::configuration_from_pose(w.scene.start_pose);
     w.T_W_C_start = w.robot->camera_pose(w.start);
-    const ViewSelector selector(ViewSelectionConfig{},
+    // Rotations in place are offered like the other poses: from inside the initial carve they
+    // are the candidates that can be reached, which the valuation tests need.
+    ViewSelectionConfig suggestion;
+    suggestion.look_from_here_only_when_stuck = false;
+    const ViewSelector selector(suggestion,
                                 ValuationRegistry::instance().create("distance-to-cam", {}));
     w.candidate_begin.assign(1, 0);
     for (std::uint32_t i = 0; i < w.targets.size(); ++i) {
