@@ -22,7 +22,7 @@ camera:
   min_range_m: 0.5
   max_range_m: 4.0
 view_selection:
-  target_min_spacing_m: 0.05
+  target_min_spacing_m: 0.15   # 5 cm cells: about a third more view targets (docs/results.md)
   standoffs_m: [0.6, 1.0, 1.4]
   tilts_rad: [0.0, 0.6, 1.1]
   max_selections_per_bin: 2
