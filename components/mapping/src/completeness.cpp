@@ -14,11 +14,15 @@ std::function<bool(const Vec3&, const Vec3&)> make_observed_predicate(MapSnapsho
   const double r = radius_m > 0.0 ? radius_m : 1.5 * vs;
   // Integer offsets from the sample's voxel that can hold the start of a crossing within r,
   // nearest first.
-  const int span = static_cast<int>(std::ceil((r + vs) / vs)) + 1;
+  // A centre within r + vs of p lies at most (r + vs) / vs + sqrt(3) / 2 voxels from the centre
+  // of p's own voxel.
+  const double max_offset = (r + vs) / vs + 0.87;
+  const int span = static_cast<int>(std::ceil(max_offset));
   std::vector<VoxelIndex> offsets;
   for (int z = -span; z <= span; ++z)
     for (int y = -span; y <= span; ++y)
-      for (int x = -span; x <= span; ++x) offsets.push_back({x, y, z});
+      for (int x = -span; x <= span; ++x)
+        if (x * x + y * y + z * z <= max_offset * max_offset) offsets.push_back({x, y, z});
   const auto norm2 = [](const VoxelIndex& v) { return v.x * v.x + v.y * v.y + v.z * v.z; };
   std::stable_sort(offsets.begin(), offsets.end(),
                    [&](const VoxelIndex& a, const VoxelIndex& b) { return norm2(a) < norm2(b); });
