@@ -99,6 +99,7 @@ TEST(MapSnapshot, SnapshotsStayUnchangedWhileMappingContinues) {
   std::mutex mutex;  // guards `published` only (stands in for the runtime's LatestSlot)
   std::shared_ptr<const MapSnapshot> published;
   std::atomic<bool> done{false};
+  std::atomic<int> taken{0};  // snapshots the reader has picked up so far
   std::atomic<int> mismatches{0};
   std::vector<std::pair<std::uint64_t, std::uint64_t>> seen;  // (integration count, checksum)
 
@@ -114,6 +115,7 @@ TEST(MapSnapshot, SnapshotsStayUnchangedWhileMappingContinues) {
       if (s && (held.empty() || held.back() != s)) {
         held.push_back(s);
         sums.push_back(checksum(*s));
+        taken.fetch_add(1, std::memory_order_release);
       }
       // Everything held so far must still read the same while the mapper keeps writing.
       for (std::size_t i = 0; i < held.size(); i += 3)
@@ -126,11 +128,17 @@ TEST(MapSnapshot, SnapshotsStayUnchangedWhileMappingContinues) {
   });
 
   TsdfMap map(room_config());
-  for (const DepthFrame& f : frames) {
-    ASSERT_TRUE(map.integrate(f).ok());
+  for (std::size_t i = 0; i < frames.size(); ++i) {
+    ASSERT_TRUE(map.integrate(frames[i]).ok());
     auto s = std::make_shared<const MapSnapshot>(map.snapshot());
-    std::lock_guard<std::mutex> lock(mutex);
-    published = std::move(s);
+    {
+      std::lock_guard<std::mutex> lock(mutex);
+      published = std::move(s);
+    }
+    // The mapper can finish all frames before the reader thread is first scheduled; wait until the
+    // reader holds the first snapshot so that it is read while the remaining frames are written.
+    if (i == 0)
+      while (taken.load(std::memory_order_acquire) == 0) std::this_thread::yield();
   }
   done.store(true, std::memory_order_release);
   reader.join();
