@@ -15,8 +15,9 @@ class ViewSelectorTest : public ::testing::Test {
     c.look_from_here = false;
     return ViewSelector(c, ValuationRegistry::instance().create(valuation, {7, {}, {}}));
   }
-  UpdateInput input(std::span<const FrontierTriangle> frontier, bool settled = false) {
-    return {map, frontier, robot, start, 0.1, settled, nullptr};
+  UpdateInput input(std::span<const FrontierTriangle> frontier, bool settled = false,
+                    const CameraIntrinsics* camera = nullptr) {
+    return {map, frontier, robot, start, 0.1, settled, nullptr, camera};
   }
   sim::FreeFlyer robot{{Aabb{Vec3(-2, -2, 0), Vec3(2, 2, 2)}, 0.1}};
   testing::AnalyticMap map;
@@ -128,6 +129,66 @@ TEST_F(ViewSelectorTest, LookFromHereOnlyWhenNothingElseCanBePlannedTo) {
   c.look_from_here_only_when_stuck = false;
   EXPECT_LT(run(c, fallbacks), 1e-9);
   EXPECT_EQ(fallbacks, 0u);
+}
+
+// Where the queued plans end, the camera looks along +x at the near target: until the map holds
+// that view it is skipped for the far one, and with nothing else it waits instead of ending.
+TEST_F(ViewSelectorTest, TargetInTheQueuedViewIsSkippedUntilTheMapShowsThatView) {
+  const Isometry3 T_W_C = robot.camera_pose(start);
+  ASSERT_TRUE((T_W_C.linear() * Vec3::UnitZ()).isApprox(Vec3::UnitX(), 1e-9));
+  map.known = Aabb{Vec3(-2, -2, 0), Vec3(1, 2, 2)};  // unseen beyond x = 1
+  const std::vector<FrontierTriangle> frontier = {
+      {Vec3(1.0, 0.0, 1.0), -Vec3::UnitX(), 1e-3},  // 1.2 m ahead, in view
+      {Vec3(1.0, 1.8, 1.0), -Vec3::UnitX(), 1e-3},  // 55 deg off the axis, out of view
+  };
+  const CameraIntrinsics camera;  // 640 x 480, 0.5 ... 4 m
+  const auto selected = [&](ViewSelector& s, std::span<const FrontierTriangle> f, bool settled) {
+    const UpdateResult r = s.update(input(f, settled, &camera));
+    return std::pair(r.status, s.current_target() ? s.current_target()->target.position_W
+                                                  : Vec3::Constant(-9.0));
+  };
+  {
+    ViewSelector s = make();
+    EXPECT_EQ(selected(s, frontier, false),
+              std::pair(UpdateStatus::kSelected, frontier[1].centroid_W));
+    EXPECT_EQ(s.stats().targets_in_queued_view, 1u);
+    EXPECT_EQ(s.stats().view_targets, 1u);
+  }
+  {
+    ViewSelector s = make();  // the map already shows the view from there: nothing is skipped
+    EXPECT_EQ(selected(s, frontier, true),
+              std::pair(UpdateStatus::kSelected, frontier[0].centroid_W));
+    EXPECT_EQ(s.stats().targets_in_queued_view, 0u);
+  }
+  {
+    ViewSelector s = make();
+    const auto near = std::span(frontier).first(1);
+    EXPECT_EQ(selected(s, near, false).first, UpdateStatus::kWaiting);
+    EXPECT_EQ(s.stats().view_targets, 0u);
+    EXPECT_EQ(selected(s, near, true), std::pair(UpdateStatus::kSelected, frontier[0].centroid_W));
+  }
+  {
+    // Out of range (max_range_m below the target's depth), or skipping turned off: selected.
+    CameraIntrinsics short_range = camera;
+    short_range.max_range_m = 1.0;
+    ViewSelector s = make();
+    EXPECT_EQ(s.update(input(frontier, false, &short_range)).status, UpdateStatus::kSelected);
+    EXPECT_EQ(s.current_target()->target.position_W, frontier[0].centroid_W);
+    ViewSelectionConfig c;
+    c.look_from_here = false;
+    c.skip_targets_in_queued_view = false;
+    ViewSelector off(c, ValuationRegistry::instance().create("distance-to-cam", {7, {}, {}}));
+    EXPECT_EQ(selected(off, frontier, false),
+              std::pair(UpdateStatus::kSelected, frontier[0].centroid_W));
+  }
+  {
+    // A wall in front of the near target: the camera will not see it, so it is not skipped
+    // (and the visibility filter rejects its poses; the far one is chosen either way).
+    map.obstacles.push_back({Vec3(0.5, -0.3, 0.7), Vec3(0.6, 0.3, 1.3)});
+    ViewSelector s = make();
+    s.update(input(frontier, false, &camera));
+    EXPECT_EQ(s.stats().targets_in_queued_view, 0u);
+  }
 }
 
 TEST_F(ViewSelectorTest, SeenTargetIsDroppedAndAReachedUnmeasurableBinIsSkipped) {

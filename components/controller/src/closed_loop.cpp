@@ -292,6 +292,7 @@ RunOutcome run_closed_loop(const RunConfig& config, const ProgressCallback& prog
   vs.plan_queue_k = config.timing.plan_queue_k;
   vs.modeled_timing = config.timing.mode == TimingMode::kModeled;
   vs.modeled_update_s = config.timing.modeled_update_s;
+  vs.camera = config.camera;
   auto valuation = view_selection::ValuationRegistry::instance().create(
       config.valuation, {config.seed, config.camera, config.valuation_options});
 
@@ -374,6 +375,7 @@ RunOutcome run_closed_loop(const RunConfig& config, const ProgressCallback& prog
     m.targets_seen = st.targets_seen;
     m.targets_unmeasurable = st.targets_unmeasurable;
     m.look_from_here_fallbacks = st.look_from_here_fallbacks;
+    m.targets_in_queued_view = st.targets_in_queued_view;
     const view_selection::ValuationStats& vst = vsel.valuation_stats();
     m.valuation_evaluations = vst.evaluations;
     m.valuation_candidates = vst.candidates;

@@ -64,8 +64,8 @@ bool ViewSelectionComponent::step(runtime::Context& context) {
     idle_since_plans_ = kNotIdle;
   }
   const bool robot_settled = idle_since_plans_ != kNotIdle && snapshot_->stamp_s() >= idle_since_s_;
-  const UpdateResult result = selector_.update(
-      {queries, frontier_, *robot_, plan_end_, d_planmax, robot_settled, &mesher_.mesh()});
+  const UpdateResult result = selector_.update({queries, frontier_, *robot_, plan_end_, d_planmax,
+                                                robot_settled, &mesher_.mesh(), &config_.camera});
   map_changed_ = false;
   last_update_planned_ = result.plan.has_value();
   // kWaiting: nothing to do until a new snapshot shows the map from where the robot rests.

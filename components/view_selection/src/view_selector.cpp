@@ -71,6 +71,8 @@ void ViewSelectionConfig::read(YamlReader& r) {
   r.read("max_plans_per_target", max_plans_per_target, Range{0, 1000});
   r.read("measurability_bin_m", measurability_bin_m, Range::positive());
   r.read("min_target_value", min_target_value, Range::non_negative());
+  r.read("skip_targets_in_queued_view", skip_targets_in_queued_view);
+  r.read("queued_view_margin", queued_view_margin, Range{0.0, 0.45});
   r.read("look_from_here", look_from_here);
   r.read("look_from_here_only_when_stuck", look_from_here_only_when_stuck);
   r.read("look_from_here_min_m", look_from_here_min_m, Range::non_negative());
@@ -102,6 +104,8 @@ void ViewSelectionConfig::validate() const {
   check(max_plans_per_target >= 0, "max_plans_per_target", "an integer >= 0");
   check(measurability_bin_m > 0, "measurability_bin_m", "a positive size in m");
   check(min_target_value >= 0, "min_target_value", "a value >= 0");
+  check(queued_view_margin >= 0 && queued_view_margin <= 0.45, "queued_view_margin",
+        "a fraction of the image in [0, 0.45]");
   path_planner.validate();
 }
 
@@ -180,6 +184,22 @@ void ViewSelector::suggest_viewing_poses(const ViewTarget& target, std::uint32_t
 bool ViewSelector::target_seen(const MapQueries& map, const ViewTarget& target) {
   return !map.is_unseen(target.position_W - 0.5 * map.voxel_size_m() * target.normal_W) &&
          !map.is_unmeasured_surface(target.position_W, target.normal_W);
+}
+
+bool ViewSelector::target_in_view(const MapQueries& map, const CameraIntrinsics& camera,
+                                  const Isometry3& T_W_C, const ViewTarget& target) const {
+  const Vec3 p_C = T_W_C.inverse() * target.position_W;
+  if (p_C.z() < camera.min_range_m || p_C.z() > camera.max_range_m) return false;
+  const Eigen::Vector2d uv = camera.project(p_C);
+  const double mu = config_.queued_view_margin * camera.width_px;
+  const double mv = config_.queued_view_margin * camera.height_px;
+  if (uv.x() < mu || uv.x() > camera.width_px - 1 - mu || uv.y() < mv ||
+      uv.y() > camera.height_px - 1 - mv) {
+    return false;
+  }
+  const Vec3& cam_W = T_W_C.translation();
+  if ((cam_W - target.position_W).dot(target.normal_W) <= 0.0) return false;
+  return map.is_segment_free(cam_W, target.position_W + 0.5 * map.voxel_size_m() * target.normal_W);
 }
 
 std::uint64_t ViewSelector::bin_of(const ViewTarget& target) const {
@@ -310,10 +330,22 @@ UpdateResult ViewSelector::select(const UpdateInput& input, UpdateResult result)
     return result;
   }
 
+  // Targets the queued motion will measure are skipped until the map shows that view.
+  const bool skip_in_view =
+      config_.skip_targets_in_queued_view && input.camera != nullptr && !input.settled_and_observed;
+  bool skipped_in_view = false;
   std::vector<std::pair<double, std::uint32_t>> poses;  // (distance to start, candidate)
   for (const std::uint32_t ti : order_) {
     if (values_[ti] < config_.min_target_value) break;
     const ViewTarget& target = targets_[ti];
+    if (skip_in_view) {
+      ScopedTimer timer(timing.visibility_s);
+      if (target_in_view(input.map, *input.camera, T_W_C_start, target)) {
+        ++stats_.targets_in_queued_view;
+        skipped_in_view = true;
+        continue;
+      }
+    }
     ++stats_.targets_tried;
     const std::uint64_t bin = bin_of(target);
     const auto bin_it = selections_per_bin_.find(bin);
@@ -401,7 +433,8 @@ UpdateResult ViewSelector::select(const UpdateInput& input, UpdateResult result)
       }
     }
   }
-  result.status = UpdateStatus::kNoPlannableFrontier;
+  // Nothing else can be planned to, but the queued motion will change the map: not the end.
+  result.status = skipped_in_view ? UpdateStatus::kWaiting : UpdateStatus::kNoPlannableFrontier;
   return result;
 }
 

@@ -40,6 +40,7 @@ struct ViewSelectionComponentConfig {
   int plan_queue_k = 2;         // plans pending at most
   bool modeled_timing = false;  // report modeled_update_s instead of the measured time
   double modeled_update_s = 0.02;
+  CameraIntrinsics camera;  // the robot's depth camera (skip_targets_in_queued_view)
 };
 
 // What the component publishes after each update.

@@ -18,6 +18,7 @@
 #include <string_view>
 #include <vector>
 
+#include "vantage/common/camera.hpp"
 #include "vantage/common/yaml_reader.hpp"
 #include "vantage/sim/robot_model.hpp"
 #include "vantage/view_selection/map_queries.hpp"
@@ -57,6 +58,14 @@ struct ViewSelectionConfig {
   // the camera's smaller half field of view (Kinect: atan(239.5 / 525) = 0.43 rad).
   double look_from_here_min_off_axis_rad = 0.35;
   double min_target_value = 0.0;  // targets valued below this end the run
+  // Skip a target that the camera will see from where the queued plans end (inside the image
+  // less `queued_view_margin` of its size on each side, within range, in front of the frontier,
+  // with a known-free line of sight), while that view is not yet in the map: the motion already
+  // planned measures it, so choosing it adds a view target that is dropped one mapping iteration
+  // later. Needs UpdateInput::camera; never applies once the robot rests and the map holds a
+  // frame from there.
+  bool skip_targets_in_queued_view = true;
+  double queued_view_margin = 0.1;  // fraction of the image width and height, per side
   // When the straight path to a pose is blocked, plan around the obstacle on a lattice.
   PathPlannerConfig path_planner;
   // Reads the `view_selection.*` keys; throws ConfigError for bad ones.
@@ -97,6 +106,7 @@ struct ViewSelectionStats {
   std::uint64_t targets_seen = 0;              // dropped because they became free (rechecking)
   std::uint64_t targets_unmeasurable = 0;      // reached but never measured
   std::uint64_t look_from_here_fallbacks = 0;  // targets selected with a last-resort rotation
+  std::uint64_t targets_in_queued_view = 0;    // skipped: the queued plans' last view sees them
   double planning_success_rate() const {
     return plans_tried == 0 ? 1.0 : static_cast<double>(plans_succeeded) / plans_tried;
   }
@@ -127,6 +137,8 @@ struct UpdateInput {
   bool settled_and_observed = false;
   // The labeled mesh that `frontier` was extracted from, for valuations that render it.
   const mapping::LabeledMesh* mesh = nullptr;
+  // The depth camera, for skip_targets_in_queued_view (null: no target is skipped).
+  const CameraIntrinsics* camera = nullptr;
 };
 
 struct UpdateResult {
@@ -167,6 +179,9 @@ class ViewSelector {
   // Has the target moved off the frontier (TARGETINFREESPACE)? True when the voxel just behind
   // the frontier point is no longer unseen.
   static bool target_seen(const MapQueries& map, const ViewTarget& target);
+  // Will the camera at T_W_C see the target (skip_targets_in_queued_view's test)?
+  bool target_in_view(const MapQueries& map, const CameraIntrinsics& camera, const Isometry3& T_W_C,
+                      const ViewTarget& target) const;
   // Measurability bin of a target: position cell (measurability_bin_m) x 6 normal directions.
   std::uint64_t bin_of(const ViewTarget& target) const;
 
