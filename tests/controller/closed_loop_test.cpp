@@ -105,6 +105,27 @@ TEST(ClosedLoopTest, UnobservedSamplesAreWhatCoverageMisses) {
   EXPECT_EQ(ply.size() - body, o.unobserved_samples.size() * (6 * sizeof(float) + 4));
 }
 
+// The walls of SIMENV1 lie on the map's bounds. Carving the whole room free at the start leaves
+// no unseen voxel inside the bounds: the only frontier is on the bounds' faces, which the mesher
+// adds only when the run would otherwise end. Without it the run ends at once, unmapped.
+TEST(ClosedLoopTest, FrontierOnTheBoundsIsViewedBeforeTheRunEnds) {
+  const std::vector<std::string> carved_room = {"initial_free_cube_m=6",
+                                                "limits.max_iterations=40"};
+  std::vector<std::string> off = carved_room;
+  off.push_back("view_selection.frontier_on_bounds_before_ending=false");
+  const RunOutcome without = run_closed_loop(load_run_config(kReduced, off));
+  ASSERT_TRUE(without.run.ok()) << without.run.error;
+  EXPECT_EQ(without.metrics.terminated_because, "no frontier left");
+  EXPECT_EQ(without.metrics.view_targets, 0u);
+  const RunOutcome with = run_closed_loop(load_run_config(kReduced, carved_room));
+  ASSERT_TRUE(with.run.ok()) << with.run.error;
+  EXPECT_EQ(with.metrics.terminated_because, "iteration limit");
+  EXPECT_GT(with.metrics.view_targets, 0u);
+  EXPECT_EQ(with.metrics.view_targets_after_bounds_frontier, with.metrics.view_targets);
+  EXPECT_GT(with.metrics.distance_traveled_m, 0.3);  // toward the walls
+  EXPECT_EQ(without.metrics.distance_traveled_m, 0.0);
+}
+
 TEST(ClosedLoopTest, SurfaceWithoutDepthEndsByMeasurabilityInsteadOfLooping) {
   const RunOutcome o = run_closed_loop(
       load_run_config(kReduced, {"scene=no_return.yaml", "limits.max_virtual_time_s=3000"}));

@@ -328,10 +328,16 @@ TEST(Mesh, UnderSideOfAThinTopIsFrontierUntilMeasured) {
 
 // --- bounds' faces are never frontier -----------------------------------------------------------
 
-TEST(Mesh, BoundsFacesAreNeverFrontier) {
+// 5 cm voxels, bounds 1 m ahead of a camera at the origin looking along +x.
+MapConfig bounds_ahead_config() {
   MapConfig c;
   c.voxel_size_m = 0.05;
-  c.bounds_m = {Vec3(-0.5, -0.6, -0.6), Vec3(1.0, 0.6, 0.6)};  // the frustum leaves the bounds
+  c.bounds_m = {Vec3(-0.5, -0.6, -0.6), Vec3(1.0, 0.6, 0.6)};
+  return c;
+}
+
+TEST(Mesh, BoundsFacesAreNeverFrontier) {
+  const MapConfig c = bounds_ahead_config();  // the frustum leaves the bounds
   TsdfMap map(c);
   // No wall at all within range: readings only from a far plane outside the bounds.
   ASSERT_TRUE(
@@ -351,6 +357,53 @@ TEST(Mesh, BoundsFacesAreNeverFrontier) {
       EXPECT_TRUE(b.contains(mesh.vertices_m[i].cast<double>(), 1e-6));
   }
   EXPECT_GT(mesh.size(), 0u);  // the frustum's sides inside the bounds remain
+  // With frontier_on_bounds, within one voxel layer of the bounds; the padding never emits any.
+  const MeshOptions on_bounds{true};
+  const LabeledMesh wider = mesh_whole_map(snap, on_bounds);
+  IncrementalMesher mesher;
+  mesher.set_options(on_bounds);
+  expect_same_mesh(wider, mesher.update(snap), "bounds, frontier on bounds");
+  EXPECT_GT(wider.size(), mesh.size());
+  for (std::size_t t = 0; t < wider.size(); ++t) {
+    for (std::uint32_t i : wider.triangles[t])
+      EXPECT_TRUE(b.contains(wider.vertices_m[i].cast<double>(), c.voxel_size_m + 1e-6));
+  }
+}
+
+// A room's wall lies on the bounds (x = 1 m). Its free side is known (carved here; in a run,
+// rays grazing it toward the next wall of a corner) but no ray hit it: its unseen voxels lie in
+// the layer just outside the bounds. With frontier_on_bounds it is frontier until a view
+// measures it; without, it is neither frontier nor surface.
+TEST(Mesh, UnmeasuredWallOnTheBoundsIsFrontierUntilAViewHitsIt) {
+  const MapConfig c = bounds_ahead_config();
+  TsdfMap map(c);
+  FreeRegion inside;
+  inside.boxes.push_back(c.bounds_m);
+  map.carve_free(inside);
+  const auto on_wall = [](const LabeledMesh& m, TriangleLabel label) {
+    std::size_t n = 0;
+    for (const TriangleInfo& t : m.info) {
+      n += t.label == label && t.centroid_m.x() > 0.9 && std::abs(t.centroid_m.y()) < 0.2 &&
+           std::abs(t.centroid_m.z()) < 0.2 && t.normal.x() < -0.9;
+    }
+    return n;
+  };
+  IncrementalMesher mesher;
+  EXPECT_EQ(on_wall(mesher.update(map.snapshot()), TriangleLabel::kFrontier), 0u);
+  mesher.set_options(MeshOptions{true});
+  const LabeledMesh carved = mesher.update(map.snapshot());
+  EXPECT_GT(on_wall(carved, TriangleLabel::kFrontier), 20u);
+  EXPECT_EQ(on_wall(carved, TriangleLabel::kSurface), 0u);
+  ASSERT_TRUE(
+      map.integrate(
+             render(small_camera(80, 60, 70.0), testing::pose_looking(Vec3::Zero(), Vec3::UnitX()),
+                    [](const Vec3& o, const Vec3& d) { return testing::hit_plane(o, d, 0, 1.0); }))
+          .ok());
+  const MapSnapshot seen_snapshot = map.snapshot();
+  const LabeledMesh seen = mesher.update(seen_snapshot);
+  expect_same_mesh(mesh_whole_map(seen_snapshot, MeshOptions{true}), seen, "wall on the bounds");
+  EXPECT_EQ(on_wall(seen, TriangleLabel::kFrontier), 0u);
+  EXPECT_GT(on_wall(seen, TriangleLabel::kSurface), 20u);
 }
 
 // --- incremental == whole ----------------------------------------------------------------------

@@ -104,6 +104,7 @@ std::vector<MetricField> metric_fields(const Metrics& m) {
           u("targets_unmeasurable", m.targets_unmeasurable),
           u("look_from_here_fallbacks", m.look_from_here_fallbacks),
           u("targets_in_queued_view", m.targets_in_queued_view),
+          u("view_targets_after_bounds_frontier", m.view_targets_after_bounds_frontier),
           u("valuation_evaluations", m.valuation_evaluations),
           u("valuation_candidates", m.valuation_candidates),
           u("valuation_candidates_scored", m.valuation_candidates_scored),

@@ -42,12 +42,15 @@ std::array<std::array<int, 3>, 8> corner_deltas() {
   return d;
 }
 
-// Whether a cube has all eight corners' centres inside the bounds.
+// Whether a cube may emit frontier: all eight corner centres inside the bounds, or, with
+// frontier_on_bounds, at most one voxel layer of it outside (the cubes that straddle a face of
+// the bounds, where the unseen voxels of a wall on the bounds lie).
 struct BoundsTest {
   VoxelIndex lo, hi;
-  bool cube_inside(const VoxelIndex& v) const {
-    return v.x >= lo.x && v.y >= lo.y && v.z >= lo.z && v.x + 1 <= hi.x && v.y + 1 <= hi.y &&
-           v.z + 1 <= hi.z;
+  int margin = 0;  // voxel layers outside the bounds that a frontier cube may reach
+  bool cube_may_be_frontier(const VoxelIndex& v) const {
+    return v.x >= lo.x - margin && v.y >= lo.y - margin && v.z >= lo.z - margin &&
+           v.x + 1 <= hi.x + margin && v.y + 1 <= hi.y + margin && v.z + 1 <= hi.z + margin;
   }
 };
 
@@ -199,7 +202,7 @@ bool build_piece(const MapSnapshot& snap, const BlockIndex& B, IncrementalMesher
         if (mask == 0 || mask == 255) continue;
         const detail::McCase& mc = cases[mask];
         const VoxelIndex cube{B0.x + cx, B0.y + cy, B0.z + cz};
-        const bool inside = bounds.cube_inside(cube);
+        const bool inside = bounds.cube_may_be_frontier(cube);
         for (int t = 0; t < mc.triangle_count; ++t) {
           bool frontier = false;
           for (int k = 0; k < 3; ++k) {
@@ -279,9 +282,10 @@ bool block_less(const BlockIndex& a, const BlockIndex& b) {
   return a.x < b.x;
 }
 
-BoundsTest bounds_test(const MapConfig& config) {
+BoundsTest bounds_test(const MapConfig& config, const MeshOptions& options) {
   BoundsTest t;
   voxel_range_in_bounds(config, t.lo, t.hi);
+  t.margin = options.frontier_on_bounds ? 1 : 0;
   return t;
 }
 
@@ -299,6 +303,12 @@ IncrementalMesher::IncrementalMesher(int threads)
                          : std::make_unique<tbb::task_arena>()) {}
 
 IncrementalMesher::~IncrementalMesher() = default;
+
+void IncrementalMesher::set_options(const MeshOptions& options) {
+  if (options.frontier_on_bounds == options_.frontier_on_bounds) return;
+  options_ = options;
+  has_previous_ = false;  // every piece's labels may change: the next update meshes everything
+}
 
 const LabeledMesh& IncrementalMesher::update(const MapSnapshot& snapshot) {
   if (!has_previous_ || !same_grid(previous_.config(), snapshot.config())) {
@@ -365,7 +375,7 @@ void IncrementalMesher::remesh(const MapSnapshot& snapshot, std::span<const Bloc
 
   // 2. Recompute them in parallel.
   std::vector<std::unique_ptr<Piece>> built(work.size());
-  const BoundsTest bounds = bounds_test(snapshot.config());
+  const BoundsTest bounds = bounds_test(snapshot.config(), options_);
   arena_->execute([&] {
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, work.size(), 2),
                       [&](const tbb::blocked_range<std::size_t>& r) {
@@ -665,7 +675,7 @@ void IncrementalMesher::stitch(std::span<const BlockIndex> work,
 // Reference mesher: one pass over the cubes of the whole map with global voxel lookups and a hash
 // map from edge key to vertex. Slow and simple, for checking the incremental mesher.
 
-LabeledMesh mesh_whole_map(const MapSnapshot& snapshot) {
+LabeledMesh mesh_whole_map(const MapSnapshot& snapshot, const MeshOptions& options) {
   LabeledMesh mesh;
   std::unordered_set<BlockIndex, Index3Hash> owners;
   snapshot.layer().for_each([&](const TsdfLayer::Entry& e) {
@@ -680,7 +690,7 @@ LabeledMesh mesh_whole_map(const MapSnapshot& snapshot) {
   const float trunc = snapshot.truncation_m();
   const float vs = snapshot.voxel_size_m();
   const bool unmeasured = snapshot.config().unmeasured_surfaces_are_frontier;
-  const BoundsTest bounds = bounds_test(snapshot.config());
+  const BoundsTest bounds = bounds_test(snapshot.config(), options);
   std::unordered_map<std::uint64_t, std::uint32_t> vertex_of_edge;
   for (const BlockIndex& B : sorted) {
     for (int cz = 0; cz < kBlockSide; ++cz)
@@ -707,7 +717,7 @@ LabeledMesh mesh_whole_map(const MapSnapshot& snapshot) {
                         VoxelIndex{cube.x + d[0], cube.y + d[1], cube.z + d[2]});
                   });
             }
-            if (frontier && !bounds.cube_inside(cube)) continue;
+            if (frontier && !bounds.cube_may_be_frontier(cube)) continue;
             std::array<std::uint32_t, 3> tri;
             for (int k = 0; k < 3; ++k) {
               const detail::McEdge& e = edges[mc.triangles[t][k]];

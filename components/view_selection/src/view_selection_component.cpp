@@ -75,14 +75,29 @@ bool ViewSelectionComponent::step(runtime::Context& context) {
     ++plans_pushed_;
   }
 
+  // Before a run ends for want of frontier, walls on the bounds that no ray hit become
+  // frontier too (mapping::MeshOptions::frontier_on_bounds); the next update re-meshes.
+  const bool out_of_frontier =
+      result.status == UpdateStatus::kNoFrontier ||
+      (result.status == UpdateStatus::kNoPlannableFrontier && robot_settled);
+  const bool add_bounds_frontier = out_of_frontier &&
+                                   config_.selection.frontier_on_bounds_before_ending &&
+                                   !mesher_.options().frontier_on_bounds;
+  if (add_bounds_frontier) {
+    mesher_.set_options(mapping::MeshOptions{true});
+    meshed_integrations_ = ~std::uint64_t{0};
+    map_changed_ = true;
+    view_targets_before_bounds_frontier_ = selector_.stats().view_targets;
+  }
   switch (result.status) {
     case UpdateStatus::kNoFrontier:
     case UpdateStatus::kNoValuableTarget:
+      if (add_bounds_frontier) break;
       terminated_because_ = std::string(to_string(result.status));
       context.request_stop();
       break;
     case UpdateStatus::kNoPlannableFrontier:
-      if (robot_settled) {
+      if (robot_settled && !add_bounds_frontier) {
         terminated_because_ = std::string(to_string(result.status));
         context.request_stop();
       }

@@ -73,6 +73,7 @@ void ViewSelectionConfig::read(YamlReader& r) {
   r.read("min_target_value", min_target_value, Range::non_negative());
   r.read("skip_targets_in_queued_view", skip_targets_in_queued_view);
   r.read("queued_view_margin", queued_view_margin, Range{0.0, 0.45});
+  r.read("frontier_on_bounds_before_ending", frontier_on_bounds_before_ending);
   r.read("look_from_here", look_from_here);
   r.read("look_from_here_only_when_stuck", look_from_here_only_when_stuck);
   r.read("look_from_here_min_m", look_from_here_min_m, Range::non_negative());

@@ -15,8 +15,8 @@ struct MapConfig {
   double max_weight = 100.0;     // cap of the accumulated weight (>= 1)
   // The scene bounds, world frame. Blocks exist within these bounds padded by one block, so that
   // surfaces on the bounds are represented; nothing outside is ever mapped, and frontier
-  // triangles that touch a voxel outside the bounds are not emitted (the bounds' faces are never
-  // frontier).
+  // triangles that touch a voxel outside the bounds are not emitted (the bounds' faces are not
+  // frontier; see MeshOptions::frontier_on_bounds).
   Aabb bounds_m{Vec3(-2.0, -2.0, -0.5), Vec3(2.0, 2.0, 2.5)};
   // Depth readings farther than this are ignored even when the camera reports them (metres);
   // the camera's own [min_range_m, max_range_m] always applies.

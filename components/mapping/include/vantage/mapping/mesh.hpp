@@ -13,7 +13,8 @@
 //   into free space (surface normals away from the surface, frontier normals out of the unseen);
 // - a closed surface observed all around from inside gives no frontier and is watertight.
 // Frontier triangles of cubes that have a corner voxel outside the (unpadded) bounds are not
-// emitted: the bounds' faces are never frontier. Face ambiguities are resolved the same way in
+// emitted: the bounds' faces are not frontier, unless MeshOptions::frontier_on_bounds (walls on
+// the bounds that no ray hit). Face ambiguities are resolved the same way in
 // every cube (negative corners are separated), so the mesh has no cracks.
 //
 // Thread safety: LabeledMesh is a plain value. mesh_whole_map is reentrant. An IncrementalMesher is
@@ -57,8 +58,18 @@ struct LabeledMesh {
   std::size_t count(TriangleLabel label) const;
 };
 
+struct MeshOptions {
+  // Also emit the frontier of the cubes that straddle a face of the bounds (one voxel layer
+  // outside). Rooms have their walls on the bounds: a wall patch whose free side was carved by
+  // rays grazing it toward the next wall of a corner, but that no ray hit, keeps its unseen
+  // voxels in that layer, and without this it is neither surface nor frontier. Off by default:
+  // such strips line every corner while the room is being explored (more view targets, each
+  // seen in passing); view selection turns it on before it ends a run.
+  bool frontier_on_bounds = false;
+};
+
 // The reference mesher: meshes every block of the snapshot from scratch.
-LabeledMesh mesh_whole_map(const MapSnapshot& snapshot);
+LabeledMesh mesh_whole_map(const MapSnapshot& snapshot, const MeshOptions& options = {});
 
 struct MeshUpdateStats {
   std::size_t changed_blocks = 0;   // map blocks that changed since the last update
@@ -95,6 +106,9 @@ class IncrementalMesher {
 
   const LabeledMesh& mesh() const { return mesh_; }
   const MeshUpdateStats& last_stats() const { return stats_; }
+  // A change of options re-meshes everything at the next update.
+  void set_options(const MeshOptions& options);
+  const MeshOptions& options() const { return options_; }
 
   struct Piece;
 
@@ -108,6 +122,7 @@ class IncrementalMesher {
   std::unique_ptr<Stitcher> stitcher_;  // who owns each mesh triangle and vertex
   MapSnapshot previous_;
   bool has_previous_ = false;
+  MeshOptions options_;
   LabeledMesh mesh_;
   MeshUpdateStats stats_;
   std::unique_ptr<tbb::task_arena> arena_;

@@ -79,6 +79,11 @@ class ViewSelectionComponent final : public runtime::Component {
   const runtime::DurationStats& update_durations() const { return update_durations_; }
   const mapping::LabeledMesh& mesh() const { return mesher_.mesh(); }
   const ViewSelectionReport& last_report() const { return last_report_; }
+  // View targets selected before the mesher added the frontier on the bounds' faces
+  // (ViewSelectionConfig::frontier_on_bounds_before_ending); empty while it has not.
+  std::optional<std::uint64_t> view_targets_before_bounds_frontier() const {
+    return view_targets_before_bounds_frontier_;
+  }
 
  private:
   ViewSelectionComponentConfig config_;
@@ -100,6 +105,7 @@ class ViewSelectionComponent final : public runtime::Component {
   std::uint64_t meshed_integrations_ = ~std::uint64_t{0};
   std::size_t surface_triangles_ = 0;
   std::string terminated_because_;
+  std::optional<std::uint64_t> view_targets_before_bounds_frontier_;
   runtime::DurationStats update_durations_;
   ViewSelectionReport last_report_;
 };

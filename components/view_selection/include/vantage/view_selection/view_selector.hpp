@@ -66,6 +66,11 @@ struct ViewSelectionConfig {
   // frame from there.
   bool skip_targets_in_queued_view = true;
   double queued_view_margin = 0.1;  // fraction of the image width and height, per side
+  // When no frontier is left that can be planned to, mesh the frontier on the bounds' faces too
+  // (mapping::MeshOptions::frontier_on_bounds: walls on the bounds that no ray hit, whose free
+  // side grazing rays carved) and go on; the run ends when that runs out as well. Read by
+  // ViewSelectionComponent.
+  bool frontier_on_bounds_before_ending = true;
   // When the straight path to a pose is blocked, plan around the obstacle on a lattice.
   PathPlannerConfig path_planner;
   // Reads the `view_selection.*` keys; throws ConfigError for bad ones.
