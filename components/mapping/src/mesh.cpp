@@ -202,7 +202,7 @@ bool build_piece(const MapSnapshot& snap, const BlockIndex& B, IncrementalMesher
         if (mask == 0 || mask == 255) continue;
         const detail::McCase& mc = cases[mask];
         const VoxelIndex cube{B0.x + cx, B0.y + cy, B0.z + cz};
-        const bool inside = bounds.cube_may_be_frontier(cube);
+        const bool may_be_frontier = bounds.cube_may_be_frontier(cube);
         for (int t = 0; t < mc.triangle_count; ++t) {
           bool frontier = false;
           for (int k = 0; k < 3; ++k) {
@@ -215,7 +215,7 @@ bool build_piece(const MapSnapshot& snap, const BlockIndex& B, IncrementalMesher
                   VoxelIndex{cube.x + d[0], cube.y + d[1], cube.z + d[2]});
             });
           }
-          if (frontier && !inside) continue;
+          if (frontier && !may_be_frontier) continue;
           std::array<std::uint16_t, 3> tri;
           for (int k = 0; k < 3; ++k) {
             const detail::McEdge& e = edges[mc.triangles[t][k]];

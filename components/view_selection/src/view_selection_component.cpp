@@ -75,43 +75,27 @@ bool ViewSelectionComponent::step(runtime::Context& context) {
     ++plans_pushed_;
   }
 
+  // kNoPlannableFrontier ends the run only once the robot rests and the map shows its view.
+  const bool ends_run = result.status == UpdateStatus::kNoFrontier ||
+                        result.status == UpdateStatus::kNoValuableTarget ||
+                        (result.status == UpdateStatus::kNoPlannableFrontier && robot_settled);
   // Before a run ends for want of frontier, walls on the bounds that no ray hit become
   // frontier too (mapping::MeshOptions::frontier_on_bounds); the next update re-meshes.
-  const bool out_of_frontier =
-      result.status == UpdateStatus::kNoFrontier ||
-      (result.status == UpdateStatus::kNoPlannableFrontier && robot_settled);
-  const bool add_bounds_frontier = out_of_frontier &&
-                                   config_.selection.frontier_on_bounds_before_ending &&
-                                   !mesher_.options().frontier_on_bounds;
-  if (add_bounds_frontier) {
+  if (ends_run && result.status != UpdateStatus::kNoValuableTarget &&
+      config_.selection.frontier_on_bounds_before_ending && !mesher_.options().frontier_on_bounds) {
     mesher_.set_options(mapping::MeshOptions{true});
-    meshed_integrations_ = ~std::uint64_t{0};
+    meshed_integrations_ = kNotMeshed;
     map_changed_ = true;
     view_targets_before_bounds_frontier_ = selector_.stats().view_targets;
-  }
-  switch (result.status) {
-    case UpdateStatus::kNoFrontier:
-    case UpdateStatus::kNoValuableTarget:
-      if (add_bounds_frontier) break;
-      terminated_because_ = std::string(to_string(result.status));
-      context.request_stop();
-      break;
-    case UpdateStatus::kNoPlannableFrontier:
-      if (robot_settled && !add_bounds_frontier) {
-        terminated_because_ = std::string(to_string(result.status));
-        context.request_stop();
-      }
-      break;
-    case UpdateStatus::kContinued:
-    case UpdateStatus::kSelected:
-    case UpdateStatus::kWaiting:
-      break;
+  } else if (ends_run) {
+    terminated_because_ = std::string(to_string(result.status));
+    context.request_stop();
   }
 
   const double wall_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
-  t_plan_.add_measurement(config_.modeled_timing ? config_.modeled_update_s : wall_s);
   const double duration_s = config_.modeled_timing ? config_.modeled_update_s : wall_s;
+  t_plan_.add_measurement(duration_s);
   context.report_duration_s(duration_s);
   update_durations_.add(duration_s);
 

@@ -188,8 +188,9 @@ bool ViewSelector::target_seen(const MapQueries& map, const ViewTarget& target) 
 }
 
 bool ViewSelector::target_in_view(const MapQueries& map, const CameraIntrinsics& camera,
-                                  const Isometry3& T_W_C, const ViewTarget& target) const {
-  const Vec3 p_C = T_W_C.inverse() * target.position_W;
+                                  const Isometry3& T_W_C, const Isometry3& T_C_W,
+                                  const ViewTarget& target) const {
+  const Vec3 p_C = T_C_W * target.position_W;
   if (p_C.z() < camera.min_range_m || p_C.z() > camera.max_range_m) return false;
   const Eigen::Vector2d uv = camera.project(p_C);
   const double mu = config_.queued_view_margin * camera.width_px;
@@ -334,6 +335,7 @@ UpdateResult ViewSelector::select(const UpdateInput& input, UpdateResult result)
   // Targets the queued motion will measure are skipped until the map shows that view.
   const bool skip_in_view =
       config_.skip_targets_in_queued_view && input.camera != nullptr && !input.settled_and_observed;
+  const Isometry3 T_C_W_start = T_W_C_start.inverse();
   bool skipped_in_view = false;
   std::vector<std::pair<double, std::uint32_t>> poses;  // (distance to start, candidate)
   for (const std::uint32_t ti : order_) {
@@ -341,7 +343,7 @@ UpdateResult ViewSelector::select(const UpdateInput& input, UpdateResult result)
     const ViewTarget& target = targets_[ti];
     if (skip_in_view) {
       ScopedTimer timer(timing.visibility_s);
-      if (target_in_view(input.map, *input.camera, T_W_C_start, target)) {
+      if (target_in_view(input.map, *input.camera, T_W_C_start, T_C_W_start, target)) {
         ++stats_.targets_in_queued_view;
         skipped_in_view = true;
         continue;

@@ -102,7 +102,8 @@ class ViewSelectionComponent final : public runtime::Component {
   bool map_changed_ = true;
   bool last_update_planned_ = false;
   std::vector<FrontierTriangle> frontier_;  // of the mesh of meshed_integrations_ frames
-  std::uint64_t meshed_integrations_ = ~std::uint64_t{0};
+  static constexpr std::uint64_t kNotMeshed = ~std::uint64_t{0};
+  std::uint64_t meshed_integrations_ = kNotMeshed;
   std::size_t surface_triangles_ = 0;
   std::string terminated_because_;
   std::optional<std::uint64_t> view_targets_before_bounds_frontier_;

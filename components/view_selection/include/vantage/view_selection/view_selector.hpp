@@ -184,9 +184,10 @@ class ViewSelector {
   // Has the target moved off the frontier (TARGETINFREESPACE)? True when the voxel just behind
   // the frontier point is no longer unseen.
   static bool target_seen(const MapQueries& map, const ViewTarget& target);
-  // Will the camera at T_W_C see the target (skip_targets_in_queued_view's test)?
+  // Will the camera at T_W_C (T_C_W its inverse) see the target (skip_targets_in_queued_view's
+  // test)?
   bool target_in_view(const MapQueries& map, const CameraIntrinsics& camera, const Isometry3& T_W_C,
-                      const ViewTarget& target) const;
+                      const Isometry3& T_C_W, const ViewTarget& target) const;
   // Measurability bin of a target: position cell (measurability_bin_m) x 6 normal directions.
   std::uint64_t bin_of(const ViewTarget& target) const;
 
