@@ -10,7 +10,7 @@ JOBS ?= 2
 # Core libraries, test/bench tools, and benchmark peers (perf/ only). See DEPENDENCIES.md.
 PACKAGES := cmake ninja-build g++ pkg-config libeigen3-dev libsimbody-dev libembree-dev libtbb-dev \
   libsuitesparse-dev cyclonedds-dev cyclonedds-tools libyaml-cpp-dev libcli11-dev libpng-dev \
-  libtinyobjloader-dev libgtest-dev libgmock-dev libbenchmark-dev \
+  libtinyobjloader-dev liburdfdom-dev liborocos-kdl-dev libgtest-dev libgmock-dev libbenchmark-dev \
   libboost-dev liboctomap-dev libompl-dev libboost-serialization-dev libboost-filesystem-dev \
   libboost-system-dev
 

@@ -40,3 +40,12 @@ if(NOT VANTAGE_CONCURRENCY_TESTS_ONLY)
   target_include_directories(bench_view_selection SYSTEM PRIVATE ${OMPL_INCLUDE_DIR})
   target_compile_definitions(bench_view_selection PRIVATE VANTAGE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endif()
+
+# Robot: the URDF arm's FK and IK (camera position + optical axis, roll free) on WAM poses along
+# a random walk, side by side with KDL's ChainIkSolverPos_LMA (full 6-D pose) on the same poses.
+if(NOT VANTAGE_CONCURRENCY_TESTS_ONLY)
+  vantage_add_executable(bench_robot SOURCES bench_robot.cpp
+                         DEPS vantage::robot benchmark::benchmark ${orocos_kdl_LIBRARIES})
+  target_include_directories(bench_robot SYSTEM PRIVATE ${orocos_kdl_INCLUDE_DIRS})
+  target_compile_definitions(bench_robot PRIVATE VANTAGE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+endif()

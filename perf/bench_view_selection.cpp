@@ -43,8 +43,8 @@
 #include "vantage/controller/closed_loop.hpp"
 #include "vantage/controller/run_config.hpp"
 #include "vantage/mapping/mesh.hpp"
+#include "vantage/robot/free_flyer.hpp"
 #include "vantage/runtime/timing.hpp"
-#include "vantage/sim/free_flyer.hpp"
 #include "vantage/view_selection/path_planner.hpp"
 #include "vantage/view_selection/planner.hpp"
 #include "vantage/view_selection/snapshot_queries.hpp"
@@ -72,7 +72,7 @@ constexpr int kUpdateRepeats = 15;          // fresh updates behind the summary 
 struct Fixture {
   controller::RunConfig config;
   controller::RunOutcome outcome;
-  std::shared_ptr<const sim::FreeFlyer> robot;
+  std::shared_ptr<const robot::FreeFlyer> robot;
   std::unique_ptr<vs::SnapshotQueries> queries;
   mapping::LabeledMesh mesh;
   std::vector<vs::FrontierTriangle> frontier;
@@ -92,10 +92,10 @@ struct Fixture {
         static_cast<unsigned long long>(map.integration_count()), ms_since(t0) * 1e-3,
         outcome.metrics.surface_coverage, outcome.metrics.free_space_completeness,
         map.block_count());
-    sim::FreeFlyerConfig ff;
+    robot::FreeFlyerConfig ff;
     ff.bounds = outcome.bounds;
     ff.radius_m = config.robot_radius_m;
-    robot = std::make_shared<const sim::FreeFlyer>(ff);
+    robot = std::make_shared<const robot::FreeFlyer>(ff);
     queries = std::make_unique<vs::SnapshotQueries>(outcome.final_map);
     mesh = mapping::mesh_whole_map(map);
     vs::extract_frontier_triangles(mesh, frontier);
@@ -110,7 +110,7 @@ struct Fixture {
   }
 
   const mapping::MapSnapshot& map() const { return *outcome.final_map; }
-  const sim::Configuration& start() const { return outcome.final_configuration; }
+  const robot::Configuration& start() const { return outcome.final_configuration; }
 
   std::unique_ptr<vs::ViewSelector> make_selector(const std::string& valuation = "") const {
     return std::make_unique<vs::ViewSelector>(
@@ -237,7 +237,7 @@ BENCHMARK(BM_UpdateDistanceToCam)->Unit(benchmark::kMillisecond)->Iterations(10)
 // --- Planner comparison
 
 struct PlannerPair {
-  sim::Configuration goal;
+  robot::Configuration goal;
   double distance_me = 0.0;
 };
 
@@ -255,7 +255,7 @@ std::vector<PlannerPair> planner_pairs(const Fixture& f) {
   for (std::uint32_t i = 0; i < targets.size(); ++i)
     selector->suggest_viewing_poses(targets[i], i, T_W_C_start, candidates);
   std::vector<PlannerPair> feasible;
-  std::vector<sim::CollisionSphere> scratch;
+  std::vector<robot::CollisionSphere> scratch;
   for (const vs::CandidatePose& c : candidates) {
     if (c.from_here) continue;
     const auto q = f.robot->configuration_for_camera_pose(c.T_W_C, f.start());
@@ -279,7 +279,7 @@ const std::vector<PlannerPair>& pairs() {
 
 // No length limit: the whole straight path, checked to the goal.
 vs::PlanResult interp_plan(const Fixture& f, const PlannerPair& p,
-                           const sim::Configuration& start) {
+                           const robot::Configuration& start) {
   return vs::InterpolationPlanner().plan(
       {start, p.goal, std::max(p.distance_me, f.queries->voxel_size_m()), true}, *f.robot,
       *f.queries);
@@ -306,15 +306,15 @@ void BM_InterpolationPlanner(benchmark::State& state) {
 BENCHMARK(BM_InterpolationPlanner)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 // The free-flyer's configuration [x, y, z, qw, qx, qy, qz] <-> an SE3 state.
-sim::Configuration to_configuration(const ob::State* s) {
+robot::Configuration to_configuration(const ob::State* s) {
   const auto* se3 = s->as<ob::SE3StateSpace::StateType>();
   const auto& r = se3->rotation();
-  sim::Configuration q(7);
+  robot::Configuration q(7);
   q << se3->getX(), se3->getY(), se3->getZ(), r.w, r.x, r.y, r.z;
   return q;
 }
 
-void to_state(const sim::Configuration& q, ob::State* s) {
+void to_state(const robot::Configuration& q, ob::State* s) {
   auto* se3 = s->as<ob::SE3StateSpace::StateType>();
   se3->setXYZ(q[0], q[1], q[2]);
   auto& r = se3->rotation();
@@ -331,14 +331,14 @@ class MapValidityChecker final : public ob::StateValidityChecker {
   MapValidityChecker(const ob::SpaceInformationPtr& si, const Fixture& f)
       : ob::StateValidityChecker(si), f_(f) {}
   bool isValid(const ob::State* s) const override {
-    const sim::Configuration q = to_configuration(s);
+    const robot::Configuration q = to_configuration(s);
     return f_.robot->within_bounds(q) &&
            vs::InterpolationPlanner::is_collision_free(*f_.robot, *f_.queries, q, scratch_);
   }
 
  private:
   const Fixture& f_;
-  mutable std::vector<sim::CollisionSphere> scratch_;
+  mutable std::vector<robot::CollisionSphere> scratch_;
 };
 
 // Checks a motion with InterpolationPlanner::check_motion, the check of our own straight plans:
@@ -370,7 +370,7 @@ class InterpolationMotionValidator final : public ob::MotionValidator {
 
  private:
   const Fixture& f_;
-  mutable std::vector<sim::CollisionSphere> scratch_;
+  mutable std::vector<robot::CollisionSphere> scratch_;
 };
 
 struct PairResult {
@@ -451,8 +451,8 @@ std::vector<PairResult> compare_planners(const Fixture& f) {
       res.rrt_path_over_straight = path.length() / p.distance_me;
       // Every segment of the path must pass our own planner's check too.
       for (std::size_t i = 1; i < path.getStateCount(); ++i) {
-        const sim::Configuration a = to_configuration(path.getState(i - 1));
-        const sim::Configuration b = to_configuration(path.getState(i));
+        const robot::Configuration a = to_configuration(path.getState(i - 1));
+        const robot::Configuration b = to_configuration(path.getState(i));
         ++res.rrt_segments;
         res.rrt_segments_refuted +=
             interp_plan(f, {b, f.robot->distance(a, b)}, a).status == vs::PlanStatus::kSuccess ? 0

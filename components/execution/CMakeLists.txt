@@ -1,3 +1,3 @@
 vantage_add_library(execution
   SOURCES src/execution.cpp
-  PUBLIC_DEPS vantage::runtime vantage::sim vantage::view_selection)
+  PUBLIC_DEPS vantage::runtime vantage::robot vantage::view_selection)

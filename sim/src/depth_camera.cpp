@@ -4,7 +4,7 @@
 #include <limits>
 #include <numbers>
 
-#include "pinhole_tiles.hpp"
+#include "vantage/common/pinhole_tiles.hpp"
 
 namespace vantage::sim {
 
@@ -46,6 +46,17 @@ DepthCamera::DepthCamera(const Scene& scene, CameraIntrinsics intrinsics, NoiseC
 }
 
 void DepthCamera::render(const Isometry3& T_W_C, DepthFrame& out, std::uint64_t noise_seed) const {
+  render_impl(T_W_C, nullptr, out, noise_seed);
+}
+
+void DepthCamera::render(const Isometry3& T_W_C, const RayCaster& robot, ImageHits& robot_hits,
+                         DepthFrame& out, std::uint64_t noise_seed) const {
+  robot.render(T_W_C, intrinsics_, 1.0e4, robot_hits, /*parallel=*/true);
+  render_impl(T_W_C, &robot_hits, out, noise_seed);
+}
+
+void DepthCamera::render_impl(const Isometry3& T_W_C, const ImageHits* robot_hits, DepthFrame& out,
+                              std::uint64_t noise_seed) const {
   const std::size_t n = intrinsics_.pixel_count();
   out.intrinsics = intrinsics_;
   out.T_W_C = T_W_C;
@@ -65,10 +76,26 @@ void DepthCamera::render(const Isometry3& T_W_C, DepthFrame& out, std::uint64_t 
   const std::int32_t* const triangle_object = triangle_object_.data();
   const std::array<float, 3>* const object_color = object_color_.data();
   const std::uint8_t* const returns_depth = object_returns_depth_.data();
-  detail::for_each_pixel_hit(
+  const float* const robot_z = robot_hits != nullptr ? robot_hits->z_m.data() : nullptr;
+  const std::uint32_t* const robot_primitive =
+      robot_hits != nullptr ? robot_hits->primitive.data() : nullptr;
+  vantage::detail::for_each_pixel_hit(
       caster_, T_W_C, intrinsics_, kFarZ, /*parallel=*/true,
       [=, this](std::size_t index, float z, std::uint32_t primitive, float nx, float ny, float nz,
                 float dx, float dy, float dz) {
+        if (robot_z != nullptr && robot_primitive[index] != kNoHit &&
+            (primitive == kNoHit || robot_z[index] < z)) {
+          // The robot is in front: a mid-grey surface, no shading needed to tell it apart.
+          const float zr = robot_z[index];
+          ids[index] = kRobotObjectId;
+          color[index] = {128, 128, 128};
+          float d = zr;
+          if (noisy) {
+            d += static_cast<float>(noise_.sigma_m(zr) * gaussian_from_counter(noise_seed, index));
+          }
+          depth[index] = zr >= min_z && zr <= max_z && d > 0.0f ? d : 0.0f;
+          return;
+        }
         if (primitive == kNoHit) {
           depth[index] = 0.0f;
           color[index] = {0, 0, 0};

@@ -1,5 +1,6 @@
 #include "vantage/sim/ground_truth.hpp"
 
+#include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
@@ -8,7 +9,7 @@
 #include <numbers>
 #include <stdexcept>
 
-#include "vantage/sim/ray_caster.hpp"
+#include "vantage/common/ray_caster.hpp"
 
 namespace vantage::sim {
 
@@ -208,6 +209,72 @@ double GroundTruth::free_space_completeness(
   std::size_t count = 0;
   for (const Vec3& p : free_voxels_) count += known_free(p) ? 1 : 0;
   return static_cast<double>(count) / static_cast<double>(free_voxels_.size());
+}
+
+void GroundTruth::restrict_observable(const std::vector<char>& keep) {
+  if (keep.size() != observable_.size()) {
+    throw std::invalid_argument("GroundTruth::restrict_observable: one flag per observable sample");
+  }
+  std::size_t kept = 0;
+  for (std::size_t i = 0; i < observable_.size(); ++i) {
+    if (keep[i]) observable_[kept++] = observable_[i];
+  }
+  observable_.resize(kept);
+  observable_count_ = kept;
+}
+
+std::size_t mark_samples_seen(const GroundTruth& truth, const RayCaster& scene,
+                              std::span<const Isometry3> T_W_C, const CameraIntrinsics& K,
+                              std::vector<char>& seen) {
+  const std::vector<SurfaceSample>& samples = truth.observable_samples();
+  if (seen.size() != samples.size()) seen.assign(samples.size(), 0);
+  const double cos_max = std::cos(truth.params().max_incidence_rad);
+  std::size_t marked = 0;
+  ImageHits hits;
+  std::vector<std::uint32_t> open;  // samples not seen yet
+  for (std::uint32_t i = 0; i < samples.size(); ++i)
+    if (!seen[i]) open.push_back(i);
+  for (const Isometry3& T : T_W_C) {
+    if (open.empty()) break;
+    scene.render(T, K, K.max_range_m * 2.0, hits, /*parallel=*/true);
+    const Isometry3 T_C_W = T.inverse();
+    const Vec3 cam_W = T.translation();
+    std::vector<char> now(open.size(), 0);
+    tbb::parallel_for(
+        tbb::blocked_range<std::size_t>(0, open.size(), 1024),
+        [&](const tbb::blocked_range<std::size_t>& range) {
+          for (std::size_t k = range.begin(); k != range.end(); ++k) {
+            const SurfaceSample& s = samples[open[k]];
+            const Vec3 p_C = T_C_W * s.point_W;
+            const double z = p_C.z();
+            if (z < K.min_range_m || z > K.max_range_m) continue;
+            const Vec3 to_cam = cam_W - s.point_W;
+            const double dist = to_cam.norm();
+            const double cosine = s.normal_W.dot(to_cam) / dist;
+            if (cosine < cos_max || cosine <= 0.0) continue;
+            const double u = K.fx_px * p_C.x() / z + K.cx_px, v = K.fy_px * p_C.y() / z + K.cy_px;
+            const int ui = static_cast<int>(std::floor(u + 0.5)),
+                      vi = static_cast<int>(std::floor(v + 0.5));
+            if (ui < 0 || vi < 0 || ui >= K.width_px || vi >= K.height_px) continue;
+            const float hit_z = hits.z_m[static_cast<std::size_t>(vi) * K.width_px + ui];
+            // A pixel's footprint at depth z is z / f; a slanted surface spreads it by 1 / cos.
+            const double tolerance = std::max(0.005, 1.5 * z / K.fx_px / std::max(cosine, 0.2));
+            if (hit_z > 0.0f && static_cast<double>(hit_z) < z - tolerance) continue;
+            now[k] = 1;
+          }
+        });
+    std::size_t w = 0;
+    for (std::size_t k = 0; k < open.size(); ++k) {
+      if (now[k]) {
+        seen[open[k]] = 1;
+        ++marked;
+      } else {
+        open[w++] = open[k];
+      }
+    }
+    open.resize(w);
+  }
+  return marked;
 }
 
 }  // namespace vantage::sim

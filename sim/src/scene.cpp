@@ -154,13 +154,6 @@ namespace {
 
 constexpr double kBoundsTolerance_m = 1e-6;
 
-Isometry3 read_pose(YamlReader& r) {
-  Vec3 position = Vec3::Zero(), rpy = Vec3::Zero();
-  r.require("position_m", position);
-  r.read("rpy_rad", rpy);
-  return make_pose(position, rpy);
-}
-
 Scene load(YamlReader root) {
   Scene scene;
   scene.source_file = root.file();

@@ -101,9 +101,10 @@ TEST(ExperimentSuiteTest, UnknownKeysNameFileLineAndKey) {
   EXPECT_NE(msg.find(in_block.string() + ":4: runs[0].seed: unknown key"), std::string::npos)
       << msg;
 
-  const auto paper = write_suite("paper.yaml", "paper_table: table3\n" + block(""));
+  const auto paper = write_suite("paper.yaml", "paper_table: table5\n" + block(""));
   msg = error_of([&] { load_suite(paper); });
-  EXPECT_NE(msg.find(":1: paper_table: expected one of table1 | table2 | none"), std::string::npos)
+  EXPECT_NE(msg.find(":1: paper_table: expected one of table1 | table2 | table3 | table4 | none"),
+            std::string::npos)
       << msg;
 }
 

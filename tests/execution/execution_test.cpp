@@ -4,17 +4,17 @@
 
 #include <deque>
 
-#include "vantage/sim/free_flyer.hpp"
+#include "vantage/robot/free_flyer.hpp"
 
 namespace vantage::execution {
 namespace {
 
-sim::Configuration at(double x, double yaw = 0.0) {
-  return sim::FreeFlyer::configuration_from_pose(make_pose(Vec3(x, 0, 1), Vec3(0, 0, yaw)));
+robot::Configuration at(double x, double yaw = 0.0) {
+  return robot::FreeFlyer::configuration_from_pose(make_pose(Vec3(x, 0, 1), Vec3(0, 0, yaw)));
 }
 
-view_selection::Plan straight(const sim::RobotModel& robot, const sim::Configuration& a,
-                              const sim::Configuration& b) {
+view_selection::Plan straight(const robot::RobotModel& robot, const robot::Configuration& a,
+                              const robot::Configuration& b) {
   view_selection::Plan p;
   p.start = a;
   p.end = b;
@@ -25,8 +25,8 @@ view_selection::Plan straight(const sim::RobotModel& robot, const sim::Configura
 }
 
 TEST(ExecutionTest, MovesAtMostDMapPerStepAcrossPlans) {
-  auto robot = std::make_shared<const sim::FreeFlyer>(
-      sim::FreeFlyerConfig{Aabb{Vec3(-2, -2, 0), Vec3(2, 2, 2)}, 0.1});
+  auto robot = std::make_shared<const robot::FreeFlyer>(
+      robot::FreeFlyerConfig{Aabb{Vec3(-2, -2, 0), Vec3(2, 2, 2)}, 0.1});
   PlanFollower follower(robot, at(0.0), 0.02);
   std::deque<view_selection::Plan> queue = {straight(*robot, at(0.0), at(0.05)),
                                             straight(*robot, at(0.05), at(0.05, 0.04))};
@@ -53,10 +53,10 @@ TEST(ExecutionTest, MovesAtMostDMapPerStepAcrossPlans) {
 }
 
 TEST(ExecutionTest, RejectsBadSetup) {
-  auto robot = std::make_shared<const sim::FreeFlyer>(
-      sim::FreeFlyerConfig{Aabb{Vec3(-2, -2, 0), Vec3(2, 2, 2)}, 0.1});
+  auto robot = std::make_shared<const robot::FreeFlyer>(
+      robot::FreeFlyerConfig{Aabb{Vec3(-2, -2, 0), Vec3(2, 2, 2)}, 0.1});
   EXPECT_THROW(PlanFollower(robot, at(0.0), 0.0), std::invalid_argument);
-  EXPECT_THROW(PlanFollower(robot, sim::Configuration::Zero(7), 0.02), std::invalid_argument);
+  EXPECT_THROW(PlanFollower(robot, robot::Configuration::Zero(7), 0.02), std::invalid_argument);
   EXPECT_THROW(PlanFollower(nullptr, at(0.0), 0.02), std::invalid_argument);
 }
 

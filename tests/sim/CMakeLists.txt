@@ -1,7 +1,10 @@
 # sim/ unit tests; run from the repository root (scene files are read from config/scenes/).
-foreach(unit mesh scene ray_caster depth_camera free_flyer robot_model_conformance ground_truth
-             render_tool)
+foreach(unit scene depth_camera ground_truth render_tool)
   vantage_add_test(sim_${unit}_test SOURCES ${unit}_test.cpp DEPS vantage::sim LABELS sim)
   target_compile_definitions(sim_${unit}_test PRIVATE
                              VANTAGE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endforeach()
+
+# The Simbody arm plant (its own library: sim_plant).
+vantage_add_test(sim_arm_plant_test SOURCES arm_plant_test.cpp DEPS vantage::sim_plant LABELS sim)
+target_compile_definitions(sim_arm_plant_test PRIVATE VANTAGE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -4,14 +4,14 @@
 
 #include <vector>
 
-#include "vantage/sim/free_flyer.hpp"
+#include "vantage/robot/free_flyer.hpp"
 #include "vantage/view_selection/map_queries.hpp"
 
 namespace vantage::view_selection::testing {
 
 // A free-flyer configuration with the body at p, level, turned by yaw about z.
-inline sim::Configuration at(const Vec3& p, double yaw = 0.0) {
-  return sim::FreeFlyer::configuration_from_pose(make_pose(p, Vec3(0, 0, yaw)));
+inline robot::Configuration at(const Vec3& p, double yaw = 0.0) {
+  return robot::FreeFlyer::configuration_from_pose(make_pose(p, Vec3(0, 0, yaw)));
 }
 
 class AnalyticMap final : public MapQueries {

@@ -9,7 +9,7 @@
 #include "analytic_map.hpp"
 #include "small_world.hpp"
 #include "valuation_test_util.hpp"
-#include "vantage/sim/free_flyer.hpp"
+#include "vantage/robot/free_flyer.hpp"
 
 namespace vantage::view_selection {
 namespace {
@@ -53,9 +53,9 @@ class InfoGainValuationTest : public ::testing::Test {
 
   CameraIntrinsics camera;  // Kinect-like: 640 x 480, 0.5-4 m
   testing::AnalyticMap map;
-  sim::FreeFlyer robot{{Aabb{Vec3(-3, -3, -1), Vec3(3, 3, 3)}, 0.1}};
+  robot::FreeFlyer robot{{Aabb{Vec3(-3, -3, -1), Vec3(3, 3, 3)}, 0.1}};
   Isometry3 here = camera_at(Vec3(0, 0, 1), Vec3::UnitX());
-  sim::Configuration start = sim::FreeFlyer::configuration_from_pose(body_from_optical(here));
+  robot::Configuration start = robot::FreeFlyer::configuration_from_pose(body_from_optical(here));
   mapping::LabeledMesh mesh;
   testing::OnePosePerTarget case_;
 };
@@ -190,10 +190,10 @@ TEST_F(InfoGainValuationTest, CullingToFrontierSpheresChangesNoCount) {
   (void)evaluate(v, input({here}));  // brings the scene up to the mesh
   std::vector<Vec3> vertices;
   for (const auto& x : mesh.vertices_m) vertices.push_back(x.cast<double>());
-  std::vector<sim::Triangle> triangles;
+  std::vector<Triangle> triangles;
   for (const auto& t : mesh.triangles)
     triangles.emplace_back(static_cast<int>(t[0]), static_cast<int>(t[1]), static_cast<int>(t[2]));
-  const sim::RayCaster reference(vertices, triangles);
+  const RayCaster reference(vertices, triangles);
   const CameraIntrinsics& K = v.render_camera();
   std::int64_t total = 0;
   for (int i = 0; i < 25; ++i) {
@@ -208,8 +208,7 @@ TEST_F(InfoGainValuationTest, CullingToFrontierSpheresChangesNoCount) {
                                   (static_cast<float>(y) - static_cast<float>(K.cy_px)) *
                                       static_cast<float>(1.0 / K.fy_px),
                                   1.0f);
-        const sim::RayHit hit =
-            reference.intersect(o, (R * d_C).cast<double>(), 0.0, K.max_range_m);
+        const RayHit hit = reference.intersect(o, (R * d_C).cast<double>(), 0.0, K.max_range_m);
         expected += hit.hit() && mesh.info[hit.primitive].label == TriangleLabel::kFrontier &&
                     hit.t >= static_cast<float>(K.min_range_m);
       }

@@ -36,7 +36,7 @@ TEST(InfoTraversalValuationTest, MatchesEq4EvaluatedOnEveryPose) {
   std::vector<double> u_tr(w.candidates.size());
   TraversalCostValuation traversal;
   traversal.prepare(w.input());
-  std::vector<sim::CollisionSphere> scratch;
+  std::vector<robot::CollisionSphere> scratch;
   for (std::uint32_t c = 0; c < w.candidates.size(); ++c) {
     u_tr[c] = traversal.candidate_value(w.input(), c, scratch);
   }

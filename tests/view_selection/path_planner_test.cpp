@@ -3,7 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "analytic_map.hpp"
-#include "vantage/sim/free_flyer.hpp"
+#include "vantage/robot/free_flyer.hpp"
 #include "vantage/view_selection/planner.hpp"
 
 namespace vantage::view_selection {
@@ -13,9 +13,9 @@ using testing::at;
 
 class PathPlannerTest : public ::testing::Test {
  protected:
-  sim::FreeFlyer robot{{Aabb{Vec3(-1, -1, 0), Vec3(1, 1, 2)}, 0.1}};
+  robot::FreeFlyer robot{{Aabb{Vec3(-1, -1, 0), Vec3(1, 1, 2)}, 0.1}};
   testing::AnalyticMap map;
-  std::vector<sim::CollisionSphere> scratch;
+  std::vector<robot::CollisionSphere> scratch;
 };
 
 TEST_F(PathPlannerTest, GoesThroughTheGapOfAWallThatBlocksTheStraightPath) {
@@ -31,9 +31,9 @@ TEST_F(PathPlannerTest, GoesThroughTheGapOfAWallThatBlocksTheStraightPath) {
   ASSERT_FALSE(r.waypoints.empty());
   EXPECT_EQ(r.waypoints.back(), goal);
   // Every leg passes the interpolation planner's own check, and the path goes round the wall.
-  sim::Configuration from = start;
+  robot::Configuration from = start;
   double max_y = -1.0, length = 0.0;
-  for (const sim::Configuration& q : r.waypoints) {
+  for (const robot::Configuration& q : r.waypoints) {
     EXPECT_EQ(InterpolationPlanner::check_motion(robot, map, from, q, 1.0, scratch, checks),
               PlanStatus::kSuccess);
     max_y = std::max(max_y, q[1]);

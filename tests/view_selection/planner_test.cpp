@@ -3,7 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "analytic_map.hpp"
-#include "vantage/sim/free_flyer.hpp"
+#include "vantage/robot/free_flyer.hpp"
 
 namespace vantage::view_selection {
 namespace {
@@ -12,7 +12,7 @@ using testing::at;
 
 class PlannerTest : public ::testing::Test {
  protected:
-  sim::FreeFlyer robot{{Aabb{Vec3(-1, -1, 0), Vec3(1, 1, 2)}, 0.1}};
+  robot::FreeFlyer robot{{Aabb{Vec3(-1, -1, 0), Vec3(1, 1, 2)}, 0.1}};
   testing::AnalyticMap map;
   InterpolationPlanner planner;
 };
@@ -51,7 +51,7 @@ TEST_F(PlannerTest, UnseenSpaceCountsAsOccupied) {
 }
 
 TEST_F(PlannerTest, InvalidConfigurationIsAValue) {
-  sim::Configuration bad = at(Vec3(0, 0, 1));
+  robot::Configuration bad = at(Vec3(0, 0, 1));
   bad[0] = std::numeric_limits<double>::quiet_NaN();
   EXPECT_EQ(planner.plan({bad, at(Vec3(0, 0, 1)), 1.0, true}, robot, map).status,
             PlanStatus::kInvalidConfiguration);

@@ -9,8 +9,8 @@
 
 #include "vantage/mapping/mesh.hpp"
 #include "vantage/mapping/tsdf_map.hpp"
+#include "vantage/robot/free_flyer.hpp"
 #include "vantage/sim/depth_camera.hpp"
-#include "vantage/sim/free_flyer.hpp"
 #include "vantage/sim/scene.hpp"
 #include "vantage/view_selection/snapshot_queries.hpp"
 #include "vantage/view_selection/view_selector.hpp"
@@ -26,8 +26,8 @@ struct SmallWorld {
   std::vector<ViewTarget> targets;
   std::vector<CandidatePose> candidates;
   std::vector<std::uint32_t> candidate_begin;
-  std::unique_ptr<sim::FreeFlyer> robot;
-  sim::Configuration start;
+  std::unique_ptr<robot::FreeFlyer> robot;
+  robot::Configuration start;
   Isometry3 T_W_C_start = Isometry3::Identity();
 
   ValuationInput input() const {
@@ -62,8 +62,8 @@ inline const SmallWorld& small_world() {
     std::vector<FrontierTriangle> frontier;
     extract_frontier_triangles(w.mesh, frontier);
     w.targets = extract_view_targets(frontier, 0.15);
-    w.robot = std::make_unique<sim::FreeFlyer>(sim::FreeFlyerConfig{w.scene.bounds, 0.1});
-    w.start = sim::FreeFlyer::configuration_from_pose(w.scene.start_pose);
+    w.robot = std::make_unique<robot::FreeFlyer>(robot::FreeFlyerConfig{w.scene.bounds, 0.1});
+    w.start = robot::FreeFlyer::configuration_from_pose(w.scene.start_pose);
     w.T_W_C_start = w.robot->camera_pose(w.start);
     // Rotations in place are offered like the other poses: from inside the initial carve they
     // are the candidates that can be reached, which the valuation tests need.

@@ -6,7 +6,7 @@
 
 #include "analytic_map.hpp"
 #include "valuation_test_util.hpp"
-#include "vantage/sim/free_flyer.hpp"
+#include "vantage/robot/free_flyer.hpp"
 
 namespace vantage::view_selection {
 namespace {
@@ -24,10 +24,10 @@ class TraversalCostValuationTest : public ::testing::Test {
   }
 
   testing::AnalyticMap map;
-  sim::FreeFlyer robot{{Aabb{Vec3(-1, -1, 0), Vec3(1, 1, 2)}, 0.1}};
+  robot::FreeFlyer robot{{Aabb{Vec3(-1, -1, 0), Vec3(1, 1, 2)}, 0.1}};
   // Cell centres of the 0.1 m grid over the map are at -0.95, -0.85, ...: `here` is one.
   Isometry3 here = camera_at(Vec3(-0.55, 0.05, 1.05), Vec3::UnitX());
-  sim::Configuration start = sim::FreeFlyer::configuration_from_pose(body_from_optical(here));
+  robot::Configuration start = robot::FreeFlyer::configuration_from_pose(body_from_optical(here));
   testing::OnePosePerTarget case_;
 };
 

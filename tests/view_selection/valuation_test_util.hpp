@@ -23,8 +23,8 @@ struct OnePosePerTarget {
   std::vector<std::uint32_t> begin;
 
   ValuationInput input(const MapQueries& map, const std::vector<Isometry3>& poses,
-                       const Isometry3& here, const sim::RobotModel& robot,
-                       const mapping::LabeledMesh* mesh, const sim::Configuration* start) {
+                       const Isometry3& here, const robot::RobotModel& robot,
+                       const mapping::LabeledMesh* mesh, const robot::Configuration* start) {
     targets.clear();
     candidates.clear();
     begin.assign(1, 0);
@@ -40,7 +40,7 @@ struct OnePosePerTarget {
 // candidate_feasible() of every candidate.
 inline std::vector<std::uint8_t> feasibility(const ValuationInput& in) {
   std::vector<std::uint8_t> feasible(in.candidates.size());
-  std::vector<sim::CollisionSphere> scratch;
+  std::vector<robot::CollisionSphere> scratch;
   for (std::uint32_t c = 0; c < feasible.size(); ++c) {
     feasible[c] = candidate_feasible(in, c, scratch);
   }

@@ -3,7 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "analytic_map.hpp"
-#include "vantage/sim/free_flyer.hpp"
+#include "vantage/robot/free_flyer.hpp"
 
 namespace vantage::view_selection {
 namespace {
@@ -19,10 +19,10 @@ class ViewSelectorTest : public ::testing::Test {
                     const CameraIntrinsics* camera = nullptr) {
     return {map, frontier, robot, start, 0.1, settled, nullptr, camera};
   }
-  sim::FreeFlyer robot{{Aabb{Vec3(-2, -2, 0), Vec3(2, 2, 2)}, 0.1}};
+  robot::FreeFlyer robot{{Aabb{Vec3(-2, -2, 0), Vec3(2, 2, 2)}, 0.1}};
   testing::AnalyticMap map;
-  sim::Configuration start =
-      sim::FreeFlyer::configuration_from_pose(make_pose(Vec3(-0.2, 0.1, 1), Vec3::Zero()));
+  robot::Configuration start =
+      robot::FreeFlyer::configuration_from_pose(make_pose(Vec3(-0.2, 0.1, 1), Vec3::Zero()));
 };
 
 TEST_F(ViewSelectorTest, NoFrontierEndsTheRun) {
@@ -89,8 +89,8 @@ TEST_F(ViewSelectorTest, BlockedStraightPathsGoRoundTheWallAndReachTheTarget) {
   EXPECT_EQ(s.stats().plans_via_path, 1u);
   ASSERT_TRUE(s.current_target());
   EXPECT_FALSE(s.current_target()->via.empty());
-  const sim::Configuration goal = s.current_target()->goal;
-  std::vector<sim::CollisionSphere> scratch;
+  const robot::Configuration goal = s.current_target()->goal;
+  std::vector<robot::CollisionSphere> scratch;
   int updates = 0;
   while (r.plan && updates < 200) {
     ASSERT_TRUE(InterpolationPlanner::is_collision_free(robot, map, r.plan->end, scratch));

@@ -355,4 +355,11 @@ void apply_override(YAML::Node& root, std::string_view assignment) {
   chain.back()[parts.back()] = value;
 }
 
+Isometry3 read_pose(YamlReader& r) {
+  Vec3 position = Vec3::Zero(), rpy = Vec3::Zero();
+  r.require("position_m", position);
+  r.read("rpy_rad", rpy);
+  return make_pose(position, rpy);
+}
+
 }  // namespace vantage

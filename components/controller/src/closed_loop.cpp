@@ -2,17 +2,19 @@
 
 #include "vantage/controller/results.hpp"
 
+#include "robot_setup.hpp"
+
 #include <chrono>
 #include <stdexcept>
 
 #include "vantage/execution/execution.hpp"
 #include "vantage/mapping/completeness.hpp"
 #include "vantage/mapping/mapping_component.hpp"
+#include "vantage/robot/free_flyer.hpp"
 #include "vantage/runtime/graph.hpp"
 #include "vantage/runtime/stepped_executor.hpp"
 #include "vantage/runtime/threaded_executor.hpp"
 #include "vantage/sim/depth_camera.hpp"
-#include "vantage/sim/free_flyer.hpp"
 #include "vantage/sim/ground_truth.hpp"
 #include "vantage/sim/scene.hpp"
 #include "vantage/view_selection/view_selection_component.hpp"
@@ -96,41 +98,12 @@ class TelemetrySink {
 #endif
 };
 
-// Renders a depth frame at the robot's camera pose whenever execution publishes a new state.
-class CameraComponent final : public runtime::Component {
- public:
-  CameraComponent(std::shared_ptr<const sim::DepthCamera> camera, sim::RobotModelPtr robot,
-                  std::uint64_t seed)
-      : camera_(std::move(camera)), robot_(std::move(robot)), seed_(seed) {}
-
-  bool step(runtime::Context& context) override {
-    execution::RobotState state;
-    if (!robot_state.try_pop(state)) return false;
-    auto frame = std::make_shared<DepthFrame>();
-    camera_->render(robot_->camera_pose(state.configuration), *frame, seed_ + sequence_);
-    frame->stamp_s = context.now_s();
-    frame->sequence = sequence_++;
-    (void)frames.try_push(DepthFramePtr(std::move(frame)));
-    return true;
-  }
-
-  runtime::InputPort<execution::RobotState>& robot_state =
-      add_latest_input<execution::RobotState>("robot");
-  runtime::OutputPort<DepthFramePtr>& frames = add_output<DepthFramePtr>("frames");
-
- private:
-  std::shared_ptr<const sim::DepthCamera> camera_;
-  sim::RobotModelPtr robot_;
-  std::uint64_t seed_;
-  std::uint64_t sequence_ = 0;
-};
-
 // Evaluates the ground-truth figures on new snapshots, records the series, reports progress,
 // and stops the run at the configured limits.
 class MonitorComponent final : public runtime::Component {
  public:
   MonitorComponent(const RunConfig& config, std::shared_ptr<const sim::GroundTruth> truth,
-                   sim::RobotModelPtr robot, ProgressCallback progress, Clock::time_point start,
+                   robot::RobotModelPtr robot, ProgressCallback progress, Clock::time_point start,
                    TelemetrySink telemetry)
       : config_(config),
         truth_(std::move(truth)),
@@ -230,7 +203,7 @@ class MonitorComponent final : public runtime::Component {
  private:
   const RunConfig& config_;
   std::shared_ptr<const sim::GroundTruth> truth_;
-  sim::RobotModelPtr robot_;
+  robot::RobotModelPtr robot_;
   ProgressCallback progress_;
   Clock::time_point start_;
   SnapshotPtr snapshot_;
@@ -267,11 +240,9 @@ RunOutcome run_closed_loop(const RunConfig& config, const ProgressCallback& prog
 
   const mapping::MapConfig map_config = checked_map_config(config, scene);
 
-  sim::FreeFlyerConfig ff;
-  ff.bounds = scene.bounds;
-  ff.radius_m = config.robot_radius_m;
-  auto robot = std::make_shared<const sim::FreeFlyer>(ff);
-  const sim::Configuration start = sim::FreeFlyer::configuration_from_pose(scene.start_pose);
+  detail::RobotSetup setup = detail::make_robot(config, scene);
+  const robot::RobotModelPtr robot = setup.model;
+  const robot::Configuration start = setup.start;
 
   auto camera = std::make_shared<const sim::DepthCamera>(scene, config.camera, config.noise);
   sim::GroundTruthParams gt;
@@ -281,7 +252,13 @@ RunOutcome run_closed_loop(const RunConfig& config, const ProgressCallback& prog
   gt.robot_radius_m = config.robot_radius_m;
   gt.min_range_m = config.camera.min_range_m;
   gt.max_range_m = config.camera.max_range_m;
-  auto truth = std::make_shared<const sim::GroundTruth>(scene, gt);
+  auto mutable_truth = std::make_shared<sim::GroundTruth>(scene, gt);
+  double robot_observable_fraction = 1.0;
+  if (setup.arm) {
+    robot_observable_fraction =
+        detail::restrict_to_arm_observable(*mutable_truth, *camera, *setup.arm, config, scene);
+  }
+  std::shared_ptr<const sim::GroundTruth> truth = std::move(mutable_truth);
 
   view_selection::ViewSelectionComponentConfig vs;
   vs.selection = config.view_selection;
@@ -298,8 +275,7 @@ RunOutcome run_closed_loop(const RunConfig& config, const ProgressCallback& prog
 
   mapping::MappingComponentConfig mc;
   mc.map = map_config;
-  mc.initial_free =
-      mapping::FreeRegion::cube(scene.start_pose.translation(), config.initial_free_cube_m);
+  mc.initial_free = setup.initial_free;
 
 #ifdef VANTAGE_WITH_DDS
   // DDS starts before anything runs, so a profile that cannot start is an error up front.
@@ -317,8 +293,8 @@ RunOutcome run_closed_loop(const RunConfig& config, const ProgressCallback& prog
   auto& exec = b.add<execution::ExecutionComponent>(
       "execution", runtime::ScheduleConfig{.period_s = t_map, .modeled_duration_s = 0.0},
       execution::ExecutionConfig{config.timing.d_map_me}, robot, start);
-  b.add<CameraComponent>("camera", runtime::ScheduleConfig{.modeled_duration_s = 0.0}, camera,
-                         robot, config.seed);
+  auto& cam = b.add<detail::SimCameraComponent>(
+      "camera", runtime::ScheduleConfig{.modeled_duration_s = 0.0}, camera, setup, config, scene);
   b.add<mapping::MappingComponent>("mapping", runtime::ScheduleConfig{.modeled_duration_s = t_map},
                                    mc);
   auto& vsel = b.add<view_selection::ViewSelectionComponent>(
@@ -383,6 +359,11 @@ RunOutcome run_closed_loop(const RunConfig& config, const ProgressCallback& prog
     m.valuation_evaluations = vst.evaluations;
     m.valuation_candidates = vst.candidates;
     m.valuation_candidates_scored = vst.candidates_scored;
+    m.robot = robot->name();
+    m.robot_observable_fraction = robot_observable_fraction;
+    m.max_camera_tracking_error_m = cam.max_camera_tracking_error_m();
+    m.collisions = cam.collisions();
+    m.self_filtered_pixels = cam.self_filtered_pixels();
     if (final_map) {
       monitor.evaluate_figures(*final_map);
       m.surface_coverage = monitor.coverage();

@@ -33,6 +33,17 @@ const std::vector<PaperRow> kTable2 = {
     {"traversal-cost", {{2807, 61.3, 209, 64, 13.2}}},
     {"info-traversal", {{31852, 176.9, 684, 1, 46.4}}},
 };
+// Tables 3 (SIMENV1) and 4 (SIMENV2): the simulated WAM arm, §7.2.
+const std::vector<PaperRow> kTable3 = {
+    {"distance-to-cam",
+     {{1025, 89.5, 270, 17, 3.7}, {1307, 119.4, 340, 20, 3.8}, {1160, 99.8, 304, 32, 3.7}}},
+    {"info-gain",
+     {{22628, 175.9, 562, 12, 39.4}, {28464, 192.3, 565, 11, 50.3}, {31820, 228.2, 722, 9, 44.0}}},
+};
+const std::vector<PaperRow> kTable4 = {
+    {"distance-to-cam", {{1002, 92.6, 267, 25, 3.6}}},
+    {"info-gain", {{16062, 138.3, 435, 12, 36.8}}},
+};
 
 // A table row / plot curve: the runs of one SuiteRun::group.
 struct Group {
@@ -160,6 +171,10 @@ std::span<const PaperRow> paper_rows(PaperTable table) {
       return kTable1;
     case PaperTable::kTable2:
       return kTable2;
+    case PaperTable::kTable3:
+      return kTable3;
+    case PaperTable::kTable4:
+      return kTable4;
     case PaperTable::kNone:
       break;
   }
@@ -173,8 +188,7 @@ std::string experiment_table_md(const Suite& suite, const std::vector<RunRecord>
   std::ostringstream os;
   os << "# " << suite.name << ": map completion";
   if (paper)
-    os << " (the paper's " << (suite.paper_table == PaperTable::kTable1 ? "table 1" : "table 2")
-       << ")";
+    os << " (the paper's table " << std::string_view(to_string(suite.paper_table)).substr(5) << ")";
   os << "\n\n" << provenance << "\n\n";
   os << "| Algorithm | | Runtime (s) | Distance traveled (m) | # View targets | Planning success "
         "| Avg update time (s) | Surface coverage |\n"

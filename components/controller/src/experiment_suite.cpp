@@ -50,6 +50,10 @@ const char* to_string(PaperTable table) {
       return "table1";
     case PaperTable::kTable2:
       return "table2";
+    case PaperTable::kTable3:
+      return "table3";
+    case PaperTable::kTable4:
+      return "table4";
     case PaperTable::kNone:
       break;
   }
@@ -63,9 +67,11 @@ Suite load_suite(const std::filesystem::path& file) {
   suite.name = file.stem().string();
   r.read("name", suite.name);
   std::string paper = "none";
-  r.read_choice("paper_table", paper, {"table1", "table2", "none"});
+  r.read_choice("paper_table", paper, {"table1", "table2", "table3", "table4", "none"});
   suite.paper_table = paper == "table1"   ? PaperTable::kTable1
                       : paper == "table2" ? PaperTable::kTable2
+                      : paper == "table3" ? PaperTable::kTable3
+                      : paper == "table4" ? PaperTable::kTable4
                                           : PaperTable::kNone;
   if (!r.has("runs")) r.fail("runs", "a list of run blocks (this key is required)");
   std::vector<YamlReader> blocks = r.sequence("runs");

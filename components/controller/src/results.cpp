@@ -9,7 +9,7 @@
 #include <sstream>
 
 #include "vantage/common/file_io.hpp"
-#include "vantage/sim/ray_caster.hpp"
+#include "vantage/common/ray_caster.hpp"
 
 namespace vantage::controller {
 
@@ -108,6 +108,11 @@ std::vector<MetricField> metric_fields(const Metrics& m) {
           u("valuation_evaluations", m.valuation_evaluations),
           u("valuation_candidates", m.valuation_candidates),
           u("valuation_candidates_scored", m.valuation_candidates_scored),
+          t("robot", m.robot),
+          n("robot_observable_fraction", m.robot_observable_fraction),
+          n("max_camera_tracking_error_m", m.max_camera_tracking_error_m),
+          u("collisions", m.collisions),
+          u("self_filtered_pixels", m.self_filtered_pixels),
           t("terminated_because", m.terminated_because)};
 }
 
@@ -224,7 +229,7 @@ void write_map_render(const std::filesystem::path& path, const mapping::LabeledM
   std::vector<Vec3> vertices;
   vertices.reserve(mesh.vertices_m.size());
   for (const auto& v : mesh.vertices_m) vertices.push_back(v.cast<double>());
-  std::vector<sim::Triangle> triangles;
+  std::vector<Triangle> triangles;
   std::vector<std::uint32_t> source;
   for (std::size_t t = 0; t < mesh.triangles.size(); ++t) {
     if (mesh.info[t].centroid_m.z() > cut_z) continue;
@@ -232,7 +237,7 @@ void write_map_render(const std::filesystem::path& path, const mapping::LabeledM
     triangles.emplace_back(tri[0], tri[1], tri[2]);
     source.push_back(static_cast<std::uint32_t>(t));
   }
-  const sim::RayCaster caster(vertices, triangles);
+  const RayCaster caster(vertices, triangles);
   const Vec3 eye =
       bounds.center_m() +
       0.5 * Vec3(-bounds.size_m().x(), -bounds.size_m().y(), bounds.size_m().z()) * 0.9;
@@ -246,12 +251,12 @@ void write_map_render(const std::filesystem::path& path, const mapping::LabeledM
   K.fx_px = K.fy_px = 0.6 * width_px;
   K.cx_px = (width_px - 1) / 2.0;
   K.cy_px = (height_px - 1) / 2.0;
-  sim::ImageHits hits;
+  ImageHits hits;
   caster.render(T_W_C, K, 100.0, hits);
   const Vec3 light = Vec3(0.3, 0.5, 1.0).normalized();
   std::vector<Rgb8> pixels(K.pixel_count(), Rgb8{0, 0, 0});
   for (std::size_t i = 0; i < pixels.size(); ++i) {
-    if (hits.primitive[i] == sim::kNoHit) continue;
+    if (hits.primitive[i] == kNoHit) continue;
     const std::uint32_t t = source[hits.primitive[i]];
     const mapping::TriangleInfo& info = mesh.info[t];
     const double shade = 0.35 + 0.65 * std::abs(info.normal.cast<double>().dot(light));

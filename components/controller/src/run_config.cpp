@@ -46,6 +46,27 @@ void read_output(YamlReader& r, OutputConfig& o) {
   r.finish();
 }
 
+void read_arm(YamlReader& r, ArmRunConfig& a) {
+  r.read("sphere_padding_m", a.sphere_padding_m, Range::non_negative());
+  r.read("initial_free_margin_m", a.initial_free_margin_m, Range::non_negative());
+  r.read("self_filter_margin_m", a.self_filter_margin_m, Range::non_negative());
+  r.read("dynamics", a.dynamics);
+  if (auto p = r.optional_child("plant")) {
+    sim::ArmPlantConfig& c = a.plant;
+    p->read("step_s", c.step_s, Range::positive());
+    p->read("control_period_s", c.control_period_s, Range::positive());
+    p->read("kp_per_s2", c.kp_per_s2, Range::non_negative());
+    p->read("kd_per_s", c.kd_per_s, Range::non_negative());
+    p->read("gravity_mps2", c.gravity_mps2, Range::non_negative());
+    if (c.step_s > c.control_period_s) p->fail("step_s", "a step no longer than control_period_s");
+    p->finish();
+  }
+  r.read("observable_batch", a.observable_batch, Range{1, 1000000});
+  r.read("observable_min_gain", a.observable_min_gain, Range{0.0, 1.0, true});
+  r.read("observable_max_configurations", a.observable_max_configurations, Range{1, 10000000});
+  r.finish();
+}
+
 }  // namespace
 
 RunConfig load_run_config(const std::filesystem::path& file,
@@ -61,8 +82,24 @@ RunConfig load_run_config(const std::filesystem::path& file,
   std::string scene;
   r.require("scene", scene);
   c.scene = r.resolve_path(scene);
-  r.read_choice("robot", c.robot, {"free_flyer"});
+  r.read_choice("robot", c.robot, {"free_flyer", "arm"});
   r.read("robot_radius_m", c.robot_radius_m, Range::positive());
+  if (c.robot == "arm") {
+    std::string description;
+    r.require("robot_description", description);
+    c.arm.description = r.resolve_path(description);
+    r.read("robot_camera_link", c.arm.camera_link);
+    YamlReader base = r.child("robot_base_pose");
+    c.arm.T_W_base = read_pose(base);
+    base.finish();
+    r.require("robot_start_configuration", c.arm.start_configuration);
+    if (auto a = r.optional_child("arm")) read_arm(*a, c.arm);
+  } else {
+    for (const char* key : {"robot_description", "robot_camera_link", "robot_base_pose",
+                            "robot_start_configuration", "arm"}) {
+      if (r.has(key)) r.fail(key, "no value: it applies to robot: arm only");
+    }
+  }
   r.read("valuation", c.valuation);
   {
     const auto names = view_selection::ValuationRegistry::instance().names();

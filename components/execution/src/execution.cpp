@@ -5,7 +5,7 @@
 
 namespace vantage::execution {
 
-PlanFollower::PlanFollower(sim::RobotModelPtr robot, sim::Configuration start, double d_map_me)
+PlanFollower::PlanFollower(robot::RobotModelPtr robot, robot::Configuration start, double d_map_me)
     : robot_(std::move(robot)), q_(std::move(start)), d_map_me_(d_map_me) {
   if (!robot_) throw std::invalid_argument("execution: a robot model is required");
   if (!robot_->is_valid(q_)) {
@@ -20,7 +20,7 @@ PlanFollower::PlanFollower(sim::RobotModelPtr robot, sim::Configuration start, d
 double PlanFollower::advance_current(double& budget) {
   const view_selection::Plan& plan = *current_;
   const double remaining = plan.length_me - progress_me_;
-  sim::Configuration next;
+  robot::Configuration next;
   if (remaining <= budget) {
     next = plan.end;
     budget -= std::max(remaining, 0.0);
@@ -29,7 +29,9 @@ double PlanFollower::advance_current(double& budget) {
   } else {
     progress_me_ += budget;
     budget = 0.0;
-    next = robot_->interpolate(plan.start, plan.end, progress_me_ / plan.length_me);
+    next = robot_->interpolate(
+        plan.start, plan.end,
+        robot_->parameter_at(plan.start, plan.end, progress_me_ / plan.length_me));
   }
   const Isometry3 a = robot_->camera_body_pose(q_);
   const Isometry3 b = robot_->camera_body_pose(next);
@@ -40,8 +42,8 @@ double PlanFollower::advance_current(double& budget) {
   return step_me;
 }
 
-ExecutionComponent::ExecutionComponent(const ExecutionConfig& config, sim::RobotModelPtr robot,
-                                       sim::Configuration start)
+ExecutionComponent::ExecutionComponent(const ExecutionConfig& config, robot::RobotModelPtr robot,
+                                       robot::Configuration start)
     : follower_(std::move(robot), std::move(start), config.d_map_me) {}
 
 bool ExecutionComponent::step(runtime::Context& context) {

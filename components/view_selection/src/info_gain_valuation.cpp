@@ -53,7 +53,7 @@ void InfoGainValuation::sync_scene(const mapping::LabeledMesh& mesh) {
     for (std::size_t i = 0; i < nt; ++i) {
       const auto& t = mesh.triangles[i];
       triangles_[i] =
-          sim::Triangle(static_cast<int>(t[0]), static_cast<int>(t[1]), static_cast<int>(t[2]));
+          Triangle(static_cast<int>(t[0]), static_cast<int>(t[1]), static_cast<int>(t[2]));
     }
     caster_.set_mesh(vertices_, triangles_);
     ++scene_builds_;
@@ -155,8 +155,8 @@ std::int64_t InfoGainValuation::frontier_pixels(const Isometry3& T_W_C,
               fy_inv = static_cast<float>(1.0 / K.fy_px);
   const float cx = static_cast<float>(K.cx_px), cy = static_cast<float>(K.cy_px);
   const float min_z = static_cast<float>(K.min_range_m);
-  sim::RayPacket16 rays;
-  sim::HitPacket16 hits;
+  RayPacket16 rays;
+  HitPacket16 hits;
   rays.org_x.fill(o.x());
   rays.org_y.fill(o.y());
   rays.org_z.fill(o.z());
@@ -184,7 +184,7 @@ std::int64_t InfoGainValuation::frontier_pixels(const Isometry3& T_W_C,
       caster_.intersect16(rays, hits, true);
       for (int i = 0; i < 16; ++i) {
         const std::uint32_t p = hits.primitive[i];
-        count += rays.valid[i] && p != sim::kNoHit && frontier_[p] && hits.t[i] >= min_z;
+        count += rays.valid[i] && p != kNoHit && frontier_[p] && hits.t[i] >= min_z;
       }
       row_pixels += std::min(kTile, W - u0) * std::min(kTile, H - v0);
     }

@@ -28,7 +28,7 @@ void InfoTraversalValuation::evaluate(const ValuationInput& input, std::span<dou
   traversal_cost_.prepare(input);
   target_traversal_.resize(targets);
   tbb::enumerable_thread_specific<
-      std::pair<std::vector<sim::CollisionSphere>, std::vector<std::pair<double, std::uint32_t>>>>
+      std::pair<std::vector<robot::CollisionSphere>, std::vector<std::pair<double, std::uint32_t>>>>
       scratch;
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, targets, 16),
                     [&](const tbb::blocked_range<std::size_t>& range) {

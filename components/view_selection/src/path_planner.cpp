@@ -5,6 +5,7 @@
 #include <queue>
 #include <stdexcept>
 
+#include "vantage/view_selection/joint_space_path_planner.hpp"
 #include "vantage/view_selection/planner.hpp"
 
 namespace vantage::view_selection {
@@ -26,8 +27,9 @@ Eigen::Vector3i offsets_of(std::uint64_t key) {
 
 // A configuration with the camera at p_W, oriented like `like` (the lattice does not care about
 // orientation; the legs are re-oriented after shortcutting).
-std::optional<sim::Configuration> configuration_at(const sim::RobotModel& robot, const Vec3& p_W,
-                                                   const sim::Configuration& like) {
+std::optional<robot::Configuration> configuration_at(const robot::RobotModel& robot,
+                                                     const Vec3& p_W,
+                                                     const robot::Configuration& like) {
   Isometry3 T_W_C = robot.camera_pose(like);
   T_W_C.translation() = p_W;
   return robot.configuration_for_camera_pose(T_W_C, like);
@@ -51,6 +53,12 @@ std::string_view to_string(PathStatus status) {
 
 void PathPlannerConfig::read(YamlReader& r) {
   r.read("enabled", enabled);
+  std::string name = method == PathPlannerMethod::kRrtConnect ? "rrt_connect" : "lattice";
+  r.read_choice("method", name, {"lattice", "rrt_connect"});
+  method = name == "rrt_connect" ? PathPlannerMethod::kRrtConnect : PathPlannerMethod::kLattice;
+  r.read("rrt_max_iterations", rrt_max_iterations, Range{1, 10000000});
+  r.read("rrt_range", rrt_range, Range::positive());
+  r.read("rrt_check_step", rrt_check_step, Range::positive());
   r.read("cell_m", cell_m, Range::positive());
   r.read("max_expanded_nodes", max_expanded_nodes, Range{1, 10000000});
   r.read("heuristic_weight", heuristic_weight, Range{1.0, 100.0});
@@ -70,14 +78,29 @@ void PathPlannerConfig::validate() const {
     throw std::invalid_argument(
         "view_selection.path_planner.max_expanded_nodes: expected an integer >= 1");
   }
+  if (rrt_max_iterations < 1) {
+    throw std::invalid_argument(
+        "view_selection.path_planner.rrt_max_iterations: expected an integer >= 1");
+  }
+  if (!(rrt_range > 0.0) || !(rrt_check_step > 0.0)) {
+    throw std::invalid_argument(
+        "view_selection.path_planner.rrt_range, rrt_check_step: expected positive lengths");
+  }
+}
+
+std::unique_ptr<PathPlanner> make_path_planner(const PathPlannerConfig& config) {
+  if (config.method == PathPlannerMethod::kRrtConnect) {
+    return std::make_unique<JointSpacePathPlanner>(config);
+  }
+  return std::make_unique<LatticePathPlanner>(config);
 }
 
 LatticePathPlanner::LatticePathPlanner(PathPlannerConfig config) : config_(config) {
   config_.validate();
 }
 
-bool LatticePathPlanner::proven_unreachable(const sim::Configuration& start,
-                                            const sim::RobotModel& robot,
+bool LatticePathPlanner::proven_unreachable(const robot::Configuration& start,
+                                            const robot::RobotModel& robot,
                                             const Vec3& goal_W) const {
   if (component_.empty() || robot.camera_pose(start).translation() != origin_W_) return false;
   const double cell = config_.cell_m;
@@ -99,8 +122,8 @@ bool LatticePathPlanner::proven_unreachable(const sim::Configuration& start,
   return true;
 }
 
-bool LatticePathPlanner::valid(std::uint64_t key, const Vec3& p_W, const sim::RobotModel& robot,
-                               const MapQueries& map, const sim::Configuration& orientation_of) {
+bool LatticePathPlanner::valid(std::uint64_t key, const Vec3& p_W, const robot::RobotModel& robot,
+                               const MapQueries& map, const robot::Configuration& orientation_of) {
   const auto it = validity_.find(key);
   if (it != validity_.end()) return it->second;
   const auto q = configuration_at(robot, p_W, orientation_of);
@@ -110,8 +133,9 @@ bool LatticePathPlanner::valid(std::uint64_t key, const Vec3& p_W, const sim::Ro
   return ok;
 }
 
-PathResult LatticePathPlanner::plan(const sim::Configuration& start, const sim::Configuration& goal,
-                                    const sim::RobotModel& robot, const MapQueries& map) {
+PathResult LatticePathPlanner::plan(const robot::Configuration& start,
+                                    const robot::Configuration& goal,
+                                    const robot::RobotModel& robot, const MapQueries& map) {
   PathResult result;
   if (!robot.is_valid(start) || !robot.is_valid(goal) || !robot.within_bounds(goal) ||
       !InterpolationPlanner::is_collision_free(robot, map, goal, spheres_)) {
@@ -134,7 +158,7 @@ PathResult LatticePathPlanner::plan(const sim::Configuration& start, const sim::
   };
   const double connect_m = connect_distance_m();
   int checks = 0;
-  auto leg_free = [&](const sim::Configuration& a, const sim::Configuration& b) {
+  auto leg_free = [&](const robot::Configuration& a, const robot::Configuration& b) {
     return InterpolationPlanner::check_motion(robot, map, a, b, 1.0, spheres_, checks) ==
            PlanStatus::kSuccess;
   };
@@ -224,7 +248,7 @@ PathResult LatticePathPlanner::plan(const sim::Configuration& start, const sim::
   const Isometry3 T_start = robot.camera_pose(start);
   const Isometry3 T_goal = robot.camera_pose(goal);
   const Eigen::Quaterniond r0(T_start.linear()), r1(T_goal.linear());
-  auto configuration_of = [&](std::size_t i) -> std::optional<sim::Configuration> {
+  auto configuration_of = [&](std::size_t i) -> std::optional<robot::Configuration> {
     if (i == 0) return start;
     if (i + 1 == points.size()) return goal;
     Isometry3 T = Isometry3::Identity();
@@ -236,10 +260,10 @@ PathResult LatticePathPlanner::plan(const sim::Configuration& start, const sim::
   // kept leg is checked exactly (orientation included), so the path is one the interpolation
   // planner accepts leg by leg.
   std::size_t i = 0;
-  sim::Configuration from = start;
+  robot::Configuration from = start;
   while (i + 1 < points.size()) {
     std::size_t next = i + 1;
-    std::optional<sim::Configuration> next_q = configuration_of(next);
+    std::optional<robot::Configuration> next_q = configuration_of(next);
     if (!next_q || !leg_free(from, *next_q)) {
       result.status = PathStatus::kNoPath;  // the coarse lattice edge was not free after all
       result.waypoints.clear();

@@ -19,27 +19,27 @@ std::string_view to_string(PlanStatus status) {
   return "unknown";
 }
 
-bool InterpolationPlanner::is_collision_free(const sim::RobotModel& robot, const MapQueries& map,
-                                             const sim::Configuration& q,
-                                             std::vector<sim::CollisionSphere>& scratch) {
+bool InterpolationPlanner::is_collision_free(const robot::RobotModel& robot, const MapQueries& map,
+                                             const robot::Configuration& q,
+                                             std::vector<robot::CollisionSphere>& scratch) {
+  if (robot.in_self_collision(q)) return false;
   robot.collision_spheres(q, scratch);
-  for (const sim::CollisionSphere& s : scratch) {
+  for (const robot::CollisionSphere& s : scratch) {
     if (!map.is_ball_free(s.center_W, s.radius_m)) return false;
   }
   return true;
 }
 
-PlanStatus InterpolationPlanner::check_motion(const sim::RobotModel& robot, const MapQueries& map,
-                                              const sim::Configuration& a,
-                                              const sim::Configuration& b, double t_max,
-                                              std::vector<sim::CollisionSphere>& scratch,
+PlanStatus InterpolationPlanner::check_motion(const robot::RobotModel& robot, const MapQueries& map,
+                                              const robot::Configuration& a,
+                                              const robot::Configuration& b, double t_max,
+                                              std::vector<robot::CollisionSphere>& scratch,
                                               int& checks) {
-  // Steps of at most one voxel in meter-equivalents (translation dominates the free-flyer's
-  // sweep; a rotation of 0.5 * angle also bounds how far an arm's links move).
-  const double length = robot.distance(a, b) * t_max;
-  const int steps = std::max(1, static_cast<int>(std::ceil(length / map.voxel_size_m())));
+  // The model bounds how far its collision geometry moves between checks (the free-flyer: one
+  // voxel of camera motion; an arm: a fraction of a voxel for every link point).
+  const int steps = robot.motion_check_steps(a, b, t_max, map.voxel_size_m());
   for (int s = 1; s <= steps; ++s) {
-    const sim::Configuration q = robot.interpolate(a, b, t_max * s / steps);
+    const robot::Configuration q = robot.interpolate(a, b, t_max * s / steps);
     if (!robot.within_bounds(q)) return PlanStatus::kOutOfBounds;
     ++checks;
     if (!is_collision_free(robot, map, q, scratch)) return PlanStatus::kInCollision;
@@ -47,18 +47,20 @@ PlanStatus InterpolationPlanner::check_motion(const sim::RobotModel& robot, cons
   return PlanStatus::kSuccess;
 }
 
-PlanResult InterpolationPlanner::plan(const PlanRequest& request, const sim::RobotModel& robot,
+PlanResult InterpolationPlanner::plan(const PlanRequest& request, const robot::RobotModel& robot,
                                       const MapQueries& map) const {
   PlanResult result;
   if (!robot.is_valid(request.start) || !robot.is_valid(request.goal) ||
       !(request.max_length_me > 0.0)) {
     return result;
   }
-  const double total = robot.distance(request.start, request.goal);
+  // D_planmax is measured along the camera's path (the same as eq. 1 for lerp + slerp).
+  const double total = robot.path_length(request.start, request.goal);
   const double length = std::min(total, request.max_length_me);
-  const double t_end = total > 0.0 ? length / total : 1.0;
+  const double t_end =
+      total > 0.0 ? robot.parameter_at(request.start, request.goal, length / total) : 1.0;
   const double t_checked = request.check_to_goal ? 1.0 : t_end;
-  std::vector<sim::CollisionSphere> scratch;
+  std::vector<robot::CollisionSphere> scratch;
   result.status = check_motion(robot, map, request.start, request.goal, t_checked, scratch,
                                result.collision_checks);
   if (result.status != PlanStatus::kSuccess) return result;

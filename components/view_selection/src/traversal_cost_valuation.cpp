@@ -27,7 +27,7 @@ void TraversalCostValuation::prepare(const ValuationInput& input) {
   // least half a voxel for a robot without spheres.
   input.robot.collision_spheres(*input.plan_start, spheres_);
   double clearance = 0.5 * input.map.voxel_size_m();
-  for (const sim::CollisionSphere& s : spheres_) clearance = std::max(clearance, s.radius_m);
+  for (const robot::CollisionSphere& s : spheres_) clearance = std::max(clearance, s.radius_m);
   if (!grid_ || grid_->config().clearance_m != clearance) {
     grid_.emplace(FreeSpaceGridConfig{options_.grid_cell_m, clearance});
   }
@@ -43,13 +43,13 @@ double TraversalCostValuation::traversal_cost(const ValuationInput& input, std::
 }
 
 double TraversalCostValuation::candidate_value(const ValuationInput& input, std::uint32_t c,
-                                               std::vector<sim::CollisionSphere>& scratch) const {
+                                               std::vector<robot::CollisionSphere>& scratch) const {
   const double d = traversal_cost(input, c);
   return std::isfinite(d) && candidate_feasible(input, c, scratch) ? std::exp(-d) : 0.0;
 }
 
 double TraversalCostValuation::target_value(const ValuationInput& input, std::uint32_t t,
-                                            std::vector<sim::CollisionSphere>& scratch,
+                                            std::vector<robot::CollisionSphere>& scratch,
                                             std::vector<std::pair<double, std::uint32_t>>& by_cost,
                                             std::size_t& reached) const {
   by_cost.clear();
@@ -68,7 +68,7 @@ double TraversalCostValuation::target_value(const ValuationInput& input, std::ui
 void TraversalCostValuation::evaluate(const ValuationInput& input, std::span<double> values) {
   prepare(input);
   struct Scratch {
-    std::vector<sim::CollisionSphere> spheres;
+    std::vector<robot::CollisionSphere> spheres;
     std::vector<std::pair<double, std::uint32_t>> by_cost;
   };
   tbb::enumerable_thread_specific<Scratch> scratch;

@@ -80,7 +80,7 @@ void ValuationOptions::validate() const {
 }
 
 bool candidate_feasible(const ValuationInput& input, std::uint32_t c,
-                        std::vector<sim::CollisionSphere>& scratch) {
+                        std::vector<robot::CollisionSphere>& scratch) {
   if (input.plan_start == nullptr) {
     throw std::invalid_argument("valuation: the planning start configuration is required");
   }

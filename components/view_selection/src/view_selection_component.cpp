@@ -8,9 +8,9 @@
 namespace vantage::view_selection {
 
 ViewSelectionComponent::ViewSelectionComponent(const ViewSelectionComponentConfig& config,
-                                               sim::RobotModelPtr robot,
+                                               robot::RobotModelPtr robot,
                                                std::unique_ptr<Valuation> valuation,
-                                               sim::Configuration start)
+                                               robot::Configuration start)
     : config_(config),
       robot_(std::move(robot)),
       valuation_(valuation.get()),

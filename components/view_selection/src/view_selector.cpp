@@ -113,7 +113,7 @@ void ViewSelectionConfig::validate() const {
 ViewSelector::ViewSelector(ViewSelectionConfig config, std::unique_ptr<Valuation> valuation)
     : config_(std::move(config)),
       valuation_(std::move(valuation)),
-      path_planner_(config_.path_planner) {
+      path_planner_(make_path_planner(config_.path_planner)) {
   config_.validate();
   if (!valuation_) throw std::invalid_argument("view selection: a valuation is required");
   for (const double tilt : config_.tilts_rad) {
@@ -216,10 +216,10 @@ std::uint64_t ViewSelector::bin_of(const ViewTarget& target) const {
 }
 
 std::optional<Plan> ViewSelector::try_plan(const UpdateInput& input,
-                                           const sim::Configuration& leg_goal,
-                                           const sim::Configuration& goal, bool check_to_goal,
+                                           const robot::Configuration& leg_goal,
+                                           const robot::Configuration& goal, bool check_to_goal,
                                            UpdateTiming& timing,
-                                           std::vector<sim::Configuration>& via) {
+                                           std::vector<robot::Configuration>& via) {
   ScopedTimer timer(timing.planning_s);
   ++stats_.plans_tried;
   const PlanResult r =
@@ -232,7 +232,7 @@ std::optional<Plan> ViewSelector::try_plan(const UpdateInput& input,
   if (!config_.path_planner.enabled || r.status == PlanStatus::kInvalidConfiguration) {
     return std::nullopt;
   }
-  PathResult path = path_planner_.plan(input.plan_start, goal, input.robot, input.map);
+  PathResult path = path_planner_->plan(input.plan_start, goal, input.robot, input.map);
   if (path.status != PathStatus::kFound) {
     ++(path.status == PathStatus::kGaveUp ? stats_.paths_gave_up : stats_.paths_not_found);
     return std::nullopt;
@@ -257,7 +257,7 @@ void ViewSelector::reset() {
 UpdateResult ViewSelector::update(const UpdateInput& input) {
   const auto t0 = Clock::now();
   ++stats_.updates;
-  path_planner_.forget_map();  // a new snapshot, or the same one: validity is cheap to redo
+  path_planner_->forget_map();  // a new snapshot, or the same one: validity is cheap to redo
   UpdateResult result;
   if (target_) {
     // Rechecking (paper §5): drop a target that became seen, or that the robot reached without
@@ -275,11 +275,11 @@ UpdateResult ViewSelector::update(const UpdateInput& input) {
       target_.reset();
     } else {
       // Waypoints the queued plans have reached are done.
-      std::vector<sim::Configuration>& via = target_->via;
+      std::vector<robot::Configuration>& via = target_->via;
       while (!via.empty() && input.robot.distance(input.plan_start, via.front()) < 1e-9) {
         via.erase(via.begin());
       }
-      const sim::Configuration leg_goal = via.empty() ? target_->goal : via.front();
+      const robot::Configuration leg_goal = via.empty() ? target_->goal : via.front();
       if (auto plan = try_plan(input, leg_goal, target_->goal, false, result.timing, via)) {
         result.status = UpdateStatus::kContinued;
         result.plan = std::move(plan);
@@ -368,7 +368,7 @@ UpdateResult ViewSelector::select(const UpdateInput& input, UpdateResult result)
       if (config_.max_plans_per_target > 0 && plans_for_target >= config_.max_plans_per_target) {
         return false;
       }
-      std::optional<sim::Configuration> q;
+      std::optional<robot::Configuration> q;
       {
         ScopedTimer timer(timing.reachability_s);
         q = input.robot.configuration_for_camera_pose(candidate.T_W_C, input.plan_start);

@@ -18,7 +18,7 @@
 
 #include "vantage/common/camera.hpp"
 #include "vantage/common/geometry.hpp"
-#include "vantage/sim/ray_caster.hpp"
+#include "vantage/common/ray_caster.hpp"
 #include "vantage/sim/scene.hpp"
 
 namespace vantage::sim {
@@ -35,6 +35,9 @@ struct NoiseConfig {
   }
 };
 
+// DepthFrame::object_id of a pixel that shows the robot itself.
+inline constexpr std::int32_t kRobotObjectId = -2;
+
 class DepthCamera {
  public:
   // Builds the Embree scene from scene.triangles() (copies what it needs; the scene may go
@@ -46,6 +49,12 @@ class DepthCamera {
   // have the right size); leaves stamp_s and sequence to the caller. noise_seed selects the
   // noise draw when noise is enabled.
   void render(const Isometry3& T_W_C, DepthFrame& out, std::uint64_t noise_seed = 0) const;
+  // The same with the robot's own geometry in view: `robot` holds its link meshes in the world
+  // frame at the pose of the frame; where it is hit before the scene, the pixel shows the robot
+  // (kRobotObjectId, robot_color, its depth under the same noise and range). robot_hits is
+  // scratch (no allocation once sized).
+  void render(const Isometry3& T_W_C, const RayCaster& robot, ImageHits& robot_hits,
+              DepthFrame& out, std::uint64_t noise_seed = 0) const;
 
   const CameraIntrinsics& intrinsics() const { return intrinsics_; }
   const NoiseConfig& noise() const { return noise_; }
@@ -58,6 +67,9 @@ class DepthCamera {
   std::vector<std::int32_t> triangle_object_;
   std::vector<std::array<float, 3>> object_color_;  // 0..255 scale
   std::vector<std::uint8_t> object_returns_depth_;
+
+  void render_impl(const Isometry3& T_W_C, const ImageHits* robot_hits, DepthFrame& out,
+                   std::uint64_t noise_seed) const;
 };
 
 // A standard normal deviate from (seed, index): counter-based (SplitMix64 + Box-Muller),

@@ -35,9 +35,12 @@
 
 #include <cstdint>
 #include <functional>
+#include <span>
 #include <vector>
 
+#include "vantage/common/camera.hpp"
 #include "vantage/common/geometry.hpp"
+#include "vantage/common/ray_caster.hpp"
 #include "vantage/sim/scene.hpp"
 
 namespace vantage::sim {
@@ -79,6 +82,11 @@ class GroundTruth {
   // Total observable surface area estimate, m^2 (observable samples / density).
   double observable_area_m2() const { return observable_count_ / params_.samples_per_m2; }
 
+  // Keeps only the observable samples i with keep[i] (keep: one entry per observable sample):
+  // what a robot that cannot reach every candidate view can observe (an arm, paper fig. 9).
+  // Throws std::invalid_argument on a size mismatch.
+  void restrict_observable(const std::vector<char>& keep);
+
   // Fraction of observable samples for which observed(point_W, normal_W) is true; O(samples)
   // predicate calls. 1.0 for a scene with no observable sample.
   double surface_coverage(
@@ -94,5 +102,15 @@ class GroundTruth {
   std::size_t observable_count_ = 0;
   std::vector<Vec3> free_voxels_;
 };
+
+// Which observable samples a camera at any of the optical poses T_W_C sees: in the image, the
+// z-depth inside [min_range_m, max_range_m], facing the camera within max_incidence_rad, and not
+// hidden (the scene rendered from the pose at these intrinsics is no nearer than the sample, up
+// to a tolerance of 1.5 pixel footprints at the sample's depth and slope, at least 5 mm).
+// One Embree render per pose (TBB-parallel); samples already seen are not tested again.
+// `seen` (one entry per observable sample) is updated in place; returns how many it newly marks.
+std::size_t mark_samples_seen(const GroundTruth& truth, const RayCaster& scene,
+                              std::span<const Isometry3> T_W_C, const CameraIntrinsics& intrinsics,
+                              std::vector<char>& seen);
 
 }  // namespace vantage::sim

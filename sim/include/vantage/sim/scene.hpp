@@ -25,7 +25,7 @@
 #include <vector>
 
 #include "vantage/common/geometry.hpp"
-#include "vantage/sim/mesh.hpp"
+#include "vantage/common/mesh.hpp"
 
 namespace vantage::sim {
 

@@ -113,4 +113,8 @@ class YamlReader {
 // Throws ConfigError for text without '=' or with an empty key.
 void apply_override(YAML::Node& root, std::string_view assignment);
 
+// A pose as `{position_m: [x, y, z], rpy_rad: [roll, pitch, yaw]}` (position required, rpy
+// optional, 0 by default; make_pose's convention). Reads r's keys; the caller calls finish().
+Isometry3 read_pose(YamlReader& r);
+
 }  // namespace vantage

@@ -18,9 +18,9 @@
 #include "vantage/controller/run_config.hpp"
 #include "vantage/mapping/map_snapshot.hpp"
 #include "vantage/mapping/mesh.hpp"
+#include "vantage/robot/robot_model.hpp"
 #include "vantage/runtime/run_result.hpp"
 #include "vantage/sim/ground_truth.hpp"
-#include "vantage/sim/robot_model.hpp"
 #include "vantage/sim/scene.hpp"
 
 namespace vantage::controller {
@@ -84,6 +84,14 @@ struct Metrics {
   // info-gain: the others failed reachability or collision).
   std::uint64_t valuation_evaluations = 0, valuation_candidates = 0,
                 valuation_candidates_scored = 0;
+  std::string robot;  // the model's name (free_flyer, the URDF robot name)
+  // Arm runs: the arm-observable samples over all observable ones (the coverage denominator is
+  // the former); the realized camera's largest position error against the commanded one (m);
+  // frames in which a link touched a scene solid; robot pixels the self-filter dropped.
+  double robot_observable_fraction = 1.0;
+  double max_camera_tracking_error_m = 0.0;
+  std::uint64_t collisions = 0;
+  std::uint64_t self_filtered_pixels = 0;
 };
 
 struct RunOutcome {
@@ -94,7 +102,7 @@ struct RunOutcome {
   // The map the run ended with (the monitor's last snapshot; null if no frame was integrated)
   // and the robot's configuration then: where benchmarks and tests pick up a run.
   std::shared_ptr<const mapping::MapSnapshot> final_map;
-  sim::Configuration final_configuration;
+  robot::Configuration final_configuration;
   Aabb bounds;  // the scene's mapped volume
   // The observable ground-truth samples the final map has not observed (what surface coverage
   // misses; unobserved.ply): where to look when a run ends short of full coverage.

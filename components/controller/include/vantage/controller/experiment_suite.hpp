@@ -25,7 +25,7 @@
 
 namespace vantage::controller {
 
-enum class PaperTable { kNone, kTable1, kTable2 };
+enum class PaperTable { kNone, kTable1, kTable2, kTable3, kTable4 };
 
 struct SuiteRun {
   std::string name;   // <config>-<valuation>-s<seed>[-<tag>]: its folder under runs/

@@ -11,6 +11,7 @@
 
 #include "vantage/common/camera.hpp"
 #include "vantage/mapping/map_config.hpp"
+#include "vantage/sim/arm_plant.hpp"
 #include "vantage/sim/depth_camera.hpp"
 #include "vantage/telemetry/telemetry_config.hpp"
 #include "vantage/view_selection/view_selector.hpp"
@@ -41,12 +42,32 @@ struct OutputConfig {
   double ground_truth_free_voxel_m = 0.0;  // 0: the map's voxel size
 };
 
+// robot: arm. The arm's URDF, where its base stands, where it starts, and the parts of the loop
+// that only an arm has (docs/config.md).
+struct ArmRunConfig {
+  std::filesystem::path description;   // robot_description: URDF, relative to the config file
+  std::string camera_link = "camera";  // robot_camera_link
+  Isometry3 T_W_base = Isometry3::Identity();  // robot_base_pose
+  std::vector<double> start_configuration;     // robot_start_configuration: joint positions
+  double sphere_padding_m = 0.01;       // arm.sphere_padding_m: collision spheres grow by this
+  double initial_free_margin_m = 0.15;  // arm.initial_free_margin_m: carve around the arm
+  double self_filter_margin_m = 0.03;   // arm.self_filter_margin_m: robot pixels dropped
+  bool dynamics = true;       // arm.dynamics: Simbody plant; false: the camera is where commanded
+  sim::ArmPlantConfig plant;  // arm.plant.*
+  // arm.observable_*: the arm-observable ground truth (poses of random collision-free
+  // configurations until a batch adds less than observable_min_gain of the samples).
+  int observable_batch = 400;
+  double observable_min_gain = 0.005;
+  int observable_max_configurations = 20000;
+};
+
 struct RunConfig {
   std::filesystem::path file;        // the config file it came from
   std::string name;                  // file stem, e.g. simenv1_free_flyer
   std::filesystem::path scene;       // resolved relative to the config file
-  std::string robot = "free_flyer";  // free_flyer
+  std::string robot = "free_flyer";  // free_flyer | arm
   double robot_radius_m = 0.1;       // free-flyer collision sphere
+  ArmRunConfig arm;                  // robot: arm
   std::string valuation = "distance-to-cam";
   view_selection::ValuationOptions valuation_options;  // parameters of the built-in valuations
   ExecutorKind executor = ExecutorKind::kStepped;

@@ -10,18 +10,18 @@
 #include <cstdint>
 #include <optional>
 
+#include "vantage/robot/robot_model.hpp"
 #include "vantage/runtime/component.hpp"
-#include "vantage/sim/robot_model.hpp"
 #include "vantage/view_selection/planner.hpp"
 
 namespace vantage::execution {
 
 // What execution tells the rest of the loop after each step.
 struct RobotState {
-  sim::Configuration configuration;  // where the robot is now
-  double stamp_s = 0.0;              // time of this state (virtual or real)
-  std::uint64_t plans_consumed = 0;  // plans finished so far (feedback for the plan queue)
-  bool idle = true;                  // no plan in progress and none queued
+  robot::Configuration configuration;  // where the robot is now
+  double stamp_s = 0.0;                // time of this state (virtual or real)
+  std::uint64_t plans_consumed = 0;    // plans finished so far (feedback for the plan queue)
+  bool idle = true;                    // no plan in progress and none queued
   double distance_traveled_m = 0.0;
   double distance_traveled_me = 0.0;
   std::uint64_t iterations = 0;  // execution steps so far
@@ -31,7 +31,7 @@ class PlanFollower {
  public:
   // d_map_me: the most the camera may move per step (> 0). Throws std::invalid_argument for an
   // invalid start configuration or step.
-  PlanFollower(sim::RobotModelPtr robot, sim::Configuration start, double d_map_me);
+  PlanFollower(robot::RobotModelPtr robot, robot::Configuration start, double d_map_me);
 
   // Moves along the plans by at most d_map_me; when the current plan ends, `next_plan(plan)` is
   // asked for the next one (returns false when none is queued). Plans start where the previous
@@ -52,7 +52,7 @@ class PlanFollower {
     return moved;
   }
 
-  const sim::Configuration& configuration() const { return q_; }
+  const robot::Configuration& configuration() const { return q_; }
   // True when no plan is in progress.
   bool idle() const { return !current_.has_value(); }
   std::uint64_t plans_consumed() const { return consumed_; }
@@ -60,8 +60,8 @@ class PlanFollower {
   double distance_traveled_me() const { return distance_me_; }
 
  private:
-  sim::RobotModelPtr robot_;
-  sim::Configuration q_;
+  robot::RobotModelPtr robot_;
+  robot::Configuration q_;
   double d_map_me_;
   // Moves along current_ by at most `budget` (reduced by what was used).
   double advance_current(double& budget);
@@ -82,8 +82,8 @@ struct ExecutionConfig {
 // the mapping period T_map.
 class ExecutionComponent final : public runtime::Component {
  public:
-  ExecutionComponent(const ExecutionConfig& config, sim::RobotModelPtr robot,
-                     sim::Configuration start);
+  ExecutionComponent(const ExecutionConfig& config, robot::RobotModelPtr robot,
+                     robot::Configuration start);
   bool step(runtime::Context& context) override;
 
   runtime::InputPort<view_selection::Plan>& plans = add_input<view_selection::Plan>("plans");

@@ -34,7 +34,7 @@
 #include <span>
 #include <vector>
 
-#include "vantage/sim/ray_caster.hpp"
+#include "vantage/common/ray_caster.hpp"
 #include "vantage/view_selection/valuation.hpp"
 
 namespace vantage::view_selection {
@@ -106,7 +106,7 @@ class InfoGainValuation final : public Valuation {
 
   CameraIntrinsics camera_;  // the run's camera scaled to the render size
   InfoGainOptions options_;
-  sim::RayCaster caster_;
+  RayCaster caster_;
   std::vector<std::uint8_t> frontier_;  // per triangle of the scene
   // Spheres that hold every frontier triangle, one per kFrontierCellM cell.
   std::vector<FrontierSphere> frontier_spheres_;
@@ -115,12 +115,12 @@ class InfoGainValuation final : public Valuation {
   mutable std::atomic<std::uint64_t> rays_{0};
   // Scratch.
   std::vector<Vec3> vertices_;
-  std::vector<sim::Triangle> triangles_;
+  std::vector<Triangle> triangles_;
   std::vector<std::uint8_t> render_;
   std::vector<TargetBest> best_;
   std::vector<double> nearest_me_;  // per target: pose distance of its nearest candidate
   std::vector<std::uint32_t> order_;
-  std::vector<sim::CollisionSphere> spheres_;
+  std::vector<robot::CollisionSphere> spheres_;
 };
 
 }  // namespace vantage::view_selection

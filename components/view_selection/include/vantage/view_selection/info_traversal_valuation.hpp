@@ -47,7 +47,7 @@ class InfoTraversalValuation final : public Valuation {
   std::vector<std::uint8_t> feasible_;  // per candidate of the evaluated targets
   std::vector<std::uint8_t> render_;
   std::vector<InfoGainValuation::TargetBest> best_;
-  std::vector<sim::CollisionSphere> spheres_;
+  std::vector<robot::CollisionSphere> spheres_;
 };
 
 }  // namespace vantage::view_selection

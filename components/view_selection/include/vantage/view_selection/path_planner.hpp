@@ -14,27 +14,43 @@
 //
 // Failure is a value (PathStatus), never an exception. Thread safety: a planner object keeps a
 // per-map cache of node validity; one thread uses it. Call forget_map() whenever the map changes.
+// Arms use JointSpacePathPlanner (joint_space_path_planner.hpp) behind the same interface.
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <string_view>
 #include <unordered_map>
 #include <unordered_set>
 #include <vector>
 
 #include "vantage/common/yaml_reader.hpp"
-#include "vantage/sim/robot_model.hpp"
+#include "vantage/robot/robot_model.hpp"
 #include "vantage/view_selection/map_queries.hpp"
 
 namespace vantage::view_selection {
 
+// Which path planner backs up the straight interpolation path.
+enum class PathPlannerMethod {
+  kLattice,     // A* over camera positions (LatticePathPlanner): the free-flyer
+  kRrtConnect,  // OMPL's RRT-Connect in configuration space (JointSpacePathPlanner): arms
+};
+
 struct PathPlannerConfig {
   bool enabled = true;
+  PathPlannerMethod method = PathPlannerMethod::kLattice;
   double cell_m = 0.1;            // lattice spacing, metres
   int max_expanded_nodes = 3000;  // A* gives up after expanding this many nodes
   // Weighted A* (f = g + w h): w > 1 expands far fewer nodes round large obstacles, for paths
   // at most w times the lattice optimum (shortcutting straightens them again).
   double heuristic_weight = 2.0;
+  // rrt_connect: RRT-Connect iterations before it gives up (an iteration count, not a clock, so a
+  // replay with the same seed plans the same paths), its extension range in configuration-space
+  // units (rad for a revolute arm), and the configuration-space step of its own validity checks
+  // between tree nodes (every kept leg is then checked exactly, like a straight plan).
+  int rrt_max_iterations = 1500;
+  double rrt_range = 0.6;
+  double rrt_check_step = 0.05;
   // Reads `view_selection.path_planner.*`; throws ConfigError for bad keys or values.
   void read(YamlReader& reader);
   // Throws std::invalid_argument naming the field when a value is out of range.
@@ -52,23 +68,38 @@ std::string_view to_string(PathStatus status);
 struct PathResult {
   PathStatus status = PathStatus::kInvalidEndpoint;
   // The configurations to pass through after the start, the goal last (only when kFound).
-  std::vector<sim::Configuration> waypoints;
+  std::vector<robot::Configuration> waypoints;
   double length_me = 0.0;  // sum of robot.distance over the legs
   int expanded_nodes = 0;
 };
 
-class LatticePathPlanner {
+// A planner of collision-free paths from a start to a goal configuration, used where the
+// straight interpolation is blocked. Every leg of a returned path passes
+// InterpolationPlanner::check_motion. One thread uses a planner object.
+class PathPlanner {
+ public:
+  virtual ~PathPlanner() = default;
+  // Drops whatever the planner cached about the map (the map changed).
+  virtual void forget_map() = 0;
+  virtual PathResult plan(const robot::Configuration& start, const robot::Configuration& goal,
+                          const robot::RobotModel& robot, const MapQueries& map) = 0;
+};
+
+// The planner that config.method names. Throws std::invalid_argument for a bad config.
+std::unique_ptr<PathPlanner> make_path_planner(const PathPlannerConfig& config);
+
+class LatticePathPlanner final : public PathPlanner {
  public:
   explicit LatticePathPlanner(PathPlannerConfig config = {});
 
   // Drops the cached node validity and the known start component (the map changed).
-  void forget_map() {
+  void forget_map() override {
     validity_.clear();
     component_.clear();
   }
 
-  PathResult plan(const sim::Configuration& start, const sim::Configuration& goal,
-                  const sim::RobotModel& robot, const MapQueries& map);
+  PathResult plan(const robot::Configuration& start, const robot::Configuration& goal,
+                  const robot::RobotModel& robot, const MapQueries& map) override;
 
   // True when a plan from `start` to a goal with camera position goal_W ends in kNoPath: an
   // earlier search from the same start on the same map (since forget_map()) closed every node it
@@ -78,7 +109,7 @@ class LatticePathPlanner {
   // answers such goals at once (still kNoPath, with no node expanded): the goals of one target
   // usually share a pocket, and each would otherwise explore the same component again.
   // Cost: up to 125 hash lookups.
-  bool proven_unreachable(const sim::Configuration& start, const sim::RobotModel& robot,
+  bool proven_unreachable(const robot::Configuration& start, const robot::RobotModel& robot,
                           const Vec3& goal_W) const;
 
   const PathPlannerConfig& config() const { return config_; }
@@ -91,8 +122,8 @@ class LatticePathPlanner {
   };
   // A node within this distance of the goal tries a straight leg to it.
   double connect_distance_m() const { return 1.75 * config_.cell_m; }
-  bool valid(std::uint64_t key, const Vec3& p_W, const sim::RobotModel& robot,
-             const MapQueries& map, const sim::Configuration& orientation_of);
+  bool valid(std::uint64_t key, const Vec3& p_W, const robot::RobotModel& robot,
+             const MapQueries& map, const robot::Configuration& orientation_of);
 
   PathPlannerConfig config_;
   Vec3 origin_W_ = Vec3::Zero();                      // lattice anchor (the start position)
@@ -100,7 +131,7 @@ class LatticePathPlanner {
   std::unordered_map<std::uint64_t, Node> nodes_;     // A* bookkeeping of one search
   // The start's whole lattice component, kept from a search that exhausted it (for origin_W_).
   std::unordered_set<std::uint64_t> component_;
-  std::vector<sim::CollisionSphere> spheres_;
+  std::vector<robot::CollisionSphere> spheres_;
 };
 
 }  // namespace vantage::view_selection

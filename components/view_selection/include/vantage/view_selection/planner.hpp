@@ -8,16 +8,16 @@
 #include <cstdint>
 #include <string_view>
 
-#include "vantage/sim/robot_model.hpp"
+#include "vantage/robot/robot_model.hpp"
 #include "vantage/view_selection/map_queries.hpp"
 
 namespace vantage::view_selection {
 
 struct Plan {
-  sim::Configuration start;
-  sim::Configuration end;     // the truncated end (== goal when reaches_goal)
-  sim::Configuration goal;    // the pose the plan heads for
-  double length_me = 0.0;     // robot.distance(start, end), meter-equivalents
+  robot::Configuration start;
+  robot::Configuration end;   // the truncated end (== goal when reaches_goal)
+  robot::Configuration goal;  // the pose the plan heads for
+  double length_me = 0.0;     // robot.path_length(start, end): the camera's path, meter-equiv.
   bool reaches_goal = false;  // end == goal
 };
 
@@ -27,7 +27,7 @@ struct PlanFeedback {
   std::uint64_t plans_finished = 0;
   bool idle = true;  // no plan in progress
   double stamp_s = 0.0;
-  sim::Configuration configuration;
+  robot::Configuration configuration;
 };
 
 enum class PlanStatus {
@@ -39,8 +39,8 @@ enum class PlanStatus {
 std::string_view to_string(PlanStatus status);
 
 struct PlanRequest {
-  const sim::Configuration& start;
-  const sim::Configuration& goal;
+  const robot::Configuration& start;
+  const robot::Configuration& goal;
   double max_length_me;  // D_planmax; the plan stops after this much motion
   // How much of the straight path is collision-checked: the whole way to the goal (a new
   // target) or only the truncated part (extending a plan toward a target already checked).
@@ -55,19 +55,20 @@ struct PlanResult {
 
 class InterpolationPlanner {
  public:
-  PlanResult plan(const PlanRequest& request, const sim::RobotModel& robot,
+  PlanResult plan(const PlanRequest& request, const robot::RobotModel& robot,
                   const MapQueries& map) const;
 
-  // True when the robot at q is collision-free in the map (every collision sphere known free).
-  static bool is_collision_free(const sim::RobotModel& robot, const MapQueries& map,
-                                const sim::Configuration& q,
-                                std::vector<sim::CollisionSphere>& scratch);
-  // Checks the configurations robot.interpolate(a, b, t) for t in (0, t_max], at steps of at
-  // most one voxel of motion (meter-equivalents): bounds, then collision. Adds the number of
-  // configurations checked to `checks`.
-  static PlanStatus check_motion(const sim::RobotModel& robot, const MapQueries& map,
-                                 const sim::Configuration& a, const sim::Configuration& b,
-                                 double t_max, std::vector<sim::CollisionSphere>& scratch,
+  // True when the robot at q is free of self-collision and collision-free in the map (every
+  // collision sphere known free).
+  static bool is_collision_free(const robot::RobotModel& robot, const MapQueries& map,
+                                const robot::Configuration& q,
+                                std::vector<robot::CollisionSphere>& scratch);
+  // Checks the configurations robot.interpolate(a, b, t) for t in (0, t_max], at the steps
+  // robot.motion_check_steps asks for: bounds, then collision (self-collision first). Adds the
+  // number of configurations checked to `checks`.
+  static PlanStatus check_motion(const robot::RobotModel& robot, const MapQueries& map,
+                                 const robot::Configuration& a, const robot::Configuration& b,
+                                 double t_max, std::vector<robot::CollisionSphere>& scratch,
                                  int& checks);
 };
 

@@ -41,11 +41,11 @@ class TraversalCostValuation final : public Valuation {
   double traversal_cost(const ValuationInput& input, std::uint32_t c) const;
   // U_tr of a candidate: e^{-D_t} when it is feasible (candidate_feasible()) and reached, else 0.
   double candidate_value(const ValuationInput& input, std::uint32_t c,
-                         std::vector<sim::CollisionSphere>& scratch) const;
+                         std::vector<robot::CollisionSphere>& scratch) const;
   // U_tr of target t: the best candidate_value() of its candidates. `reached` counts its
   // candidates that a path reaches.
   double target_value(const ValuationInput& input, std::uint32_t t,
-                      std::vector<sim::CollisionSphere>& scratch,
+                      std::vector<robot::CollisionSphere>& scratch,
                       std::vector<std::pair<double, std::uint32_t>>& by_cost,
                       std::size_t& reached) const;
 
@@ -56,7 +56,7 @@ class TraversalCostValuation final : public Valuation {
  private:
   TraversalCostOptions options_;
   std::optional<FreeSpaceGrid> grid_;  // made on first use: its clearance is the robot's
-  std::vector<sim::CollisionSphere> spheres_;
+  std::vector<robot::CollisionSphere> spheres_;
 };
 
 }  // namespace vantage::view_selection

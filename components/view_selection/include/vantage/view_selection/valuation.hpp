@@ -22,7 +22,7 @@
 #include "vantage/common/camera.hpp"
 #include "vantage/common/yaml_reader.hpp"
 #include "vantage/mapping/mesh.hpp"
-#include "vantage/sim/robot_model.hpp"
+#include "vantage/robot/robot_model.hpp"
 #include "vantage/view_selection/map_queries.hpp"
 #include "vantage/view_selection/view_target.hpp"
 
@@ -43,14 +43,14 @@ struct ValuationInput {
   std::span<const CandidatePose> candidates;
   std::span<const std::uint32_t> candidate_begin;
   Isometry3 T_W_C_start;  // camera pose at the start of planning (where queued plans end)
-  const sim::RobotModel& robot;
+  const robot::RobotModel& robot;
   // The labeled mesh of the same map (world frame); nullptr when the caller has none (analytic
   // test maps). Valuations that need it throw std::invalid_argument without it.
   const mapping::LabeledMesh* mesh = nullptr;
   // The robot configuration at the start of planning (T_W_C_start's), the seed of inverse
   // kinematics for valuations that check candidates as the filters do. Valuations that need it
   // throw std::invalid_argument without it.
-  const sim::Configuration* plan_start = nullptr;
+  const robot::Configuration* plan_start = nullptr;
 };
 
 // Counters of one valuation instance over a run.
@@ -145,7 +145,7 @@ class ValuationRegistry {
 // the others. `scratch` is reused (one per thread). Throws std::invalid_argument without
 // input.plan_start.
 bool candidate_feasible(const ValuationInput& input, std::uint32_t c,
-                        std::vector<sim::CollisionSphere>& scratch);
+                        std::vector<robot::CollisionSphere>& scratch);
 
 // The targets sorted by increasing `key` (one per target); ties are broken by position, so that
 // the order of equal keys does not depend on the order of the targets.

@@ -62,8 +62,8 @@ struct ViewSelectionReport {
 
 class ViewSelectionComponent final : public runtime::Component {
  public:
-  ViewSelectionComponent(const ViewSelectionComponentConfig& config, sim::RobotModelPtr robot,
-                         std::unique_ptr<Valuation> valuation, sim::Configuration start);
+  ViewSelectionComponent(const ViewSelectionComponentConfig& config, robot::RobotModelPtr robot,
+                         std::unique_ptr<Valuation> valuation, robot::Configuration start);
 
   bool step(runtime::Context& context) override;
 
@@ -87,12 +87,12 @@ class ViewSelectionComponent final : public runtime::Component {
 
  private:
   ViewSelectionComponentConfig config_;
-  sim::RobotModelPtr robot_;
+  robot::RobotModelPtr robot_;
   const Valuation* valuation_;  // owned by selector_
   ViewSelector selector_;
   mapping::IncrementalMesher mesher_;
   runtime::DurationEstimator t_plan_;
-  sim::Configuration plan_end_;  // where the robot will be when every pushed plan is done
+  robot::Configuration plan_end_;  // where the robot will be when every pushed plan is done
   std::uint64_t plans_pushed_ = 0;
   static constexpr std::uint64_t kNotIdle = ~std::uint64_t{0};
   std::uint64_t idle_since_plans_ = kNotIdle;  // plans_finished when the robot came to rest

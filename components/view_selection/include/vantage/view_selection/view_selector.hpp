@@ -20,7 +20,7 @@
 
 #include "vantage/common/camera.hpp"
 #include "vantage/common/yaml_reader.hpp"
-#include "vantage/sim/robot_model.hpp"
+#include "vantage/robot/robot_model.hpp"
 #include "vantage/view_selection/map_queries.hpp"
 #include "vantage/view_selection/path_planner.hpp"
 #include "vantage/view_selection/planner.hpp"
@@ -125,18 +125,18 @@ struct UpdateTiming {
 
 struct CurrentTarget {
   ViewTarget target;
-  sim::Configuration goal;  // configuration of the chosen viewing pose
+  robot::Configuration goal;  // configuration of the chosen viewing pose
   std::uint64_t bin = 0;
   // Waypoints of a lattice path still to pass before the goal (empty: straight to the goal).
-  std::vector<sim::Configuration> via;
+  std::vector<robot::Configuration> via;
 };
 
 struct UpdateInput {
   const MapQueries& map;
   std::span<const FrontierTriangle> frontier;
-  const sim::RobotModel& robot;
-  const sim::Configuration& plan_start;  // where the robot will be when queued plans end
-  double max_plan_length_me;             // D_planmax for this update
+  const robot::RobotModel& robot;
+  const robot::Configuration& plan_start;  // where the robot will be when queued plans end
+  double max_plan_length_me;               // D_planmax for this update
   // True when the robot has finished every queued plan and the map holds a frame taken there:
   // only then can a target that the robot reached be judged unmeasurable.
   bool settled_and_observed = false;
@@ -196,15 +196,15 @@ class ViewSelector {
   // `leg_goal` (== goal, or the next waypoint of a lattice path), checked to its end when
   // `check_to_goal`; when that is blocked, the first leg of a lattice path to `goal`, whose
   // remaining waypoints replace `via`.
-  std::optional<Plan> try_plan(const UpdateInput& input, const sim::Configuration& leg_goal,
-                               const sim::Configuration& goal, bool check_to_goal,
-                               UpdateTiming& timing, std::vector<sim::Configuration>& via);
+  std::optional<Plan> try_plan(const UpdateInput& input, const robot::Configuration& leg_goal,
+                               const robot::Configuration& goal, bool check_to_goal,
+                               UpdateTiming& timing, std::vector<robot::Configuration>& via);
   UpdateResult select(const UpdateInput& input, UpdateResult result);
 
   ViewSelectionConfig config_;
   std::unique_ptr<Valuation> valuation_;
   InterpolationPlanner planner_;
-  LatticePathPlanner path_planner_;
+  std::unique_ptr<PathPlanner> path_planner_;  // the config's method
   std::optional<CurrentTarget> target_;
   std::map<std::uint64_t, int> selections_per_bin_;
   ViewSelectionStats stats_;
@@ -213,9 +213,9 @@ class ViewSelector {
   std::vector<CandidatePose> candidates_;
   std::vector<std::uint32_t> candidate_begin_;
   std::vector<double> values_;
-  std::vector<sim::Configuration> via_;
+  std::vector<robot::Configuration> via_;
   std::vector<std::uint32_t> order_;
-  std::vector<sim::CollisionSphere> spheres_;
+  std::vector<robot::CollisionSphere> spheres_;
   std::vector<std::pair<double, double>> tilt_cos_sin_;     // per configured tilt
   std::vector<std::pair<double, double>> azimuth_cos_sin_;  // per azimuth of a non-zero tilt
   mutable std::vector<Vec3> directions_;                    // scratch of suggest_viewing_poses

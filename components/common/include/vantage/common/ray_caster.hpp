@@ -20,9 +20,9 @@
 
 #include "vantage/common/camera.hpp"
 #include "vantage/common/geometry.hpp"
-#include "vantage/sim/mesh.hpp"
+#include "vantage/common/mesh.hpp"
 
-namespace vantage::sim {
+namespace vantage {
 
 using Vec3f = Eigen::Vector3f;
 
@@ -121,4 +121,4 @@ class RayCaster {
   std::size_t triangle_count_ = 0;
 };
 
-}  // namespace vantage::sim
+}  // namespace vantage

@@ -1,12 +1,12 @@
-#include "vantage/sim/ray_caster.hpp"
+#include "vantage/common/ray_caster.hpp"
 
 #include <gtest/gtest.h>
 
 #include <random>
 
-#include "vantage/sim/mesh.hpp"
+#include "vantage/common/mesh.hpp"
 
-namespace vantage::sim {
+namespace vantage {
 namespace {
 
 TriangleMesh unit_box_at(const Vec3& center) {
@@ -135,4 +135,4 @@ TEST(RayCaster, RenderGivesPrimitiveIdsAndZDepth) {
 }
 
 }  // namespace
-}  // namespace vantage::sim
+}  // namespace vantage

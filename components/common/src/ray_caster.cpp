@@ -1,4 +1,4 @@
-#include "vantage/sim/ray_caster.hpp"
+#include "vantage/common/ray_caster.hpp"
 
 #include <embree3/rtcore.h>
 #include <tbb/blocked_range2d.h>
@@ -10,9 +10,9 @@
 #include <stdexcept>
 #include <string>
 
-#include "pinhole_tiles.hpp"
+#include "vantage/common/pinhole_tiles.hpp"
 
-namespace vantage::sim {
+namespace vantage {
 
 namespace {
 
@@ -292,4 +292,4 @@ void RayCaster::render(const Isometry3& T_W_C, const CameraIntrinsics& intrinsic
                              });
 }
 
-}  // namespace vantage::sim
+}  // namespace vantage

@@ -3,9 +3,9 @@
 // R_W_B). Collision geometry: one sphere at the camera origin. Thread safety: immutable.
 #pragma once
 
-#include "vantage/sim/robot_model.hpp"
+#include "vantage/robot/robot_model.hpp"
 
-namespace vantage::sim {
+namespace vantage::robot {
 
 struct FreeFlyerConfig {
   Aabb bounds;            // the sphere must stay inside, world metres
@@ -38,4 +38,4 @@ class FreeFlyer final : public RobotModel {
   FreeFlyerConfig config_;
 };
 
-}  // namespace vantage::sim
+}  // namespace vantage::robot

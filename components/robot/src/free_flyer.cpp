@@ -1,9 +1,9 @@
-#include "vantage/sim/free_flyer.hpp"
+#include "vantage/robot/free_flyer.hpp"
 
 #include <cmath>
 #include <stdexcept>
 
-namespace vantage::sim {
+namespace vantage::robot {
 
 FreeFlyer::FreeFlyer(FreeFlyerConfig config) : config_(config) {
   if (!(config_.radius_m > 0.0) || !std::isfinite(config_.radius_m)) {
@@ -80,4 +80,4 @@ Configuration FreeFlyer::random_configuration(std::mt19937_64& rng) const {
   return q;
 }
 
-}  // namespace vantage::sim
+}  // namespace vantage::robot

@@ -9,9 +9,9 @@
 #include <cstdint>
 
 #include "vantage/common/camera.hpp"
-#include "vantage/sim/ray_caster.hpp"
+#include "vantage/common/ray_caster.hpp"
 
-namespace vantage::sim::detail {
+namespace vantage::detail {
 
 inline constexpr int kTile = 4;  // 4 x 4 pixels = one 16-ray packet
 
@@ -88,4 +88,4 @@ void for_each_pixel_hit(const RayCaster& caster, const Isometry3& T_W_C, const C
   }
 }
 
-}  // namespace vantage::sim::detail
+}  // namespace vantage::detail

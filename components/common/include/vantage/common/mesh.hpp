@@ -10,7 +10,7 @@
 
 #include "vantage/common/geometry.hpp"
 
-namespace vantage::sim {
+namespace vantage {
 
 using Triangle = Eigen::Vector3i;  // vertex indices, counter-clockwise seen from the outside
 
@@ -86,4 +86,4 @@ V closest_point_on_triangle(const V& p, const V& a, const V& b, const V& c) {
   return a + ab * (vb * denom) + ac * (vc * denom);
 }
 
-}  // namespace vantage::sim
+}  // namespace vantage

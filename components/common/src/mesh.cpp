@@ -1,4 +1,4 @@
-#include "vantage/sim/mesh.hpp"
+#include "vantage/common/mesh.hpp"
 
 #include <tiny_obj_loader.h>
 
@@ -13,7 +13,7 @@
 
 #include "vantage/common/file_io.hpp"
 
-namespace vantage::sim {
+namespace vantage {
 
 void TriangleMesh::append(const TriangleMesh& other, const Isometry3& T, double scale) {
   const int offset = static_cast<int>(vertices.size());
@@ -495,4 +495,4 @@ void write_ply(const std::filesystem::path& file, const TriangleMesh& mesh, bool
   write_file_atomically(file, data);
 }
 
-}  // namespace vantage::sim
+}  // namespace vantage

@@ -1,4 +1,4 @@
-#include "vantage/sim/mesh.hpp"
+#include "vantage/common/mesh.hpp"
 
 #include <gtest/gtest.h>
 
@@ -9,9 +9,9 @@
 #include <map>
 #include <numbers>
 
-#include "sim_test_util.hpp"
+#include "test_files.hpp"
 
-namespace vantage::sim {
+namespace vantage {
 namespace {
 
 using testing::TempDir;
@@ -146,4 +146,4 @@ TEST(Mesh, MalformedFilesThrowNamingTheFile) {
 }
 
 }  // namespace
-}  // namespace vantage::sim
+}  // namespace vantage

@@ -1,5 +1,5 @@
-// The robot model interface that every simulated (and later real) robot implements: the
-// free-flying camera now, the 7-DOF WAM arm later. View selection, planning and execution work
+// The robot model interface that every robot implements, simulated or real: the free-flying
+// camera and URDF serial arms (the 7-DOF WAM). View selection, planning and execution work
 // through it only.
 //
 // Frames: camera_body_pose() is the camera body frame B (x forward, y left, z up) in the world;
@@ -12,6 +12,8 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <memory>
 #include <optional>
@@ -21,7 +23,7 @@
 
 #include "vantage/common/geometry.hpp"
 
-namespace vantage::sim {
+namespace vantage::robot {
 
 // A robot configuration: the free-flyer's pose [x, y, z, qw, qx, qy, qz], the arm's joint
 // angles, ... Its meaning and size (dof()) are the model's.
@@ -61,6 +63,28 @@ class RobotModel {
   virtual Configuration interpolate(const Configuration& a, const Configuration& b,
                                     double t) const = 0;
 
+  // Length (meter-equivalents) of the camera's path along interpolate(a, b, .): what D_planmax
+  // and D_map measure. Default distance(a, b), exact when eq. 1 grows linearly in t (lerp +
+  // slerp); an arm integrates along its joint-space path.
+  virtual double path_length(const Configuration& a, const Configuration& b) const {
+    return distance(a, b);
+  }
+  // The parameter t in [0, 1] at which the camera has covered `fraction` (in [0, 1]) of
+  // path_length(a, b) along interpolate(a, b, .). Default: t = fraction, exact when eq. 1 grows
+  // linearly in t (lerp + slerp).
+  virtual double parameter_at(const Configuration& /*a*/, const Configuration& /*b*/,
+                              double fraction) const {
+    return std::clamp(fraction, 0.0, 1.0);
+  }
+  // How many evenly spaced configurations of interpolate(a, b, t), t in (0, t_max], a collision
+  // check of that motion needs against a map of voxel_size_m, so that no point of the collision
+  // geometry moves farther than the model's check spacing between two of them. Default: one
+  // voxel of camera motion in meter-equivalents (the free-flyer's sphere moves no farther).
+  virtual int motion_check_steps(const Configuration& a, const Configuration& b, double t_max,
+                                 double voxel_size_m) const {
+    return std::max(1, static_cast<int>(std::ceil(distance(a, b) * t_max / voxel_size_m)));
+  }
+
   // Static reachability: joint limits / workspace bounds (for the free-flyer, its sphere inside
   // the scene bounds). Does not look at obstacles.
   virtual bool within_bounds(const Configuration& q) const = 0;
@@ -75,10 +99,14 @@ class RobotModel {
   virtual void collision_spheres(const Configuration& q,
                                  std::vector<CollisionSphere>& out) const = 0;
 
+  // True when two parts of the robot that are not allowed to touch overlap at q (an arm's
+  // non-adjacent links). A rigid robot never is.
+  virtual bool in_self_collision(const Configuration& /*q*/) const { return false; }
+
   // A uniformly random configuration within bounds (tests, sampling planners).
   virtual Configuration random_configuration(std::mt19937_64& rng) const = 0;
 };
 
 using RobotModelPtr = std::shared_ptr<const RobotModel>;
 
-}  // namespace vantage::sim
+}  // namespace vantage::robot

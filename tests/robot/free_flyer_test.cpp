@@ -1,10 +1,10 @@
-#include "vantage/sim/free_flyer.hpp"
+#include "vantage/robot/free_flyer.hpp"
 
 #include <gtest/gtest.h>
 
 #include <numbers>
 
-namespace vantage::sim {
+namespace vantage::robot {
 namespace {
 
 FreeFlyer make_flyer() {
@@ -87,4 +87,4 @@ TEST(FreeFlyer, InverseKinematicsIsExactInsideTheBounds) {
 }
 
 }  // namespace
-}  // namespace vantage::sim
+}  // namespace vantage::robot

@@ -1,0 +1,206 @@
+#include "robot_setup.hpp"
+
+#include <cmath>
+#include <random>
+#include <sstream>
+
+#include "vantage/common/yaml_reader.hpp"
+#include "vantage/robot/free_flyer.hpp"
+
+namespace vantage::controller::detail {
+
+namespace {
+
+// The link of each sphere of SerialArm::collision_spheres (link order).
+std::vector<int> sphere_links(const robot::SerialArm& arm) {
+  std::vector<int> links;
+  for (int link = 0; link < arm.link_count(); ++link) {
+    links.insert(links.end(), arm.link_spheres(link).size(), link);
+  }
+  return links;
+}
+
+// True when a sphere of a link other than the base (which stands on the scene) comes within its
+// unpadded radius of a scene triangle.
+bool touches_scene(const RayCaster& scene, std::span<const robot::CollisionSphere> spheres,
+                   const std::vector<int>& links, double padding_m) {
+  for (std::size_t s = 0; s < spheres.size(); ++s) {
+    if (links[s] == 0) continue;
+    if (scene.any_within(spheres[s].center_W, std::max(0.0, spheres[s].radius_m - padding_m))) {
+      return true;
+    }
+  }
+  return false;
+}
+
+[[noreturn]] void fail(const RunConfig& config, const std::string& key, const std::string& what) {
+  throw ConfigError(config.file.string() + ": " + key + ": expected " + what);
+}
+
+}  // namespace
+
+RobotSetup make_robot(const RunConfig& config, const sim::Scene& scene) {
+  RobotSetup setup;
+  if (config.robot != "arm") {
+    robot::FreeFlyerConfig ff;
+    ff.bounds = scene.bounds;
+    ff.radius_m = config.robot_radius_m;
+    setup.model = std::make_shared<const robot::FreeFlyer>(ff);
+    setup.start = robot::FreeFlyer::configuration_from_pose(scene.start_pose);
+    setup.initial_free =
+        mapping::FreeRegion::cube(scene.start_pose.translation(), config.initial_free_cube_m);
+    return setup;
+  }
+  const ArmRunConfig& a = config.arm;
+  robot::SerialArmConfig arm_config;
+  arm_config.T_W_base = a.T_W_base;
+  arm_config.sphere_padding_m = a.sphere_padding_m;
+  auto arm = robot::SerialArm::from_urdf(a.description, a.camera_link, arm_config);
+  const int n = arm->dof();
+  if (static_cast<int>(a.start_configuration.size()) != n) {
+    fail(config, "robot_start_configuration",
+         std::to_string(n) + " joint positions for " + a.description.filename().string() +
+             " (got " + std::to_string(a.start_configuration.size()) + ")");
+  }
+  const robot::Configuration q0 =
+      Eigen::Map<const Eigen::VectorXd>(a.start_configuration.data(), n);
+  for (int i = 0; i < n; ++i) {
+    const double lo = arm->lower_limits()[i], hi = arm->upper_limits()[i];
+    if (!(q0[i] >= lo && q0[i] <= hi)) {
+      std::ostringstream what;
+      what << "joint '" << arm->chain().joints[i].name << "' within [" << lo << ", " << hi
+           << "] (got " << q0[i] << ")";
+      fail(config, "robot_start_configuration", what.str());
+    }
+  }
+  if (arm->in_self_collision(q0)) {
+    fail(config, "robot_start_configuration", "a configuration free of self-collision");
+  }
+  if (!scene.bounds.contains(arm->camera_body_pose(q0).translation())) {
+    fail(config, "robot_start_configuration", "a camera position inside the scene's bounds_m");
+  }
+  // The whole robot and room for the elbow's first moves (paper §7), and the free-flyer's cube
+  // around the camera so that it can start turning.
+  std::vector<robot::CollisionSphere> spheres;
+  arm->collision_spheres(q0, spheres);
+  for (const robot::CollisionSphere& s : spheres) {
+    setup.initial_free.spheres.push_back({s.center_W, s.radius_m + a.initial_free_margin_m});
+  }
+  const Vec3 camera_W = arm->camera_body_pose(q0).translation();
+  setup.initial_free.boxes.push_back({camera_W.array() - 0.5 * config.initial_free_cube_m,
+                                      camera_W.array() + 0.5 * config.initial_free_cube_m});
+  setup.model = arm;
+  setup.arm = std::move(arm);
+  setup.start = q0;
+  return setup;
+}
+
+double restrict_to_arm_observable(sim::GroundTruth& truth, const sim::DepthCamera& camera,
+                                  const robot::SerialArm& arm, const RunConfig& config,
+                                  const sim::Scene& scene) {
+  const std::size_t before = truth.observable_count();
+  if (before == 0) return 1.0;
+  const RayCaster& caster = camera.ray_caster();
+  // Half resolution: the samples are about a centimetre apart, a pixel at 2 m is 8 mm.
+  CameraIntrinsics K = config.camera;
+  K.width_px = std::max(1, K.width_px / 2);
+  K.height_px = std::max(1, K.height_px / 2);
+  K.fx_px *= 0.5;
+  K.fy_px *= 0.5;
+  K.cx_px = (K.cx_px + 0.5) * 0.5 - 0.5;
+  K.cy_px = (K.cy_px + 0.5) * 0.5 - 0.5;
+  std::mt19937_64 rng(0x5EED);
+  std::vector<char> seen;
+  std::vector<robot::CollisionSphere> spheres;
+  std::vector<Isometry3> poses;
+  std::size_t seen_count = 0;
+  int tried = 0;
+  const double padding = config.arm.sphere_padding_m;
+  const std::vector<int> links = sphere_links(arm);
+  while (tried < config.arm.observable_max_configurations) {
+    poses.clear();
+    for (int k = 0; k < config.arm.observable_batch; ++k, ++tried) {
+      const robot::Configuration q = arm.random_configuration(rng);
+      if (arm.in_self_collision(q)) continue;
+      const Isometry3 T_W_B = arm.camera_body_pose(q);
+      if (!scene.bounds.contains(T_W_B.translation())) continue;
+      arm.collision_spheres(q, spheres);
+      if (!touches_scene(caster, spheres, links, padding)) {
+        poses.push_back(optical_from_body(T_W_B));
+      }
+    }
+    const std::size_t added = sim::mark_samples_seen(truth, caster, poses, K, seen);
+    seen_count += added;
+    if (seen_count > 0 && static_cast<double>(added) <
+                              config.arm.observable_min_gain * static_cast<double>(seen_count)) {
+      break;
+    }
+  }
+  truth.restrict_observable(seen);
+  return static_cast<double>(truth.observable_count()) / static_cast<double>(before);
+}
+
+SimCameraComponent::SimCameraComponent(std::shared_ptr<const sim::DepthCamera> camera,
+                                       RobotSetup robot, const RunConfig& config,
+                                       const sim::Scene& /*scene*/)
+    : camera_(std::move(camera)),
+      robot_(std::move(robot)),
+      seed_(config.seed),
+      self_filter_margin_m_(config.arm.self_filter_margin_m),
+      padding_m_(config.arm.sphere_padding_m) {
+  if (!robot_.arm) return;
+  const robot::SerialArm& arm = *robot_.arm;
+  if (config.arm.dynamics) {
+    plant_ = std::make_unique<sim::ArmPlant>(arm.chain(), config.arm.T_W_base, config.arm.plant);
+    plant_->reset(robot_.start);
+  }
+  link_meshes_ = std::make_unique<robot::LinkMeshes>(arm.chain());
+  sphere_links_ = sphere_links(arm);
+  arm.link_poses(robot_.start, link_poses_);
+  link_meshes_->vertices_at(link_poses_, robot_vertices_);
+  robot_caster_.set_mesh(robot_vertices_, link_meshes_->triangles());
+}
+
+bool SimCameraComponent::step(runtime::Context& context) {
+  execution::RobotState state;
+  if (!robot_state.try_pop(state)) return false;
+  auto frame = std::make_shared<DepthFrame>();
+  if (!robot_.arm) {
+    camera_->render(robot_.model->camera_pose(state.configuration), *frame, seed_ + sequence_);
+  } else {
+    const robot::SerialArm& arm = *robot_.arm;
+    robot::Configuration q = state.configuration;
+    Isometry3 T_W_B = arm.camera_body_pose(q);
+    if (plant_) {
+      const double dt = started_ ? state.stamp_s - last_stamp_s_ : 0.0;
+      if (dt > 0.0) plant_->advance(last_command_, state.configuration, dt);
+      q = plant_->positions();
+      T_W_B = plant_->camera_body_pose();
+      plant_->link_poses(link_poses_);
+      max_tracking_error_m_ = std::max(
+          max_tracking_error_m_,
+          (T_W_B.translation() - arm.camera_body_pose(state.configuration).translation()).norm());
+    } else {
+      arm.link_poses(q, link_poses_);
+    }
+    last_command_ = state.configuration;
+    last_stamp_s_ = state.stamp_s;
+    started_ = true;
+    link_meshes_->vertices_at(link_poses_, robot_vertices_);
+    robot_caster_.update_vertices(robot_vertices_);
+    camera_->render(optical_from_body(T_W_B), robot_caster_, robot_hits_, *frame,
+                    seed_ + sequence_);
+    // The robot side knows its joint positions (encoders): the realized ones.
+    arm.collision_spheres(q, spheres_);
+    self_filtered_pixels_ +=
+        robot::filter_robot_pixels(spheres_, self_filter_margin_m_, *frame).pixels_dropped;
+    collisions_ +=
+        touches_scene(camera_->ray_caster(), spheres_, sphere_links_, padding_m_) ? 1 : 0;
+  }
+  frame->stamp_s = context.now_s();
+  frame->sequence = sequence_++;
+  (void)frames.try_push(DepthFramePtr(std::move(frame)));
+  return true;
+}
+
+}  // namespace vantage::controller::detail
