@@ -1,5 +1,5 @@
 # Map completion of SIMENV1 with the camera on the palm of a simulated 7-DOF WAM arm (paper §7.2,
-# table 3): the base stands on the floor in front of the yellow table and does not move; the arm
+# table 3): the base stands on a 0.4 m pedestal in front of the yellow table and does not move; the arm
 # moves by joint-space interpolation (RRT-Connect where the straight path is blocked), Simbody
 # integrates its dynamics under a computed-torque controller and the camera renders from the
 # realized state, with the arm in view (mapping drops its pixels). Coverage is measured against
@@ -7,11 +7,11 @@
 scene: scenes/simenv1.yaml
 robot: arm
 robot_description: robots/wam7.urdf
-robot_base_pose: {position_m: [0.3, -0.55, 0.346], rpy_rad: [0.0, 0.0, 0.0]}  # the shoulder; mount on the floor
-robot_start_configuration: [1.5708, 0.0, 0.0, 1.4, 0.0, 0.5, 0.0]   # camera 0.92 m up, looking along +y
+robot_base_pose: {position_m: [0.3, -0.55, 0.746], rpy_rad: [0.0, 0.0, 0.0]}  # the shoulder; the pedestal stands on the floor
+robot_start_configuration: [1.5708, -0.3, 0.0, 1.8, 0.0, 0.8, 0.0]   # camera 1.2 m up, looking along +y, 0.7 rad down
 arm:
   sphere_padding_m: 0.01
-  initial_free_margin_m: 0.15
+  initial_free_margin_m: 0.25
   self_filter_margin_m: 0.03
   dynamics: true
 valuation: distance-to-cam

@@ -43,6 +43,31 @@
     </collision>
   </link>
 
+  <!-- The pedestal the base stands on: 0.4 m, so that the shoulder is 0.746 m above the floor
+       (a table-top mount). Its foot is 0.746 m below the shoulder: robot_base_pose z = 0.746 puts
+       it on the floor. Remove this link and joint to mount the base itself. -->
+  <joint name="wam_pedestal_mount" type="fixed">
+    <parent link="wam_base"/>
+    <child link="wam_pedestal"/>
+    <origin xyz="0 0 -0.546" rpy="0 0 0"/>
+  </joint>
+  <link name="wam_pedestal">
+    <inertial>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <mass value="20.0"/>
+      <inertia ixx="0.4167" ixy="0" ixz="0" iyy="0.4167" iyz="0" izz="0.3"/>
+    </inertial>
+    <visual>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><box size="0.3 0.3 0.4"/></geometry>
+      <material name="wam_dark"/>
+    </visual>
+    <collision>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><box size="0.3 0.3 0.4"/></geometry>
+    </collision>
+  </link>
+
   <!-- J1 base_yaw: origin = Tx(a_0) Rx(alpha_0) Tz(d_1) with a_0 = 0, alpha_0 = 0, d_1 = 0 -->
   <joint name="wam_j1" type="revolute">
     <parent link="wam_base"/>

@@ -39,9 +39,9 @@ TEST(SelfFilter, KeepsWhatIsInFrontOfTheRobotAndSkipsTheCameraHousing) {
   DepthFrame f = flat_frame(0.6f);  // something 0.6 m away, in front of a sphere at 1 m
   const CollisionSphere spheres[] = {{Vec3(0, 0, 1.0), 0.1}, {Vec3(0, 0, 0.02), 0.05}};
   EXPECT_EQ(filter_robot_pixels(spheres, 0.02, f).pixels_dropped, 0u);
-  // The sphere behind the camera plane drops nothing either.
-  const CollisionSphere behind{Vec3(0, 0, -0.5), 0.2};
-  EXPECT_EQ(filter_robot_pixels(std::span(&behind, 1), 0.02, f).pixels_dropped, 0u);
+  // Spheres behind the camera plane drop nothing either, even one that reaches past it.
+  const CollisionSphere behind[] = {{Vec3(0, 0, -0.5), 0.2}, {Vec3(0.03, 0, -0.02), 0.032}};
+  EXPECT_EQ(filter_robot_pixels(behind, 0.02, f).pixels_dropped, 0u);
 }
 
 TEST(SelfFilter, TheWamSeesNoneOfItselfOnceFiltered) {

@@ -87,7 +87,9 @@ SelfFilterStats filter_robot_pixels(std::span<const CollisionSphere> spheres, do
         const double dd = d.squaredNorm(), dc = d.dot(c);
         const double disc = dc * dc - dd * cc;
         if (disc < 0.0) continue;
+        // The camera is outside the sphere: both crossings lie on one side of it.
         const double z_enter = (dc - std::sqrt(disc)) / dd;
+        if (z_enter <= 0.0) continue;
         if (z >= z_enter - margin_m) {
           z = 0.0f;
           ++stats.pixels_dropped;

@@ -229,6 +229,18 @@ SerialArm::SerialArm(SerialChain chain, SerialArmConfig config)
     reach_[static_cast<std::size_t>(i)] = reach;
   }
 
+  // The camera never leaves the ball of camera_reach_m_ about joint 0's origin (the sum of the
+  // offsets after it, with prismatic travel): IK answers poses outside it at once.
+  camera_reach_m_ = p_last_camera_.norm();
+  for (int j = 1; j < n; ++j) {
+    camera_reach_m_ += kin_[static_cast<std::size_t>(j)].p0.norm();
+    if (kin_[static_cast<std::size_t>(j)].prismatic) {
+      camera_reach_m_ += std::max(std::abs(lower_[j]), std::abs(upper_[j]));
+    }
+  }
+  if (kin_[0].prismatic) camera_reach_m_ += std::max(std::abs(lower_[0]), std::abs(upper_[0]));
+  joint0_origin_W_ = p_W_base_ + R_W_base_ * kin_[0].p0;
+
   // Self-collision pairs.
   ignored_.assign(static_cast<std::size_t>(links * links), 0);
   const auto ignore = [&](int a, int b) {
@@ -478,6 +490,7 @@ std::optional<Configuration> SerialArm::configuration_for_camera_pose(
   const double w = config_.ik_direction_weight_m;
   const double tol_p = config_.ik_position_tolerance_m;
   const double tol_d = config_.ik_direction_tolerance_rad;
+  if ((p_star - joint0_origin_W_).norm() > camera_reach_m_ + tol_p) return std::nullopt;
 
   Configuration q_seed =
       is_valid(seed) ? clamp_to_limits(seed) : Configuration(0.5 * (lower_ + upper_));
@@ -575,7 +588,9 @@ std::optional<Configuration> SerialArm::configuration_for_camera_pose(
   const auto accept = [&](const Configuration& x) -> bool {
     if (!within_bounds(x)) return false;
     const CameraPoseError err = camera_pose_error(x, T_W_C);
-    return err.position_m <= tol_p && err.direction_rad <= tol_d;
+    if (!(err.position_m <= tol_p && err.direction_rad <= tol_d)) return false;
+    // The redundancy buys another solution where this one folds the arm onto itself.
+    return !config_.ik_avoids_self_collision || !in_self_collision(x);
   };
 
   q = q_seed;

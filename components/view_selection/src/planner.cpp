@@ -24,8 +24,8 @@ bool InterpolationPlanner::is_collision_free(const robot::RobotModel& robot, con
                                              std::vector<robot::CollisionSphere>& scratch) {
   if (robot.in_self_collision(q)) return false;
   robot.collision_spheres(q, scratch);
-  for (const robot::CollisionSphere& s : scratch) {
-    if (!map.is_ball_free(s.center_W, s.radius_m)) return false;
+  for (std::size_t i = robot.fixed_sphere_count(); i < scratch.size(); ++i) {
+    if (!map.is_ball_free(scratch[i].center_W, scratch[i].radius_m)) return false;
   }
   return true;
 }

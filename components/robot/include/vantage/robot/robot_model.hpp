@@ -99,6 +99,11 @@ class RobotModel {
   virtual void collision_spheres(const Configuration& q,
                                  std::vector<CollisionSphere>& out) const = 0;
 
+  // The first fixed_sphere_count() spheres of collision_spheres belong to parts that never move
+  // (an arm's base): they stand where the robot is mounted, on the floor or a table, and are
+  // not checked against the map.
+  virtual std::size_t fixed_sphere_count() const { return 0; }
+
   // True when two parts of the robot that are not allowed to touch overlap at q (an arm's
   // non-adjacent links). A rigid robot never is.
   virtual bool in_self_collision(const Configuration& /*q*/) const { return false; }

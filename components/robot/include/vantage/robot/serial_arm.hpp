@@ -35,8 +35,9 @@ struct SerialArmConfig {
   // motion (m); motion_check_steps uses min(check_spacing_m, 0.5 * voxel_size_m).
   double check_spacing_m = 0.01;
   // Spheres of two non-adjacent links collide when they overlap by more than this (m): the
-  // padding protects against the map, self-collision tolerates this much of it.
-  double self_collision_margin_m = 0.01;
+  // padding protects against the map, self-collision tolerates it (2 x sphere_padding_m: the
+  // unpadded spheres may touch).
+  double self_collision_margin_m = 0.02;
   // Link pairs never checked against each other, by URDF link name: the base link, a movable
   // joint's child link, or the camera link (which names the last link).
   std::vector<std::pair<std::string, std::string>> self_collision_ignored_links;
@@ -50,6 +51,9 @@ struct SerialArmConfig {
   double ik_direction_tolerance_rad = 1e-3;
   int ik_max_iterations = 60;    // Levenberg-Marquardt iterations per attempt
   int ik_restarts = 30;          // attempts after the seeded one, from deterministic random starts
+  // Solutions in self-collision are rejected and the search goes on (restarts): what view
+  // selection wants (the run config turns it on); off, IK is pure kinematics.
+  bool ik_avoids_self_collision = false;
   double ik_max_step_rad = 0.5;  // largest joint change per iteration (rad or m)
   // Weight of the direction error (m per rad) against the position error in the LM objective.
   double ik_direction_weight_m = 0.5;
@@ -113,13 +117,16 @@ class SerialArm final : public RobotModel {
   // IK on the camera position and optical axis (roll about the optical axis free), seeded from
   // `seed` (clamped into the limits; the middle of the limits when seed is not valid), then from
   // deterministic pseudo-random starts derived from the target and the seed, so the same call
-  // always gives the same result. The result is within limits and meets ik_position_tolerance_m
-  // and ik_direction_tolerance_rad, checked by FK; nullopt otherwise. Self-collision is not
-  // looked at.
+  // always gives the same result. A camera position farther from joint 0's origin than the
+  // chain reaches is answered at once. The result is within limits and meets ik_position_tolerance_m
+  // and ik_direction_tolerance_rad, checked by FK, and is free of self-collision when
+  // config.ik_avoids_self_collision; nullopt otherwise.
   std::optional<Configuration> configuration_for_camera_pose(
       const Isometry3& T_W_C, const Configuration& seed) const override;
   // Every link's spheres in the world at q (link order). No allocation once `out` has capacity.
   void collision_spheres(const Configuration& q, std::vector<CollisionSphere>& out) const override;
+  // The base link's spheres (the first ones): the base is mounted and does not move.
+  std::size_t fixed_sphere_count() const override { return link_spheres_.front().size(); }
   // Any sphere of link i overlapping (by more than self_collision_margin_m) a sphere of link j,
   // |i - j| >= 2, pair not ignored.
   bool in_self_collision(const Configuration& q) const override;
@@ -188,6 +195,8 @@ class SerialArm final : public RobotModel {
   std::vector<LinkSphere> link_bound_;  // per link: a sphere enclosing its spheres (link frame)
   std::vector<char> ignored_;           // link_count^2: pair never checked
   std::vector<double> reach_;           // per joint
+  double camera_reach_m_ = 0.0;         // the camera stays this close to joint 0's origin
+  Vec3 joint0_origin_W_ = Vec3::Zero();
 };
 
 }  // namespace vantage::robot

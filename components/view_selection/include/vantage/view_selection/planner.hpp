@@ -59,7 +59,7 @@ class InterpolationPlanner {
                   const MapQueries& map) const;
 
   // True when the robot at q is free of self-collision and collision-free in the map (every
-  // collision sphere known free).
+  // collision sphere known free, the fixed ones of a mounted base aside).
   static bool is_collision_free(const robot::RobotModel& robot, const MapQueries& map,
                                 const robot::Configuration& q,
                                 std::vector<robot::CollisionSphere>& scratch);
