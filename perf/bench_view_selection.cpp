@@ -8,6 +8,9 @@
 // observed and the map still full of frontier (a completed map has almost none, and an update on
 // it is cheap). The start configuration is where the closed loop left the robot.
 //
+// The same fresh update on the arm's map (config/simenv1_arm.yaml after kIterations):
+// update_arm_distance_to_cam_ms.
+//
 // Measured (wall clock, two TBB threads, medians; the machine is shared and noisy):
 // - the update as ViewSelectionComponent::step does it: the labeled mesh (mesh_whole_map, the
 //   reference mesher, as the paper's whole-map re-mesh; IncrementalMesher's first, full mesh; and
@@ -45,6 +48,7 @@
 #include "vantage/mapping/mesh.hpp"
 #include "vantage/robot/free_flyer.hpp"
 #include "vantage/runtime/timing.hpp"
+#include "vantage/sim/scene.hpp"
 #include "vantage/view_selection/path_planner.hpp"
 #include "vantage/view_selection/planner.hpp"
 #include "vantage/view_selection/snapshot_queries.hpp"
@@ -72,15 +76,16 @@ constexpr int kUpdateRepeats = 15;          // fresh updates behind the summary 
 struct Fixture {
   controller::RunConfig config;
   controller::RunOutcome outcome;
-  std::shared_ptr<const robot::FreeFlyer> robot;
+  robot::RobotModelPtr model;                     // the run's robot
+  std::shared_ptr<const robot::FreeFlyer> robot;  // the free-flyer's (planner comparison)
   std::unique_ptr<vs::SnapshotQueries> queries;
   mapping::LabeledMesh mesh;
   std::vector<vs::FrontierTriangle> frontier;
   std::vector<mapping::BlockIndex> last_frame_blocks;  // blocks the last frame changed
   double d_planmax_me = 0.0;
 
-  Fixture() {
-    config = controller::load_run_config(perf::source_file("config/simenv1_free_flyer.yaml"),
+  explicit Fixture(const char* config_file) {
+    config = controller::load_run_config(perf::source_file(config_file),
                                          {"limits.max_iterations=" + std::to_string(kIterations),
                                           "timing.mode=modeled", "telemetry.enabled=false"});
     const auto t0 = Clock::now();
@@ -92,10 +97,8 @@ struct Fixture {
         static_cast<unsigned long long>(map.integration_count()), ms_since(t0) * 1e-3,
         outcome.metrics.surface_coverage, outcome.metrics.free_space_completeness,
         map.block_count());
-    robot::FreeFlyerConfig ff;
-    ff.bounds = outcome.bounds;
-    ff.radius_m = config.robot_radius_m;
-    robot = std::make_shared<const robot::FreeFlyer>(ff);
+    model = controller::make_robot_model(config, sim::load_scene(config.scene));
+    robot = std::dynamic_pointer_cast<const robot::FreeFlyer>(model);
     queries = std::make_unique<vs::SnapshotQueries>(outcome.final_map);
     mesh = mapping::mesh_whole_map(map);
     vs::extract_frontier_triangles(mesh, frontier);
@@ -121,13 +124,30 @@ struct Fixture {
 
   // One update, as ViewSelectionComponent::step calls it (the robot not settled).
   vs::UpdateResult update(vs::ViewSelector& selector) const {
-    return selector.update({*queries, frontier, *robot, start(), d_planmax_me, false, &mesh});
+    return selector.update({*queries, frontier, *model, start(), d_planmax_me, false, &mesh});
   }
 };
 
 Fixture& fixture() {
-  static Fixture f;
+  static Fixture f("config/simenv1_free_flyer.yaml");
   return f;
+}
+// The same for the WAM (config/simenv1_arm.yaml: IK, arm collision, RRT-Connect fallback).
+Fixture& arm_fixture() {
+  static Fixture f("config/simenv1_arm.yaml");
+  return f;
+}
+
+// Median total (ms) of kUpdateRepeats fresh selections on a warm selector.
+double median_fresh_update_ms(const Fixture& f) {
+  const auto selector = f.make_selector();
+  (void)f.update(*selector);
+  std::vector<double> total;
+  for (int i = 0; i < kUpdateRepeats; ++i) {
+    selector->reset();
+    total.push_back(1e3 * f.update(*selector).timing.total_s);
+  }
+  return median(total);
 }
 
 // --- Mesh and update benchmarks
@@ -575,6 +595,8 @@ void print_summary() {
   std::printf("lattice path planner where interpolation failed: solved %d of %zu\n", lattice_solved,
               lattice_tried.size());
   std::printf("summary: update_distance_to_cam_ms = %.3f\n", median(total));
+  std::printf("summary: update_arm_distance_to_cam_ms = %.3f\n",
+              median_fresh_update_ms(arm_fixture()));
   for (ValuationUpdate& v : expensive)
     std::printf("summary: %s = %.3f\n", v.key, median(v.total_ms));
   std::printf("summary: info_gain_views_per_s = %.0f\n", median(expensive[0].views_per_s));
@@ -621,7 +643,8 @@ int main(int argc, char** argv) {
   tbb::global_control threads(tbb::global_control::max_allowed_parallelism, 2);
   ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
   ompl::RNG::setSeed(1);  // before any planner exists: the same RRTConnect runs every time
-  (void)fixture();        // the closed loop runs before the benchmark table
+  (void)fixture();        // the closed loops run before the benchmark table
+  (void)arm_fixture();
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();
   print_summary();

@@ -5,6 +5,7 @@
 
 #include "vantage/controller/results.hpp"
 #include "vantage/mapping/completeness.hpp"
+#include "vantage/robot/serial_arm.hpp"
 
 namespace vantage::controller {
 namespace {
@@ -132,6 +133,71 @@ TEST(ClosedLoopTest, SurfaceWithoutDepthEndsByMeasurabilityInsteadOfLooping) {
   EXPECT_TRUE(o.run.ok()) << o.run.error;
   EXPECT_NE(o.metrics.terminated_because, "virtual-time limit");
   EXPECT_GT(o.metrics.rejected_measurability + o.metrics.targets_unmeasurable, 0u);
+}
+
+// The WAM on its pedestal (tests/controller/data/reduced_simenv1_arm.yaml): Simbody moves the arm,
+// the camera renders from the plant's state with the arm in view, coverage counts what the arm can
+// observe.
+const std::filesystem::path kReducedArm = "tests/controller/data/reduced_simenv1_arm.yaml";
+
+void expect_arm_completed(const RunOutcome& o, double min_coverage) {
+  expect_completed(o, min_coverage);
+  EXPECT_EQ(o.metrics.robot, "wam7");
+  EXPECT_GT(o.metrics.robot_observable_fraction, 0.5);
+  EXPECT_LT(o.metrics.robot_observable_fraction, 1.0);
+  EXPECT_EQ(o.metrics.collisions, 0u);
+  EXPECT_LT(o.metrics.max_camera_tracking_error_m, 1e-3);
+  EXPECT_GT(o.metrics.max_camera_tracking_error_m, 0.0);  // the plant, not the command
+  EXPECT_GT(o.metrics.self_filtered_pixels, 0u);          // the camera saw the arm
+}
+
+TEST(ClosedLoopTest, ArmCompletesSimenv1Stepped) {
+  const RunConfig c = load_run_config(kReducedArm);
+  const RunOutcome o = run_closed_loop(c);
+  expect_arm_completed(o, 0.95);
+  // The self-filter keeps the arm out of the map: no surface where the arm ends.
+  robot::SerialArmConfig ac;
+  ac.T_W_base = c.arm.T_W_base;
+  ac.sphere_padding_m = 0.0;
+  const auto arm = robot::SerialArm::from_urdf(c.arm.description, "camera", ac);
+  std::vector<robot::CollisionSphere> spheres;
+  arm->collision_spheres(o.final_configuration, spheres);
+  const mapping::LabeledMesh& mesh = o.final_mesh;
+  std::size_t inside = 0;
+  for (std::size_t t = 0; t < mesh.size(); ++t) {
+    if (mesh.info[t].label != mapping::TriangleLabel::kSurface) continue;
+    const Vec3 centroid = mesh.info[t].centroid_m.cast<double>();
+    for (std::size_t s = arm->fixed_sphere_count(); s < spheres.size(); ++s) {
+      inside += (centroid - spheres[s].center_W).norm() < spheres[s].radius_m - 0.05;
+    }
+  }
+  EXPECT_EQ(inside, 0u);
+}
+
+// Real time with T_map of 30 ms keeps the run short, but 5 cm per 30 ms is faster than the WAM's
+// joints follow (the plant lags by centimetres): here the camera is where execution commands it.
+// The plant's tracking is checked by the stepped run above.
+TEST(ClosedLoopTest, ArmCompletesSimenv1Threaded) {
+  const RunOutcome o = run_closed_loop(
+      load_run_config(kReducedArm, {"executor=threaded", "timing.t_map_s=0.03",
+                                    "limits.max_virtual_time_s=400", "arm.dynamics=false"}));
+  expect_completed(o, 0.9);
+  EXPECT_EQ(o.metrics.collisions, 0u);
+  EXPECT_EQ(o.metrics.max_camera_tracking_error_m, 0.0);
+  EXPECT_GT(o.metrics.self_filtered_pixels, 0u);
+}
+
+TEST(ClosedLoopTest, ArmReplayWithModeledTimingIsBitIdentical) {
+  const RunConfig c = load_run_config(kReducedArm, {"limits.max_iterations=150"});
+  RunOutcome a = run_closed_loop(c);
+  RunOutcome b = run_closed_loop(c);
+  EXPECT_GT(a.metrics.view_targets, 0u);
+  a.metrics.runtime_wall_s = b.metrics.runtime_wall_s = 0.0;
+  EXPECT_EQ(metrics_json(a.metrics), metrics_json(b.metrics));
+  for (auto& r : a.series) r.wall_time_s = 0;
+  for (auto& r : b.series) r.wall_time_s = 0;
+  EXPECT_EQ(series_csv(a.series), series_csv(b.series));
+  EXPECT_EQ(a.final_configuration, b.final_configuration);
 }
 
 }  // namespace

@@ -5,12 +5,14 @@
 #include <fstream>
 #include <sstream>
 
+#include "vantage/controller/closed_loop.hpp"
 #include "vantage/controller/run_command.hpp"
 
 namespace vantage::controller {
 namespace {
 
 const std::filesystem::path kReduced = "tests/controller/data/reduced_simenv1.yaml";
+const std::filesystem::path kReducedArm = "tests/controller/data/reduced_simenv1_arm.yaml";
 
 std::filesystem::path write_config(const std::string& name, const std::string& text) {
   const auto dir = std::filesystem::temp_directory_path() / "vantage_run_config_test";
@@ -20,10 +22,11 @@ std::filesystem::path write_config(const std::string& name, const std::string& t
 }
 
 // Each "key=value" override is rejected with an error naming the key.
-void expect_each_override_rejected(std::initializer_list<const char*> overrides) {
+void expect_each_override_rejected(std::initializer_list<const char*> overrides,
+                                   const std::filesystem::path& config = kReduced) {
   for (const char* bad : overrides) {
     try {
-      (void)load_run_config(kReduced, {bad});
+      (void)load_run_config(config, {bad});
       ADD_FAILURE() << bad;
     } catch (const ConfigError& e) {
       const std::string key = std::string(bad).substr(0, std::string(bad).find('='));
@@ -113,6 +116,61 @@ TEST(RunConfigTest, TelemetryKeysAreReadAndValidated) {
 
 TEST(RunConfigTest, StandoffsOutsideTheCameraRangeAreRejected) {
   EXPECT_THROW(load_run_config(kReduced, {"view_selection.standoffs_m=[0.2]"}), ConfigError);
+}
+
+TEST(RunConfigTest, LoadsTheArmConfigs) {
+  for (const char* f : {"config/simenv1_arm.yaml", "config/simenv2_arm.yaml"}) {
+    const RunConfig c = load_run_config(f);
+    EXPECT_EQ(c.robot, "arm");
+    EXPECT_TRUE(std::filesystem::exists(c.arm.description)) << c.arm.description;
+    EXPECT_EQ(c.arm.start_configuration.size(), 7u);
+    EXPECT_NEAR(c.arm.T_W_base.translation().z(), 0.746, 1e-12);
+    EXPECT_EQ(c.view_selection.path_planner.method, view_selection::PathPlannerMethod::kRrtConnect);
+  }
+}
+
+TEST(RunConfigTest, ArmKeysAreValidated) {
+  expect_each_override_rejected(
+      {"arm.sphere_padding_m=-0.1", "arm.plant.step_s=0", "arm.plant.step_s=0.01",
+       "arm.ik_restarts=-1", "arm.observable_min_gain=2", "arm.bogus=1"},
+      kReducedArm);
+  // The arm's keys make no sense for the free-flyer, and an arm needs its description.
+  for (const char* bad : {"robot_description=robots/wam7.urdf", "arm.dynamics=false"}) {
+    try {
+      (void)load_run_config(kReduced, {bad});
+      ADD_FAILURE() << bad;
+    } catch (const ConfigError& e) {
+      EXPECT_NE(std::string(e.what()).find("robot: arm only"), std::string::npos) << e.what();
+    }
+  }
+  try {
+    (void)load_run_config(kReduced, {"robot=arm"});
+    ADD_FAILURE();
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("robot_description"), std::string::npos) << e.what();
+  }
+}
+
+// Errors found when the run is set up (the URDF and the start configuration against it) name
+// the file and the key as well.
+TEST(RunConfigTest, BadArmStartIsOneLineNamingTheKey) {
+  auto error_of_run = [](const std::vector<std::string>& overrides) {
+    try {
+      (void)run_closed_loop(load_run_config(kReducedArm, overrides));
+    } catch (const std::exception& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  std::string msg = error_of_run({"robot_start_configuration=[0, 0, 0]"});
+  EXPECT_NE(msg.find("robot_start_configuration: expected 7 joint positions"), std::string::npos)
+      << msg;
+  EXPECT_EQ(msg.find('\n'), std::string::npos) << msg;
+  msg = error_of_run({"robot_start_configuration=[0, 2.5, 0, 0, 0, 0, 0]"});
+  EXPECT_NE(msg.find("joint 'wam_j2' within [-2, 2] (got 2.5)"), std::string::npos) << msg;
+  msg = error_of_run({"robot_description=missing.urdf"});
+  EXPECT_NE(msg.find("missing.urdf"), std::string::npos) << msg;
+  EXPECT_EQ(msg.find('\n'), std::string::npos) << msg;
 }
 
 }  // namespace

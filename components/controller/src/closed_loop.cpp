@@ -230,6 +230,10 @@ mapping::MapConfig checked_map_config(const RunConfig& config, const sim::Scene&
 
 }  // namespace
 
+robot::RobotModelPtr make_robot_model(const RunConfig& config, const sim::Scene& scene) {
+  return detail::make_robot(config, scene).model;
+}
+
 void check_run_config(const RunConfig& config, const sim::Scene& scene) {
   (void)checked_map_config(config, scene);
 }

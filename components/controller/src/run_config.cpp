@@ -50,6 +50,7 @@ void read_arm(YamlReader& r, ArmRunConfig& a) {
   r.read("sphere_padding_m", a.sphere_padding_m, Range::non_negative());
   r.read("initial_free_margin_m", a.initial_free_margin_m, Range::non_negative());
   r.read("self_filter_margin_m", a.self_filter_margin_m, Range::non_negative());
+  r.read("ik_restarts", a.ik_restarts, Range{0, 10000});
   r.read("dynamics", a.dynamics);
   if (auto p = r.optional_child("plant")) {
     sim::ArmPlantConfig& c = a.plant;
@@ -97,7 +98,7 @@ RunConfig load_run_config(const std::filesystem::path& file,
   } else {
     for (const char* key : {"robot_description", "robot_camera_link", "robot_base_pose",
                             "robot_start_configuration", "arm"}) {
-      if (r.has(key)) r.fail(key, "no value: it applies to robot: arm only");
+      if (r.has(key)) r.fail(key, "no such key for this robot (it applies to robot: arm only)");
     }
   }
   r.read("valuation", c.valuation);

@@ -115,6 +115,11 @@ using ProgressCallback = std::function<void(const SeriesRow&)>;
 // Throws ConfigError / std::runtime_error for bad input (before anything runs).
 RunOutcome run_closed_loop(const RunConfig& config, const ProgressCallback& progress = {});
 
+// The run's robot model as run_closed_loop builds it: the free-flyer inside the scene's bounds,
+// or the URDF arm with the run's arm.* settings (IK avoiding self-collision). Throws ConfigError
+// or robot::RobotDescriptionError for bad input. For benchmarks and tools that pick up a run.
+robot::RobotModelPtr make_robot_model(const RunConfig& config, const sim::Scene& scene);
+
 // The checks run_closed_loop makes on its input before it builds anything, given the run's scene
 // (sim::load_scene(config.scene)): the map config inside the scene's bounds and the camera are
 // valid. For validating many runs before the first one starts. Throws std::invalid_argument

@@ -52,6 +52,7 @@ struct ArmRunConfig {
   double sphere_padding_m = 0.01;       // arm.sphere_padding_m: collision spheres grow by this
   double initial_free_margin_m = 0.15;  // arm.initial_free_margin_m: carve around the arm
   double self_filter_margin_m = 0.03;   // arm.self_filter_margin_m: robot pixels dropped
+  int ik_restarts = 30;                 // arm.ik_restarts: IK attempts after the seeded one
   bool dynamics = true;       // arm.dynamics: Simbody plant; false: the camera is where commanded
   sim::ArmPlantConfig plant;  // arm.plant.*
   // arm.observable_*: the arm-observable ground truth (poses of random collision-free
