@@ -1,6 +1,9 @@
 #include "robot_setup.hpp"
 
 #include <cmath>
+#include <filesystem>
+#include <map>
+#include <mutex>
 #include <random>
 #include <sstream>
 
@@ -98,11 +101,45 @@ RobotSetup make_robot(const RunConfig& config, const sim::Scene& scene) {
   return setup;
 }
 
+namespace {
+
+// What restrict_to_arm_observable computed, per scene, robot, base pose, camera and sampling
+// (the runs of an experiment suite share it). Guarded: suites may run in parallel.
+std::mutex g_observable_mutex;
+std::map<std::string, std::vector<char>> g_observable_cache;
+
+std::string observable_key(const RunConfig& config, const sim::Scene& scene,
+                           const sim::GroundTruth& truth) {
+  std::ostringstream key;
+  key.precision(17);
+  const CameraIntrinsics& K = config.camera;
+  key << std::filesystem::absolute(scene.source_file).string() << '|'
+      << std::filesystem::absolute(config.arm.description).string() << '|' << config.arm.camera_link
+      << '|' << config.arm.T_W_base.matrix().reshaped().transpose() << '|'
+      << config.arm.sphere_padding_m << '|' << config.arm.observable_batch << '|'
+      << config.arm.observable_min_gain << '|' << config.arm.observable_max_configurations << '|'
+      << K.width_px << ' ' << K.height_px << ' ' << K.fx_px << ' ' << K.fy_px << ' ' << K.cx_px
+      << ' ' << K.cy_px << ' ' << K.min_range_m << ' ' << K.max_range_m << '|'
+      << truth.params().samples_per_m2 << ' ' << truth.params().robot_radius_m << ' '
+      << truth.observable_count();
+  return key.str();
+}
+
+}  // namespace
+
 double restrict_to_arm_observable(sim::GroundTruth& truth, const sim::DepthCamera& camera,
                                   const robot::SerialArm& arm, const RunConfig& config,
                                   const sim::Scene& scene) {
   const std::size_t before = truth.observable_count();
   if (before == 0) return 1.0;
+  const std::string key = observable_key(config, scene, truth);
+  {
+    const std::lock_guard lock(g_observable_mutex);
+    if (const auto it = g_observable_cache.find(key); it != g_observable_cache.end()) {
+      truth.restrict_observable(it->second);
+      return static_cast<double>(truth.observable_count()) / static_cast<double>(before);
+    }
+  }
   const RayCaster& caster = camera.ray_caster();
   // Half resolution: the samples are about a centimetre apart, a pixel at 2 m is 8 mm.
   CameraIntrinsics K = config.camera;
@@ -138,6 +175,10 @@ double restrict_to_arm_observable(sim::GroundTruth& truth, const sim::DepthCamer
                               config.arm.observable_min_gain * static_cast<double>(seen_count)) {
       break;
     }
+  }
+  {
+    const std::lock_guard lock(g_observable_mutex);
+    g_observable_cache.emplace(key, seen);
   }
   truth.restrict_observable(seen);
   return static_cast<double>(truth.observable_count()) / static_cast<double>(before);

@@ -34,8 +34,10 @@ RobotSetup make_robot(const RunConfig& config, const sim::Scene& scene);
 // Restricts truth's observable samples to those that the arm's camera can see from the poses
 // of random collision-free configurations (scene solids, self-collision, camera inside the
 // bounds), in batches of config.arm.observable_batch until a batch adds less than
-// observable_min_gain of what is seen. Deterministic (a fixed seed, whatever the run's seed).
-// Returns robot_observable_fraction: kept / observable before.
+// observable_min_gain of what is seen. Deterministic (a fixed seed, whatever the run's seed);
+// the result is kept for the process per scene, robot, base pose, camera and sampling, so the
+// runs of a suite compute it once. Thread-safe. Returns robot_observable_fraction: kept /
+// observable before.
 double restrict_to_arm_observable(sim::GroundTruth& truth, const sim::DepthCamera& camera,
                                   const robot::SerialArm& arm, const RunConfig& config,
                                   const sim::Scene& scene);
