@@ -302,6 +302,29 @@ TEST(SerialArm, InverseKinematicsStaysNearTheSeed) {
   }
 }
 
+// Far targets: the free roll of the answer is turned back to the seed camera's. The WAM's last
+// joint turns the camera about its optical axis, so it can unless that joint's limit is in the
+// way (the short way round would pass it).
+TEST(SerialArm, InverseKinematicsKeepsTheSeedsRoll) {
+  const auto arm = wam();
+  const std::vector<Configuration> qs = samples(*arm, 41, 29);
+  int restarted = 0, kept = 0;
+  for (std::size_t k = 0; k + 1 < qs.size(); ++k) {
+    const Configuration& seed = qs[k];
+    const Isometry3 target = arm->camera_pose(qs[k + 1]);
+    const auto q = arm->configuration_for_camera_pose(target, seed);
+    ASSERT_TRUE(q.has_value());
+    const Vec3 d = target.linear().col(2);
+    Vec3 y_seed = arm->camera_body_pose(seed).linear().col(1);
+    y_seed = (y_seed - y_seed.dot(d) * d).normalized();
+    const Vec3 y = arm->camera_body_pose(*q).linear().col(1);
+    kept += y.dot(y_seed) > std::cos(0.01);
+    restarted += (*q - seed).cwiseAbs().maxCoeff() > 0.5;
+  }
+  EXPECT_GT(restarted, 10);  // the far targets were far
+  EXPECT_GE(kept, 32);       // of 40 (34 seen; without the alignment: 12)
+}
+
 TEST(SerialArm, InverseKinematicsOfUnreachablePoses) {
   const auto arm = wam();
   Isometry3 far = Isometry3::Identity();

@@ -593,8 +593,20 @@ std::optional<Configuration> SerialArm::configuration_for_camera_pose(
     return !config_.ik_avoids_self_collision || !in_self_collision(x);
   };
 
+  // The free roll of a solution is turned back to the seed camera's where the limits allow:
+  // a long descent or a random start leaves it anywhere, and eq. 1 counts every turn.
+  const Vec3 y_seed = camera_body_pose(q_seed).linear().col(1);
+  const auto keep_roll = [&](Configuration& x) {
+    if (!config_.ik_keeps_seed_roll) return;
+    Configuration aligned = x;
+    if (align_roll(aligned, T_W_C, y_seed) && accept(aligned)) x = aligned;
+  };
+
   q = q_seed;
-  if (descend(q) && accept(q)) return q;
+  if (descend(q) && accept(q)) {
+    keep_roll(q);
+    return q;
+  }
 
   // Deterministic restarts: a generator seeded from the target and the seed, starts moving from
   // the seed towards uniform random configurations (the first ones stay near the seed).
@@ -611,9 +623,45 @@ std::optional<Configuration> SerialArm::configuration_for_camera_pose(
       q[i] = q_seed[i] + blend * (random - q_seed[i]);
     }
     q = clamp_to_limits(q);
-    if (descend(q) && accept(q)) return q;
+    if (descend(q) && accept(q)) {
+      keep_roll(q);
+      return q;
+    }
   }
   return std::nullopt;
+}
+
+bool SerialArm::align_roll(Configuration& q, const Isometry3& T_W_C, const Vec3& y_ref_W) const {
+  const int n = chain_.dof();
+  const Vec3 d = T_W_C.linear().col(2).normalized();  // optical z = body x
+  Vec3 y = y_ref_W - y_ref_W.dot(d) * d;
+  if (y.norm() < 1e-6) return false;  // the seed looked along the new axis: no roll to keep
+  y.normalize();
+  Mat3 R_goal;
+  R_goal.col(0) = d;
+  R_goal.col(1) = y;
+  R_goal.col(2) = d.cross(y);
+  const Vec3 p_goal = T_W_C.translation();
+  Jacobian J(6, n);
+  Eigen::Matrix<double, 6, 1> err;
+  const double tol_p = config_.ik_position_tolerance_m;
+  const double tol_r = config_.ik_direction_tolerance_rad;
+  for (int it = 0; it < config_.ik_max_iterations; ++it) {
+    const Isometry3 T = camera_body_pose(q);
+    const Eigen::AngleAxisd e_R(R_goal * T.linear().transpose());
+    err.head<3>() = p_goal - T.translation();
+    err.tail<3>() = e_R.angle() * e_R.axis();
+    if (err.head<3>().norm() <= tol_p && e_R.angle() <= tol_r) return true;
+    camera_jacobian(q, J);
+    Eigen::Matrix<double, 6, 6> H = J * J.transpose();
+    H.diagonal().array() += 1e-6;
+    Configuration dq = J.transpose() * H.ldlt().solve(err);
+    const double largest = dq.cwiseAbs().maxCoeff();
+    if (!std::isfinite(largest)) return false;
+    if (largest > config_.ik_max_step_rad) dq *= config_.ik_max_step_rad / largest;
+    q = (q + dq).cwiseMax(lower_).cwiseMin(upper_);
+  }
+  return false;
 }
 
 void SerialArm::world_spheres(const Configuration& q, CollisionSphere* out) const {

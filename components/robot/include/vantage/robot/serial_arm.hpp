@@ -49,11 +49,15 @@ struct SerialArmConfig {
   // Inverse kinematics (5-D task: camera position and optical axis direction).
   double ik_position_tolerance_m = 1e-4;
   double ik_direction_tolerance_rad = 1e-3;
-  int ik_max_iterations = 60;    // Levenberg-Marquardt iterations per attempt
-  int ik_restarts = 30;          // attempts after the seeded one, from deterministic random starts
+  int ik_max_iterations = 60;  // Levenberg-Marquardt iterations per attempt
+  int ik_restarts = 30;        // attempts after the seeded one, from deterministic random starts
   // Solutions in self-collision are rejected and the search goes on (restarts): what view
   // selection wants (the run config turns it on); off, IK is pure kinematics.
   bool ik_avoids_self_collision = false;
+  // A solution is turned about the optical axis back to the seed camera's roll where the limits
+  // allow (a full-pose refinement): the roll is free for the task, but eq. 1 counts every turn
+  // of the camera.
+  bool ik_keeps_seed_roll = true;
   double ik_max_step_rad = 0.5;  // largest joint change per iteration (rad or m)
   // Weight of the direction error (m per rad) against the position error in the LM objective.
   double ik_direction_weight_m = 0.5;
@@ -118,9 +122,9 @@ class SerialArm final : public RobotModel {
   // `seed` (clamped into the limits; the middle of the limits when seed is not valid), then from
   // deterministic pseudo-random starts derived from the target and the seed, so the same call
   // always gives the same result. A camera position farther from joint 0's origin than the
-  // chain reaches is answered at once. The result is within limits and meets ik_position_tolerance_m
-  // and ik_direction_tolerance_rad, checked by FK, and is free of self-collision when
-  // config.ik_avoids_self_collision; nullopt otherwise.
+  // chain reaches is answered at once. The result is within limits and meets
+  // ik_position_tolerance_m and ik_direction_tolerance_rad, checked by FK, and is free of
+  // self-collision when config.ik_avoids_self_collision; nullopt otherwise.
   std::optional<Configuration> configuration_for_camera_pose(
       const Isometry3& T_W_C, const Configuration& seed) const override;
   // Every link's spheres in the world at q (link order). No allocation once `out` has capacity.
@@ -180,6 +184,9 @@ class SerialArm final : public RobotModel {
   void camera_fk(const double* q, Mat3& R_W_B, Vec3& p_W_B, Vec3* axes_W, Vec3* origins_W) const;
   // World spheres of every link into out (link order); out must hold sphere_count_ entries.
   void world_spheres(const Configuration& q, CollisionSphere* out) const;
+  // Full-pose IK from q (in/out): the camera at T_W_C's position and optical axis with its body
+  // y axis as close to y_ref_W as the axis allows. True when it met the tolerances.
+  bool align_roll(Configuration& q, const Isometry3& T_W_C, const Vec3& y_ref_W) const;
 
   SerialChain chain_;
   SerialArmConfig config_;
