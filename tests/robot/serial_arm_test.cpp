@@ -306,7 +306,9 @@ TEST(SerialArm, InverseKinematicsStaysNearTheSeed) {
 // joint turns the camera about its optical axis, so it can unless that joint's limit is in the
 // way (the short way round would pass it).
 TEST(SerialArm, InverseKinematicsKeepsTheSeedsRoll) {
-  const auto arm = wam();
+  SerialArmConfig config;
+  config.ik_keeps_seed_roll = true;
+  const auto arm = SerialArm::from_urdf(source_path("config/robots/wam7.urdf"), "camera", config);
   const std::vector<Configuration> qs = samples(*arm, 41, 29);
   int restarted = 0, kept = 0;
   for (std::size_t k = 0; k + 1 < qs.size(); ++k) {

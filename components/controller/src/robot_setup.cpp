@@ -14,21 +14,11 @@ namespace vantage::controller::detail {
 
 namespace {
 
-// The link of each sphere of SerialArm::collision_spheres (link order).
-std::vector<int> sphere_links(const robot::SerialArm& arm) {
-  std::vector<int> links;
-  for (int link = 0; link < arm.link_count(); ++link) {
-    links.insert(links.end(), arm.link_spheres(link).size(), link);
-  }
-  return links;
-}
-
-// True when a sphere of a link other than the base (which stands on the scene) comes within its
+// True when a sphere of the arm's moving links (the base stands on the scene) comes within its
 // unpadded radius of a scene triangle.
-bool touches_scene(const RayCaster& scene, std::span<const robot::CollisionSphere> spheres,
-                   const std::vector<int>& links, double padding_m) {
-  for (std::size_t s = 0; s < spheres.size(); ++s) {
-    if (links[s] == 0) continue;
+bool touches_scene(const RayCaster& scene, const robot::SerialArm& arm,
+                   std::span<const robot::CollisionSphere> spheres, double padding_m) {
+  for (std::size_t s = arm.fixed_sphere_count(); s < spheres.size(); ++s) {
     if (scene.any_within(spheres[s].center_W, std::max(0.0, spheres[s].radius_m - padding_m))) {
       return true;
     }
@@ -156,7 +146,6 @@ double restrict_to_arm_observable(sim::GroundTruth& truth, const sim::DepthCamer
   std::size_t seen_count = 0;
   int tried = 0;
   const double padding = config.arm.sphere_padding_m;
-  const std::vector<int> links = sphere_links(arm);
   while (tried < config.arm.observable_max_configurations) {
     poses.clear();
     for (int k = 0; k < config.arm.observable_batch; ++k, ++tried) {
@@ -165,7 +154,7 @@ double restrict_to_arm_observable(sim::GroundTruth& truth, const sim::DepthCamer
       const Isometry3 T_W_B = arm.camera_body_pose(q);
       if (!scene.bounds.contains(T_W_B.translation())) continue;
       arm.collision_spheres(q, spheres);
-      if (!touches_scene(caster, spheres, links, padding)) {
+      if (!touches_scene(caster, arm, spheres, padding)) {
         poses.push_back(optical_from_body(T_W_B));
       }
     }
@@ -199,7 +188,6 @@ SimCameraComponent::SimCameraComponent(std::shared_ptr<const sim::DepthCamera> c
     plant_->reset(robot_.start);
   }
   link_meshes_ = std::make_unique<robot::LinkMeshes>(arm.chain());
-  sphere_links_ = sphere_links(arm);
   arm.link_poses(robot_.start, link_poses_);
   link_meshes_->vertices_at(link_poses_, robot_vertices_);
   robot_caster_.set_mesh(robot_vertices_, link_meshes_->triangles());
@@ -239,7 +227,7 @@ bool SimCameraComponent::step(runtime::Context& context) {
     self_filtered_pixels_ +=
         robot::filter_robot_pixels(spheres_, self_filter_margin_m_, *frame).pixels_dropped;
     collisions_ +=
-        touches_scene(camera_->ray_caster(), spheres_, sphere_links_, padding_m_) ? 1 : 0;
+        touches_scene(camera_->ray_caster(), arm, spheres_, padding_m_) ? 1 : 0;
   }
   frame->stamp_s = context.now_s();
   frame->sequence = sequence_++;

@@ -80,7 +80,6 @@ class SimCameraComponent final : public runtime::Component {
   std::vector<Isometry3> link_poses_;
   std::vector<Vec3> robot_vertices_;
   std::vector<robot::CollisionSphere> spheres_;
-  std::vector<int> sphere_links_;  // link of each sphere
   robot::Configuration last_command_;
   double last_stamp_s_ = 0.0;
   bool started_ = false;

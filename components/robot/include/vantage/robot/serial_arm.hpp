@@ -56,8 +56,9 @@ struct SerialArmConfig {
   bool ik_avoids_self_collision = false;
   // A solution is turned about the optical axis back to the seed camera's roll where the limits
   // allow (a full-pose refinement): the roll is free for the task, but eq. 1 counts every turn
-  // of the camera.
-  bool ik_keeps_seed_roll = true;
+  // of the camera. Off by default: on SIMENV1 it cut the distance but the run ended at 0.83
+  // coverage (docs/results.md).
+  bool ik_keeps_seed_roll = false;
   double ik_max_step_rad = 0.5;  // largest joint change per iteration (rad or m)
   // Weight of the direction error (m per rad) against the position error in the LM objective.
   double ik_direction_weight_m = 0.5;
