@@ -105,6 +105,30 @@ TEST(ExperimentReportTest, TableTwoAndNoPaper) {
   EXPECT_EQ(none.find("INFO-GAIN"), std::string::npos) << none;
 }
 
+// Tables 3 and 4 (the arm): two valuations each, the paper's runs beside ours; a suite's
+// random-frontier runs come after the paper's rows.
+TEST(ExperimentReportTest, TablesThreeAndFourAreTheArmsRows) {
+  const auto t3 = paper_rows(PaperTable::kTable3);
+  const auto t4 = paper_rows(PaperTable::kTable4);
+  ASSERT_EQ(t3.size(), 2u);
+  ASSERT_EQ(t4.size(), 2u);
+  EXPECT_EQ(t3[0].valuation, "distance-to-cam");
+  EXPECT_EQ(t3[1].runs[2].runtime_s, 31820);
+  EXPECT_EQ(t4[1].runs[0].avg_update_time_s, 36.8);
+  const Suite s3 = two_valuations(PaperTable::kTable3);
+  const std::vector<RunRecord> records = {record(s3.runs[1], 1.0, 10, 0.9)};
+  const std::string md3 = experiment_table_md(s3, records, "");
+  EXPECT_NE(md3.find("(the paper's table 3)"), std::string::npos) << md3;
+  EXPECT_NE(md3.find("| | paper, runs 1 / 2 / 3 | 1025 / 1307 / 1160 | 89.5 / 119.4 / 99.8 | "
+                     "270 / 340 / 304 | 17% / 20% / 32% | 3.7 / 3.8 / 3.7 | — |"),
+            std::string::npos)
+      << md3;
+  const std::string md4 = experiment_table_md(two_valuations(PaperTable::kTable4), records, "");
+  EXPECT_NE(md4.find("(the paper's table 4)"), std::string::npos) << md4;
+  EXPECT_NE(md4.find("| | paper, 1 run | 1002 | 92.6 | 267 | 25% | 3.6 | — |"), std::string::npos)
+      << md4;
+}
+
 TEST(ExperimentReportTest, RunsThatDidNotFinishStayOutOfTheMeans) {
   const Suite s = two_valuations(PaperTable::kNone);
   std::vector<RunRecord> records = {record(s.runs[1], 1.0, 10, 0.9),

@@ -69,6 +69,19 @@ TEST(ExperimentSuiteTest, PaperSuitesListFiveValuationsAtFullScale) {
   EXPECT_EQ(t1.runs[0].overrides.front(), "telemetry.enabled=false");
 }
 
+TEST(ExperimentSuiteTest, ArmSuitesAreTheTwoValuationsOfTablesThreeAndFour) {
+  const Suite t3 = load_suite("config/experiments/table3.yaml");
+  const Suite t4 = load_suite("config/experiments/table4.yaml");
+  EXPECT_EQ(t3.paper_table, PaperTable::kTable3);
+  EXPECT_EQ(t4.paper_table, PaperTable::kTable4);
+  EXPECT_EQ(t3.runs.size(), 6u);
+  EXPECT_EQ(t4.runs.size(), 2u);
+  EXPECT_EQ(t3.runs[5].name, "simenv1_arm-info-gain-s3");
+  EXPECT_EQ(t4.runs[0].name, "simenv2_arm-distance-to-cam-s1");
+  // Every run is checked before the first starts, the arm's URDF and start included.
+  EXPECT_EQ(validate_suite(t3).size(), 6u);
+}
+
 TEST(ExperimentSuiteTest, SetFlattensNestedKeysAndTagsTellBlocksApart) {
   const Suite s = load_suite(write_suite(
       "set.yaml", "name: mine\n" +

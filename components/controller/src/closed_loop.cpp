@@ -236,6 +236,7 @@ robot::RobotModelPtr make_robot_model(const RunConfig& config, const sim::Scene&
 
 void check_run_config(const RunConfig& config, const sim::Scene& scene) {
   (void)checked_map_config(config, scene);
+  (void)detail::make_robot(config, scene);
 }
 
 RunOutcome run_closed_loop(const RunConfig& config, const ProgressCallback& progress) {

@@ -122,8 +122,9 @@ robot::RobotModelPtr make_robot_model(const RunConfig& config, const sim::Scene&
 
 // The checks run_closed_loop makes on its input before it builds anything, given the run's scene
 // (sim::load_scene(config.scene)): the map config inside the scene's bounds and the camera are
-// valid. For validating many runs before the first one starts. Throws std::invalid_argument
-// ("MapConfig: ...", "camera.<key>: expected ...").
+// valid, and the robot can be built (an arm's URDF and start configuration). For validating many
+// runs before the first one starts. Throws std::invalid_argument ("MapConfig: ...",
+// "camera.<key>: expected ..."), ConfigError or robot::RobotDescriptionError.
 void check_run_config(const RunConfig& config, const sim::Scene& scene);
 
 }  // namespace vantage::controller
