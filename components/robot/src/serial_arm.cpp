@@ -368,6 +368,11 @@ void SerialArm::camera_jacobian(const Configuration& q, Jacobian& J) const {
   if (J.cols() != n) J.resize(6, n);
   Mat3 R_B;
   Vec3 p_B;
+  camera_fk_jacobian(q.data(), J, R_B, p_B);
+}
+
+void SerialArm::camera_fk_jacobian(const double* q, Jacobian& J, Mat3& R_W_B, Vec3& p_W_B) const {
+  const int n = chain_.dof();
   Mat3 R = R_W_base_;
   Vec3 p = p_W_base_;
   for (int i = 0; i < n; ++i) {  // origins into the top rows, axes into the bottom rows
@@ -375,7 +380,8 @@ void SerialArm::camera_jacobian(const Configuration& q, Jacobian& J) const {
     J.col(i).head<3>() = p;
     J.col(i).tail<3>() = R * kin_[static_cast<std::size_t>(i)].axis;
   }
-  p_B = p + R * p_last_camera_;
+  p_W_B = p + R * p_last_camera_;
+  R_W_B = R * R_last_camera_;
   for (int i = 0; i < n; ++i) {
     const Vec3 z = J.col(i).tail<3>();
     if (kin_[static_cast<std::size_t>(i)].prismatic) {
@@ -383,7 +389,7 @@ void SerialArm::camera_jacobian(const Configuration& q, Jacobian& J) const {
       J.col(i).tail<3>().setZero();
     } else {
       const Vec3 o = J.col(i).head<3>();
-      J.col(i).head<3>() = z.cross(p_B - o);
+      J.col(i).head<3>() = z.cross(p_W_B - o);
     }
   }
 }
@@ -510,25 +516,7 @@ std::optional<Configuration> SerialArm::configuration_for_camera_pose(
   const auto evaluate = [&](const Configuration& x, Jacobian& Jx, Eval& e) {
     Mat3 R_B;
     Vec3 p_B;
-    Mat3 R = R_W_base_;
-    Vec3 p = p_W_base_;
-    for (int i = 0; i < n; ++i) {
-      step(i, x[i], R, p);
-      Jx.col(i).head<3>() = p;
-      Jx.col(i).tail<3>() = R * kin_[static_cast<std::size_t>(i)].axis;
-    }
-    p_B = p + R * p_last_camera_;
-    R_B = R * R_last_camera_;
-    for (int i = 0; i < n; ++i) {
-      const Vec3 z = Jx.col(i).tail<3>();
-      if (kin_[static_cast<std::size_t>(i)].prismatic) {
-        Jx.col(i).head<3>() = z;
-        Jx.col(i).tail<3>().setZero();
-      } else {
-        const Vec3 o = Jx.col(i).head<3>();
-        Jx.col(i).head<3>() = z.cross(p_B - o);
-      }
-    }
+    camera_fk_jacobian(x.data(), Jx, R_B, p_B);
     e.e_p = p_star - p_B;
     e.d = R_B.col(0);
     e.e_w = direction_error(e.d, d_star, e.angle);

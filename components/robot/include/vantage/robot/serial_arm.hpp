@@ -183,6 +183,8 @@ class SerialArm final : public RobotModel {
   void step(int joint, double q, Mat3& R, Vec3& p) const;
   // FK of the camera; optionally joint axes / origins (world) for the Jacobian.
   void camera_fk(const double* q, Mat3& R_W_B, Vec3& p_W_B, Vec3* axes_W, Vec3* origins_W) const;
+  // FK and the camera Jacobian in one pass; J must have dof() columns.
+  void camera_fk_jacobian(const double* q, Jacobian& J, Mat3& R_W_B, Vec3& p_W_B) const;
   // World spheres of every link into out (link order); out must hold sphere_count_ entries.
   void world_spheres(const Configuration& q, CollisionSphere* out) const;
   // Full-pose IK from q (in/out): the camera at T_W_C's position and optical axis with its body
