@@ -226,8 +226,7 @@ bool SimCameraComponent::step(runtime::Context& context) {
     arm.collision_spheres(q, spheres_);
     self_filtered_pixels_ +=
         robot::filter_robot_pixels(spheres_, self_filter_margin_m_, *frame).pixels_dropped;
-    collisions_ +=
-        touches_scene(camera_->ray_caster(), arm, spheres_, padding_m_) ? 1 : 0;
+    collisions_ += touches_scene(camera_->ray_caster(), arm, spheres_, padding_m_) ? 1 : 0;
   }
   frame->stamp_s = context.now_s();
   frame->sequence = sequence_++;
