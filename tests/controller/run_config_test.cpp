@@ -126,13 +126,17 @@ TEST(RunConfigTest, LoadsTheArmConfigs) {
     EXPECT_EQ(c.arm.start_configuration.size(), 7u);
     EXPECT_NEAR(c.arm.T_W_base.translation().z(), 0.746, 1e-12);
     EXPECT_EQ(c.view_selection.path_planner.method, view_selection::PathPlannerMethod::kRrtConnect);
+    EXPECT_TRUE(c.arm.ik_keeps_seed_roll);
   }
+  EXPECT_FALSE(
+      load_run_config(kReducedArm, {"arm.ik_keeps_seed_roll=false"}).arm.ik_keeps_seed_roll);
 }
 
 TEST(RunConfigTest, ArmKeysAreValidated) {
   expect_each_override_rejected(
       {"arm.sphere_padding_m=-0.1", "arm.plant.step_s=0", "arm.plant.step_s=0.01",
-       "arm.ik_restarts=-1", "arm.observable_min_gain=2", "arm.bogus=1"},
+       "arm.ik_restarts=-1", "arm.observable_min_gain=2", "arm.bogus=1",
+       "arm.ik_keeps_seed_roll=sometimes"},
       kReducedArm);
   // The arm's keys make no sense for the free-flyer, and an arm needs its description.
   for (const char* bad : {"robot_description=robots/wam7.urdf", "arm.dynamics=false"}) {

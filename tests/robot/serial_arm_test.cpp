@@ -303,28 +303,38 @@ TEST(SerialArm, InverseKinematicsStaysNearTheSeed) {
 }
 
 // Far targets: the free roll of the answer is turned back to the seed camera's. The WAM's last
-// joint turns the camera about its optical axis, so it can unless that joint's limit is in the
-// way (the short way round would pass it).
+// joint turns the camera about its optical axis, so that joint alone turns (the rest of the
+// solution is the one without the alignment), unless its limit is in the way.
 TEST(SerialArm, InverseKinematicsKeepsTheSeedsRoll) {
   SerialArmConfig config;
   config.ik_keeps_seed_roll = true;
   const auto arm = SerialArm::from_urdf(source_path("config/robots/wam7.urdf"), "camera", config);
+  const auto free_roll = wam();
   const std::vector<Configuration> qs = samples(*arm, 41, 29);
   int restarted = 0, kept = 0;
   for (std::size_t k = 0; k + 1 < qs.size(); ++k) {
     const Configuration& seed = qs[k];
     const Isometry3 target = arm->camera_pose(qs[k + 1]);
     const auto q = arm->configuration_for_camera_pose(target, seed);
+    const auto q_free = free_roll->configuration_for_camera_pose(target, seed);
     ASSERT_TRUE(q.has_value());
+    ASSERT_TRUE(q_free.has_value());
+    EXPECT_EQ(q->head(6), q_free->head(6));
     const Vec3 d = target.linear().col(2);
     Vec3 y_seed = arm->camera_body_pose(seed).linear().col(1);
     y_seed = (y_seed - y_seed.dot(d) * d).normalized();
     const Vec3 y = arm->camera_body_pose(*q).linear().col(1);
-    kept += y.dot(y_seed) > std::cos(0.01);
+    // Within what the IK's direction tolerance (1e-3 rad) leaves of the axis.
+    const bool roll_kept = y.dot(y_seed) > std::cos(2e-3);
+    kept += roll_kept;
     restarted += (*q - seed).cwiseAbs().maxCoeff() > 0.5;
+    // Where the roll was not kept, the last joint stands at a limit.
+    if (!roll_kept) {
+      EXPECT_TRUE((*q)[6] == arm->lower_limits()[6] || (*q)[6] == arm->upper_limits()[6]);
+    }
   }
   EXPECT_GT(restarted, 10);  // the far targets were far
-  EXPECT_GE(kept, 32);       // of 40 (34 seen; without the alignment: 12)
+  EXPECT_GE(kept, 38);       // of 40 (40 seen; without the alignment: 12)
 }
 
 TEST(SerialArm, InverseKinematicsOfUnreachablePoses) {

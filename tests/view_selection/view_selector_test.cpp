@@ -4,6 +4,7 @@
 
 #include "analytic_map.hpp"
 #include "vantage/robot/free_flyer.hpp"
+#include "vantage/robot/serial_arm.hpp"
 
 namespace vantage::view_selection {
 namespace {
@@ -233,6 +234,51 @@ TEST_F(ViewSelectorTest, RandomFrontierIsSeededAndOrderIndependent) {
   EXPECT_EQ(va[1], vb[0]);
   EXPECT_NE(va[0], vc[0]);
   for (double v : va) EXPECT_TRUE(v >= 0.0 && v < 1.0);
+}
+
+// An arm's joint path to a pose can be much longer than the pose distance: of the target's poses
+// that pass every filter, the one selected has the shortest camera path from the start (the
+// order is best first by path_length, the view distance bounding it from below).
+TEST_F(ViewSelectorTest, AnArmGoesToThePoseWithTheShortestCameraPath) {
+  robot::SerialArmConfig c;
+  c.T_W_base = make_pose(Vec3(0, 0, 0.346), Vec3::Zero());
+  const auto arm = robot::SerialArm::from_urdf(
+      std::filesystem::path(VANTAGE_SOURCE_DIR) / "config" / "robots" / "wam7.urdf", "camera", c);
+  map.known = Aabb{Vec3(-2, -2, -0.1), Vec3(1.3, 2, 2)};  // unseen beyond x = 1.3
+  map.voxel_m = 0.04;
+  const std::vector<FrontierTriangle> frontier = {{Vec3(1.3, 0.3, 0.5), -Vec3::UnitX(), 1e-3}};
+  const robot::Configuration arm_start =
+      (robot::Configuration(7) << 1.2, -0.3, 0.0, 1.8, 0.0, 0.8, 0.0).finished();
+  ViewSelector s = make();
+  const UpdateResult r = s.update({map, frontier, *arm, arm_start, 10.0, false, nullptr, nullptr});
+  ASSERT_EQ(r.status, UpdateStatus::kSelected);
+  ASSERT_TRUE(r.plan.has_value());
+  const double selected = arm->path_length(arm_start, r.plan->goal);
+
+  // Every pose of the target whose IK solution is free and has a free joint path: none shorter.
+  std::vector<CandidatePose> poses;
+  s.suggest_viewing_poses(ViewTarget{frontier[0].centroid_W, frontier[0].normal_W, 1e-3}, 0,
+                          arm->camera_pose(arm_start), poses);
+  std::vector<robot::CollisionSphere> scratch;
+  int feasible = 0, nearer_by_pose_distance = 0;
+  const double selected_pose_distance =
+      pose_distance_me(arm->camera_pose(arm_start), arm->camera_pose(r.plan->goal));
+  for (const CandidatePose& pose : poses) {
+    const auto q = arm->configuration_for_camera_pose(pose.T_W_C, arm_start);
+    if (!q || !InterpolationPlanner::is_collision_free(*arm, map, *q, scratch)) continue;
+    int checks = 0;
+    if (InterpolationPlanner::check_motion(*arm, map, arm_start, *q, 1.0, scratch, checks) !=
+        PlanStatus::kSuccess) {
+      continue;
+    }
+    ++feasible;
+    EXPECT_GE(arm->path_length(arm_start, *q), selected - 1e-9);
+    nearer_by_pose_distance +=
+        pose_distance_me(arm->camera_pose(arm_start), pose.T_W_C) < selected_pose_distance;
+  }
+  EXPECT_GE(feasible, 3);
+  // The nearest pose by eq. 1 alone (the order before) would have been another one.
+  EXPECT_GT(nearer_by_pose_distance, 0);
 }
 
 TEST_F(ViewSelectorTest, UnknownValuationNamesTheChoices) {

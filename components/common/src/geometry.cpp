@@ -67,6 +67,13 @@ double pose_distance_me(const Isometry3& a, const Isometry3& b, double rotation_
   return translation + rotation_weight * rotation_angle_rad(a.linear(), b.linear());
 }
 
+double view_distance_me(const Isometry3& T_W_C_a, const Isometry3& T_W_C_b,
+                        double rotation_weight) {
+  const double translation = (T_W_C_a.translation() - T_W_C_b.translation()).norm();
+  const double c = std::clamp(T_W_C_a.linear().col(2).dot(T_W_C_b.linear().col(2)), -1.0, 1.0);
+  return translation + rotation_weight * std::acos(c);
+}
+
 bool is_valid_pose(const Isometry3& T, double tol) {
   if (!T.matrix().allFinite()) return false;
   const Mat3 R = T.linear();

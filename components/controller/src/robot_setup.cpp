@@ -51,6 +51,7 @@ RobotSetup make_robot(const RunConfig& config, const sim::Scene& scene) {
   arm_config.self_collision_margin_m = 2.0 * a.sphere_padding_m;
   arm_config.ik_avoids_self_collision = true;
   arm_config.ik_restarts = a.ik_restarts;
+  arm_config.ik_keeps_seed_roll = a.ik_keeps_seed_roll;
   auto arm = robot::SerialArm::from_urdf(a.description, a.camera_link, arm_config);
   const int n = arm->dof();
   if (static_cast<int>(a.start_configuration.size()) != n) {

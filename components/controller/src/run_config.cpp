@@ -51,6 +51,7 @@ void read_arm(YamlReader& r, ArmRunConfig& a) {
   r.read("initial_free_margin_m", a.initial_free_margin_m, Range::non_negative());
   r.read("self_filter_margin_m", a.self_filter_margin_m, Range::non_negative());
   r.read("ik_restarts", a.ik_restarts, Range{0, 10000});
+  r.read("ik_keeps_seed_roll", a.ik_keeps_seed_roll);
   r.read("dynamics", a.dynamics);
   if (auto p = r.optional_child("plant")) {
     sim::ArmPlantConfig& c = a.plant;

@@ -127,6 +127,14 @@ SerialArm::SerialArm(SerialChain chain, SerialArmConfig config)
     k.R0_aa = (k.R0 * j.axis_J) * j.axis_J.transpose();
   }
 
+  {
+    const ChainJoint& last = chain_.joints.back();
+    const double along = last.axis_J.dot(R_last_camera_.col(0));
+    has_roll_joint_ = last.type == JointType::kRevolute && std::abs(std::abs(along) - 1.0) < 1e-9 &&
+                      p_last_camera_.cross(last.axis_J).norm() < 1e-9;
+    roll_joint_sign_ = along < 0.0 ? -1.0 : 1.0;
+  }
+
   // Spheres per link, link frame.
   const int links = link_count();
   link_spheres_.assign(static_cast<std::size_t>(links), {});
@@ -625,6 +633,30 @@ bool SerialArm::align_roll(Configuration& q, const Isometry3& T_W_C, const Vec3&
   Vec3 y = y_ref_W - y_ref_W.dot(d) * d;
   if (y.norm() < 1e-6) return false;  // the seed looked along the new axis: no roll to keep
   y.normalize();
+  if (has_roll_joint_) {
+    // The roll from the camera's y to the wanted y about the optical axis, then the joint value
+    // nearest to it (modulo 2 pi) inside the limits.
+    const Mat3 R_B = camera_body_pose(q).linear();
+    const Vec3 x = R_B.col(0);
+    const Vec3 y_now = R_B.col(1);
+    const double roll = std::atan2(x.dot(y_now.cross(y)), y_now.dot(y));
+    const int j = n - 1;
+    const double wanted = q[j] + roll_joint_sign_ * roll;
+    double best = q[j];
+    double best_miss = std::abs(roll);
+    for (int k = -2; k <= 2; ++k) {
+      const double candidate = wanted + 2.0 * M_PI * k;
+      const double reachable = std::clamp(candidate, lower_[j], upper_[j]);
+      const double miss = std::abs(reachable - candidate);
+      if (miss < best_miss - 1e-12) {
+        best = reachable;
+        best_miss = miss;
+      }
+    }
+    if (best == q[j]) return false;
+    q[j] = best;
+    return true;
+  }
   Mat3 R_goal;
   R_goal.col(0) = d;
   R_goal.col(1) = y;

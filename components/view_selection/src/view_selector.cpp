@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <numeric>
 #include <stdexcept>
 
@@ -337,7 +338,6 @@ UpdateResult ViewSelector::select(const UpdateInput& input, UpdateResult result)
       config_.skip_targets_in_queued_view && input.camera != nullptr && !input.settled_and_observed;
   const Isometry3 T_C_W_start = T_W_C_start.inverse();
   bool skipped_in_view = false;
-  std::vector<std::pair<double, std::uint32_t>> poses;  // (distance to start, candidate)
   for (const std::uint32_t ti : order_) {
     if (values_[ti] < config_.min_target_value) break;
     const ViewTarget& target = targets_[ti];
@@ -357,30 +357,16 @@ UpdateResult ViewSelector::select(const UpdateInput& input, UpdateResult result)
     // A surface never measured from its free side: what lies behind it is known (the band of
     // a surface seen from elsewhere), so only the line of sight to its free side counts.
     const bool unmeasured = input.map.is_unmeasured_surface(target.position_W, target.normal_W);
-    poses.clear();
-    for (std::uint32_t c = candidate_begin_[ti]; c < candidate_begin_[ti + 1]; ++c) {
-      poses.emplace_back(pose_distance_me(T_W_C_start, candidates_[c].T_W_C), c);
-    }
-    std::sort(poses.begin(), poses.end());
     int plans_for_target = 0;
-    // Filters and planning for one pose (alg. 1's inner loop); true when it was selected.
-    const auto try_candidate = [&](const CandidatePose& candidate) {
+    // Filters and planning for one reachable pose q (alg. 1's inner loop); true when selected.
+    const auto try_candidate = [&](const CandidatePose& candidate, const robot::Configuration& q) {
       if (config_.max_plans_per_target > 0 && plans_for_target >= config_.max_plans_per_target) {
-        return false;
-      }
-      std::optional<robot::Configuration> q;
-      {
-        ScopedTimer timer(timing.reachability_s);
-        q = input.robot.configuration_for_camera_pose(candidate.T_W_C, input.plan_start);
-      }
-      if (!q) {
-        ++stats_.rejected.reachability;
         return false;
       }
       bool free = false;
       {
         ScopedTimer timer(timing.collision_s);
-        free = InterpolationPlanner::is_collision_free(input.robot, input.map, *q, spheres_);
+        free = InterpolationPlanner::is_collision_free(input.robot, input.map, q, spheres_);
       }
       if (!free) {
         ++stats_.rejected.collision;
@@ -415,22 +401,56 @@ UpdateResult ViewSelector::select(const UpdateInput& input, UpdateResult result)
       }
       ++plans_for_target;
       via_.clear();
-      auto plan = try_plan(input, *q, *q, true, timing, via_);
+      auto plan = try_plan(input, q, q, true, timing, via_);
       if (!plan) return false;
-      target_ = CurrentTarget{target, *q, bin, via_};
+      target_ = CurrentTarget{target, q, bin, via_};
       ++selections_per_bin_[bin];
       ++stats_.view_targets;
       result.status = UpdateStatus::kSelected;
       result.plan = std::move(plan);
       return true;
     };
-    for (const auto& [distance, c] : poses) {
-      if (try_candidate(candidates_[c])) return result;
+    // Best first by the camera's path to each pose (path_length from the plan start), computed
+    // lazily: a pose's view distance (roll free) bounds its path from below, so IK runs only for
+    // poses that could still be nearer than every pose solved so far.
+    const auto solve = [&](const CandidatePose& candidate) {
+      ScopedTimer timer(timing.reachability_s);
+      auto q = input.robot.configuration_for_camera_pose(candidate.T_W_C, input.plan_start);
+      if (!q) ++stats_.rejected.reachability;
+      return q;
+    };
+    best_first_.clear();
+    solved_.clear();
+    for (std::uint32_t c = candidate_begin_[ti]; c < candidate_begin_[ti + 1]; ++c) {
+      best_first_.push_back({view_distance_me(T_W_C_start, candidates_[c].T_W_C), c, -1});
+    }
+    std::make_heap(best_first_.begin(), best_first_.end(), std::greater<>{});
+    while (!best_first_.empty()) {
+      if (config_.max_plans_per_target > 0 && plans_for_target >= config_.max_plans_per_target) {
+        break;
+      }
+      std::pop_heap(best_first_.begin(), best_first_.end(), std::greater<>{});
+      const CandidateOrder next = best_first_.back();
+      best_first_.pop_back();
+      if (next.solution >= 0) {
+        if (try_candidate(candidates_[next.candidate],
+                          solved_[static_cast<std::size_t>(next.solution)])) {
+          return result;
+        }
+        continue;
+      }
+      auto q = solve(candidates_[next.candidate]);
+      if (!q) continue;
+      const double length = input.robot.path_length(input.plan_start, *q);
+      solved_.push_back(std::move(*q));
+      best_first_.push_back({length, next.candidate, static_cast<int>(solved_.size()) - 1});
+      std::push_heap(best_first_.begin(), best_first_.end(), std::greater<>{});
     }
     // Rotating in place toward the target, when nothing else of it can be planned to.
     if (config_.look_from_here_only_when_stuck) {
       const auto here = look_from_here_pose(target, ti, T_W_C_start);
-      if (here && try_candidate(*here)) {
+      const auto q = here ? solve(*here) : std::nullopt;
+      if (q && try_candidate(*here, *q)) {
         ++stats_.look_from_here_fallbacks;
         return result;
       }

@@ -44,6 +44,11 @@ double rotation_angle_rad(const Mat3& R_a, const Mat3& R_b);
 // Pose distance of the paper's eq. 1 in "meter-equivalents": |t_a - t_b| (m) +
 // rotation_weight * angle(R_a, R_b) (rad). rotation_weight is 0.5 in the paper.
 double pose_distance_me(const Isometry3& a, const Isometry3& b, double rotation_weight = 0.5);
+// A lower bound of pose_distance_me over every roll of b about its optical axis: the translation
+// plus rotation_weight * the angle between the optical axes (z of optical-frame poses). A robot
+// that leaves the roll free travels at least this far to b.
+double view_distance_me(const Isometry3& T_W_C_a, const Isometry3& T_W_C_b,
+                        double rotation_weight = 0.5);
 
 // True when every coefficient of the pose is finite and its rotation is orthonormal within tol.
 bool is_valid_pose(const Isometry3& T, double tol = 1e-6);

@@ -53,6 +53,7 @@ struct ArmRunConfig {
   double initial_free_margin_m = 0.15;  // arm.initial_free_margin_m: carve around the arm
   double self_filter_margin_m = 0.03;   // arm.self_filter_margin_m: robot pixels dropped
   int ik_restarts = 30;                 // arm.ik_restarts: IK attempts after the seeded one
+  bool ik_keeps_seed_roll = true;       // arm.ik_keeps_seed_roll: no needless camera roll
   bool dynamics = true;       // arm.dynamics: Simbody plant; false: the camera is where commanded
   sim::ArmPlantConfig plant;  // arm.plant.*
   // arm.observable_*: the arm-observable ground truth (poses of random collision-free

@@ -55,9 +55,8 @@ struct SerialArmConfig {
   // selection wants (the run config turns it on); off, IK is pure kinematics.
   bool ik_avoids_self_collision = false;
   // A solution is turned about the optical axis back to the seed camera's roll where the limits
-  // allow (a full-pose refinement): the roll is free for the task, but eq. 1 counts every turn
-  // of the camera. Off by default: on SIMENV1 it cut the distance but the run ended at 0.83
-  // coverage (docs/results.md).
+  // allow: the roll is free for the task, but eq. 1 counts every turn of the camera. An arm
+  // whose last joint rolls the camera turns that joint alone; another arm refines the full pose.
   bool ik_keeps_seed_roll = false;
   double ik_max_step_rad = 0.5;  // largest joint change per iteration (rad or m)
   // Weight of the direction error (m per rad) against the position error in the LM objective.
@@ -187,8 +186,10 @@ class SerialArm final : public RobotModel {
   void camera_fk_jacobian(const double* q, Jacobian& J, Mat3& R_W_B, Vec3& p_W_B) const;
   // World spheres of every link into out (link order); out must hold sphere_count_ entries.
   void world_spheres(const Configuration& q, CollisionSphere* out) const;
-  // Full-pose IK from q (in/out): the camera at T_W_C's position and optical axis with its body
-  // y axis as close to y_ref_W as the axis allows. True when it met the tolerances.
+  // Turns q (in/out), a solution for T_W_C, about the optical axis so that the camera's body y
+  // axis comes as close to y_ref_W as the limits allow: with a roll joint by that joint alone
+  // (exact: nothing else moves), otherwise by a full-pose IK from q. True when q changed (and,
+  // for the full-pose IK, met the tolerances).
   bool align_roll(Configuration& q, const Isometry3& T_W_C, const Vec3& y_ref_W) const;
 
   SerialChain chain_;
@@ -206,6 +207,10 @@ class SerialArm final : public RobotModel {
   std::vector<char> ignored_;           // link_count^2: pair never checked
   std::vector<double> reach_;           // per joint
   double camera_reach_m_ = 0.0;         // the camera stays this close to joint 0's origin
+  // The last joint, when it is revolute about the camera's optical axis through the camera (the
+  // WAM's wrist roll): turning it only rolls the camera, by roll_joint_sign_ per radian.
+  bool has_roll_joint_ = false;
+  double roll_joint_sign_ = 1.0;
   Vec3 joint0_origin_W_ = Vec3::Zero();
 };
 

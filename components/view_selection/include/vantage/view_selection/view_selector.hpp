@@ -216,6 +216,16 @@ class ViewSelector {
   std::vector<robot::Configuration> via_;
   std::vector<std::uint32_t> order_;
   std::vector<robot::CollisionSphere> spheres_;
+  // A target's poses in best-first order: key = a lower bound of the camera's path (the view
+  // distance) until IK solved the pose (solution >= 0 indexes solved_), then its path_length.
+  struct CandidateOrder {
+    double key_me = 0.0;
+    std::uint32_t candidate = 0;
+    int solution = -1;
+    auto operator<=>(const CandidateOrder&) const = default;
+  };
+  std::vector<CandidateOrder> best_first_;
+  std::vector<robot::Configuration> solved_;
   std::vector<std::pair<double, double>> tilt_cos_sin_;     // per configured tilt
   std::vector<std::pair<double, double>> azimuth_cos_sin_;  // per azimuth of a non-zero tilt
   mutable std::vector<Vec3> directions_;                    // scratch of suggest_viewing_poses
