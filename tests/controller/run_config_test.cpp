@@ -130,13 +130,17 @@ TEST(RunConfigTest, LoadsTheArmConfigs) {
   }
   EXPECT_FALSE(
       load_run_config(kReducedArm, {"arm.ik_keeps_seed_roll=false"}).arm.ik_keeps_seed_roll);
+  EXPECT_EQ(load_run_config(kReducedArm, {"view_selection.path_planner.rrt_max_time_s=0.1"})
+                .view_selection.path_planner.rrt_max_time_s,
+            0.1);
 }
 
 TEST(RunConfigTest, ArmKeysAreValidated) {
   expect_each_override_rejected(
       {"arm.sphere_padding_m=-0.1", "arm.plant.step_s=0", "arm.plant.step_s=0.01",
        "arm.ik_restarts=-1", "arm.observable_min_gain=2", "arm.bogus=1",
-       "arm.ik_keeps_seed_roll=sometimes"},
+       "arm.ik_keeps_seed_roll=sometimes", "view_selection.path_planner.rrt_max_time_s=-1",
+       "view_selection.path_planner.rrt_range=0"},
       kReducedArm);
   // The arm's keys make no sense for the free-flyer, and an arm needs its description.
   for (const char* bad : {"robot_description=robots/wam7.urdf", "arm.dynamics=false"}) {

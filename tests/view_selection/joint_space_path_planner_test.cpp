@@ -99,5 +99,19 @@ TEST_F(JointSpacePathPlannerTest, MakePathPlannerFollowsTheMethod) {
   EXPECT_THROW(make_path_planner(config), std::invalid_argument);
 }
 
+// The wall-clock budget ends a search that the iteration budget would let run on.
+TEST_F(JointSpacePathPlannerTest, GivesUpWhenItsTimeIsSpent) {
+  PathPlannerConfig config;
+  config.method = PathPlannerMethod::kRrtConnect;
+  config.rrt_max_iterations = 10000000;
+  config.rrt_max_time_s = 1e-9;
+  JointSpacePathPlanner planner(config);
+  const PathResult r = planner.plan(start, goal, *arm, map);
+  EXPECT_EQ(r.status, PathStatus::kGaveUp);
+  EXPECT_LT(r.expanded_nodes, 1000);
+  config.rrt_max_time_s = -1.0;
+  EXPECT_THROW(config.validate(), std::invalid_argument);
+}
+
 }  // namespace
 }  // namespace vantage::view_selection

@@ -1,5 +1,7 @@
 #include "vantage/view_selection/joint_space_path_planner.hpp"
 
+#include <chrono>
+
 #include <ompl/base/MotionValidator.h>
 #include <ompl/base/Planner.h>
 #include <ompl/base/PlannerTerminationCondition.h>
@@ -164,7 +166,14 @@ PathResult JointSpacePathPlanner::plan(const Configuration& start, const Configu
   rrt->setNearestNeighbors<ompl::NearestNeighborsLinear>();  // also sets the planner up
   int iterations = 0;
   const int max_iterations = config_.rrt_max_iterations;
-  const ob::PlannerTerminationCondition ptc([&] { return ++iterations > max_iterations; });
+  const auto deadline = std::chrono::steady_clock::now() +
+                        std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                            std::chrono::duration<double>(config_.rrt_max_time_s));
+  const bool clocked = config_.rrt_max_time_s > 0.0;
+  const ob::PlannerTerminationCondition ptc([&] {
+    return ++iterations > max_iterations ||
+           (clocked && std::chrono::steady_clock::now() >= deadline);
+  });
   const ob::PlannerStatus status = rrt->solve(ptc);
   result.expanded_nodes = std::min(iterations, max_iterations);
   if (status != ob::PlannerStatus::EXACT_SOLUTION) {

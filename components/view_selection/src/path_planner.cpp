@@ -57,6 +57,7 @@ void PathPlannerConfig::read(YamlReader& r) {
   r.read_choice("method", name, {"lattice", "rrt_connect"});
   method = name == "rrt_connect" ? PathPlannerMethod::kRrtConnect : PathPlannerMethod::kLattice;
   r.read("rrt_max_iterations", rrt_max_iterations, Range{1, 10000000});
+  r.read("rrt_max_time_s", rrt_max_time_s, Range::non_negative());
   r.read("rrt_range", rrt_range, Range::positive());
   r.read("rrt_check_step", rrt_check_step, Range::positive());
   r.read("cell_m", cell_m, Range::positive());
@@ -81,6 +82,10 @@ void PathPlannerConfig::validate() const {
   if (rrt_max_iterations < 1) {
     throw std::invalid_argument(
         "view_selection.path_planner.rrt_max_iterations: expected an integer >= 1");
+  }
+  if (!(rrt_max_time_s >= 0.0) || !std::isfinite(rrt_max_time_s)) {
+    throw std::invalid_argument(
+        "view_selection.path_planner.rrt_max_time_s: expected a time >= 0 s (0: no clock)");
   }
   if (!(rrt_range > 0.0) || !(rrt_check_step > 0.0)) {
     throw std::invalid_argument(

@@ -49,6 +49,10 @@ struct PathPlannerConfig {
   // units (rad for a revolute arm), and the configuration-space step of its own validity checks
   // between tree nodes (every kept leg is then checked exactly, like a straight plan).
   int rrt_max_iterations = 1500;
+  // rrt_connect: also gives up after this much wall time (s) when > 0, so that one search cannot
+  // hold the update past its goal on a slow machine. 0: the iteration count alone (replays are
+  // bit-identical only then, or while no search reaches the clock).
+  double rrt_max_time_s = 0.0;
   double rrt_range = 0.6;
   double rrt_check_step = 0.05;
   // Reads `view_selection.path_planner.*`; throws ConfigError for bad keys or values.
