@@ -76,6 +76,44 @@ TEST_F(ViewSelectorTest, TargetBehindAnObstacleIsDroppedByVisibility) {
   EXPECT_EQ(s.stats().plans_tried, 0u);
 }
 
+// Stuck where it rests, the robot goes back to where the run started and selects again there;
+// stuck there too, the run ends (no second return without a selection in between).
+TEST_F(ViewSelectorTest, StuckItReturnsToTheStartOnceBeforeTheRunEnds) {
+  map.known = Aabb{Vec3(-2, -2, 0), Vec3(1, 2, 2)};
+  map.obstacles.push_back({Vec3(0.8, -2, 0), Vec3(0.9, 2, 2)});  // hides the target from all
+  const std::vector<FrontierTriangle> frontier = {{Vec3(1.0, 0, 1.0), -Vec3::UnitX(), 1e-3}};
+  ViewSelectionConfig c;
+  c.look_from_here = false;
+  c.return_to_start_when_stuck = true;
+  ViewSelector s(c, ValuationRegistry::instance().create("distance-to-cam", {7, {}, {}}));
+  const robot::Configuration home = start;
+  EXPECT_EQ(s.update(input({})).status, UpdateStatus::kNoFrontier);  // the run starts here
+
+  start = robot::FreeFlyer::configuration_from_pose(make_pose(Vec3(-1.0, 0.1, 1), Vec3::Zero()));
+  // Not yet at rest: no return.
+  EXPECT_EQ(s.update(input(frontier)).status, UpdateStatus::kNoPlannableFrontier);
+  const UpdateResult back = s.update(input(frontier, true));
+  ASSERT_EQ(back.status, UpdateStatus::kSelected);
+  ASSERT_TRUE(back.plan.has_value());
+  EXPECT_EQ(back.plan->goal, home);
+  ASSERT_TRUE(s.current_target() && s.current_target()->to_start);
+  EXPECT_EQ(s.stats().returns_to_start, 1u);
+  EXPECT_EQ(s.stats().view_targets, 0u);
+  // On the way the return goes on; there, it waits for the view from there.
+  EXPECT_EQ(s.update(input(frontier)).status, UpdateStatus::kContinued);
+  start = home;
+  EXPECT_EQ(s.update(input(frontier)).status, UpdateStatus::kWaiting);
+  EXPECT_FALSE(s.current_target());
+  EXPECT_EQ(s.update(input(frontier, true)).status, UpdateStatus::kNoPlannableFrontier);
+  EXPECT_EQ(s.stats().returns_to_start, 1u);
+
+  // Off by default: the run ends where the robot rests.
+  ViewSelector off = make();
+  (void)off.update(input({}));
+  start = robot::FreeFlyer::configuration_from_pose(make_pose(Vec3(-1.0, 0.1, 1), Vec3::Zero()));
+  EXPECT_EQ(off.update(input(frontier, true)).status, UpdateStatus::kNoPlannableFrontier);
+}
+
 TEST_F(ViewSelectorTest, BlockedStraightPathsGoRoundTheWallAndReachTheTarget) {
   map.known = Aabb{Vec3(-2, -2, 0), Vec3(1, 2, 2)};
   // A wall across every straight path from the start to the poses that see the target; the

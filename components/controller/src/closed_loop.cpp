@@ -356,6 +356,7 @@ RunOutcome run_closed_loop(const RunConfig& config, const ProgressCallback& prog
     m.targets_seen = st.targets_seen;
     m.targets_unmeasurable = st.targets_unmeasurable;
     m.look_from_here_fallbacks = st.look_from_here_fallbacks;
+    m.returns_to_start = st.returns_to_start;
     m.targets_in_queued_view = st.targets_in_queued_view;
     if (const auto before = vsel.view_targets_before_bounds_frontier()) {
       m.view_targets_after_bounds_frontier = st.view_targets - *before;

@@ -103,6 +103,7 @@ std::vector<MetricField> metric_fields(const Metrics& m) {
           u("targets_seen", m.targets_seen),
           u("targets_unmeasurable", m.targets_unmeasurable),
           u("look_from_here_fallbacks", m.look_from_here_fallbacks),
+          u("returns_to_start", m.returns_to_start),
           u("targets_in_queued_view", m.targets_in_queued_view),
           u("view_targets_after_bounds_frontier", m.view_targets_after_bounds_frontier),
           u("valuation_evaluations", m.valuation_evaluations),

@@ -106,7 +106,9 @@ bool ViewSelectionComponent::step(runtime::Context& context) {
   rep.valuation = valuation_->stats();
   rep.timing = result.timing;
   rep.view_target_candidates = result.view_target_count;
-  if (selector_.current_target()) rep.target_W = selector_.current_target()->target.position_W;
+  if (selector_.current_target() && !selector_.current_target()->to_start) {
+    rep.target_W = selector_.current_target()->target.position_W;
+  }
   rep.plan_length_limit_me = d_planmax;
   rep.duration_s = duration_s;
   last_report_ = rep;

@@ -72,6 +72,7 @@ void ViewSelectionConfig::read(YamlReader& r) {
   r.read("max_plans_per_target", max_plans_per_target, Range{0, 1000});
   r.read("measurability_bin_m", measurability_bin_m, Range::positive());
   r.read("min_target_value", min_target_value, Range::non_negative());
+  r.read("return_to_start_when_stuck", return_to_start_when_stuck);
   r.read("skip_targets_in_queued_view", skip_targets_in_queued_view);
   r.read("queued_view_margin", queued_view_margin, Range{0.0, 0.45});
   r.read("frontier_on_bounds_before_ending", frontier_on_bounds_before_ending);
@@ -251,6 +252,8 @@ std::optional<Plan> ViewSelector::try_plan(const UpdateInput& input,
 
 void ViewSelector::reset() {
   target_.reset();
+  start_.reset();
+  returned_to_start_ = false;
   selections_per_bin_.clear();
   stats_ = {};
 }
@@ -260,10 +263,18 @@ UpdateResult ViewSelector::update(const UpdateInput& input) {
   ++stats_.updates;
   path_planner_->forget_map();  // a new snapshot, or the same one: validity is cheap to redo
   UpdateResult result;
+  if (!start_) start_ = input.plan_start;
   if (target_) {
     // Rechecking (paper §5): drop a target that became seen, or that the robot reached without
     // measuring it (a surface that returns no depth).
-    if (target_seen(input.map, target_->target)) {
+    if (target_->to_start && input.robot.distance(input.plan_start, target_->goal) < 1e-9) {
+      target_.reset();  // back at the start: select again once the map shows the view from here
+      if (!input.settled_and_observed) {
+        result.status = UpdateStatus::kWaiting;
+        result.timing.total_s = seconds_since(t0);
+        return result;
+      }
+    } else if (!target_->to_start && target_seen(input.map, target_->target)) {
       ++stats_.targets_seen;
       target_.reset();
     } else if (input.robot.distance(input.plan_start, target_->goal) < 1e-9) {
@@ -404,6 +415,7 @@ UpdateResult ViewSelector::select(const UpdateInput& input, UpdateResult result)
       auto plan = try_plan(input, q, q, true, timing, via_);
       if (!plan) return false;
       target_ = CurrentTarget{target, q, bin, via_};
+      returned_to_start_ = false;
       ++selections_per_bin_[bin];
       ++stats_.view_targets;
       result.status = UpdateStatus::kSelected;
@@ -458,6 +470,18 @@ UpdateResult ViewSelector::select(const UpdateInput& input, UpdateResult result)
   }
   // Nothing else can be planned to, but the queued motion will change the map: not the end.
   result.status = skipped_in_view ? UpdateStatus::kWaiting : UpdateStatus::kNoPlannableFrontier;
+  if (result.status == UpdateStatus::kNoPlannableFrontier && config_.return_to_start_when_stuck &&
+      input.settled_and_observed && !returned_to_start_ && start_ &&
+      input.robot.distance(input.plan_start, *start_) >= 1e-9) {
+    via_.clear();
+    if (auto plan = try_plan(input, *start_, *start_, true, timing, via_)) {
+      target_ = CurrentTarget{ViewTarget{}, *start_, 0, via_, true};
+      returned_to_start_ = true;
+      ++stats_.returns_to_start;
+      result.status = UpdateStatus::kSelected;
+      result.plan = std::move(plan);
+    }
+  }
   return result;
 }
 

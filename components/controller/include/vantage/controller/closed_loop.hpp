@@ -78,6 +78,7 @@ struct Metrics {
                 rejected_measurability = 0;
   std::uint64_t targets_seen = 0, targets_unmeasurable = 0;
   std::uint64_t look_from_here_fallbacks = 0;  // selections redone with rotations in place
+  std::uint64_t returns_to_start = 0;          // view_selection.return_to_start_when_stuck motions
   std::uint64_t targets_in_queued_view = 0;    // skipped: the queued motion will see them
   std::uint64_t view_targets_after_bounds_frontier = 0;  // after the bounds' frontier was added
   // The valuation's work: evaluate() calls, candidate poses given and scored (e.g. rendered by

@@ -58,6 +58,11 @@ struct ViewSelectionConfig {
   // the camera's smaller half field of view (Kinect: atan(239.5 / 525) = 0.43 rad).
   double look_from_here_min_off_axis_rad = 0.35;
   double min_target_value = 0.0;  // targets valued below this end the run
+  // When nothing can be planned to from where the robot rests, go back to the configuration the
+  // run started from (the initial carve holds it) and select again from there before the run
+  // ends: an arm can wedge itself where every view's path crosses unseen space. At most once
+  // per stall (a selection made since re-arms it).
+  bool return_to_start_when_stuck = false;
   // Skip a target that the camera will see from where the queued plans end (inside the image
   // less `queued_view_margin` of its size on each side, within range, in front of the frontier,
   // with a known-free line of sight), while that view is not yet in the map: the motion already
@@ -111,6 +116,7 @@ struct ViewSelectionStats {
   std::uint64_t targets_seen = 0;              // dropped because they became free (rechecking)
   std::uint64_t targets_unmeasurable = 0;      // reached but never measured
   std::uint64_t look_from_here_fallbacks = 0;  // targets selected with a last-resort rotation
+  std::uint64_t returns_to_start = 0;          // return_to_start_when_stuck motions begun
   std::uint64_t targets_in_queued_view = 0;    // skipped: the queued plans' last view sees them
   double planning_success_rate() const {
     return plans_tried == 0 ? 1.0 : static_cast<double>(plans_succeeded) / plans_tried;
@@ -129,6 +135,7 @@ struct CurrentTarget {
   std::uint64_t bin = 0;
   // Waypoints of a lattice path still to pass before the goal (empty: straight to the goal).
   std::vector<robot::Configuration> via;
+  bool to_start = false;  // return_to_start_when_stuck: `target` is none, `goal` the start
 };
 
 struct UpdateInput {
@@ -206,6 +213,8 @@ class ViewSelector {
   InterpolationPlanner planner_;
   std::unique_ptr<PathPlanner> path_planner_;  // the config's method
   std::optional<CurrentTarget> target_;
+  std::optional<robot::Configuration> start_;  // the plan start of the first update
+  bool returned_to_start_ = false;             // since the last selection
   std::map<std::uint64_t, int> selections_per_bin_;
   ViewSelectionStats stats_;
   // Scratch buffers reused across updates (no allocation once warmed up).
