@@ -35,6 +35,7 @@ view_selection:
   standoffs_m: [0.6, 1.0, 1.4]
   tilts_rad: [0.0, 0.6, 1.1]
   max_selections_per_bin: 2
+  return_to_start_when_stuck: true   # an arm can rest where no view can be planned to
   path_planner:
     method: rrt_connect
 timing:

@@ -127,6 +127,7 @@ TEST(RunConfigTest, LoadsTheArmConfigs) {
     EXPECT_NEAR(c.arm.T_W_base.translation().z(), 0.746, 1e-12);
     EXPECT_EQ(c.view_selection.path_planner.method, view_selection::PathPlannerMethod::kRrtConnect);
     EXPECT_TRUE(c.arm.ik_keeps_seed_roll);
+    EXPECT_TRUE(c.view_selection.return_to_start_when_stuck);
   }
   EXPECT_FALSE(
       load_run_config(kReducedArm, {"arm.ik_keeps_seed_roll=false"}).arm.ik_keeps_seed_roll);
