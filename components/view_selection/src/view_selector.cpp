@@ -267,24 +267,23 @@ UpdateResult ViewSelector::update(const UpdateInput& input) {
   if (target_) {
     // Rechecking (paper §5): drop a target that became seen, or that the robot reached without
     // measuring it (a surface that returns no depth).
-    if (target_->to_start && input.robot.distance(input.plan_start, target_->goal) < 1e-9) {
-      target_.reset();  // back at the start: select again once the map shows the view from here
-      if (!input.settled_and_observed) {
-        result.status = UpdateStatus::kWaiting;
-        result.timing.total_s = seconds_since(t0);
-        return result;
-      }
-    } else if (!target_->to_start && target_seen(input.map, target_->target)) {
+    if (!target_->to_start && target_seen(input.map, target_->target)) {
       ++stats_.targets_seen;
       target_.reset();
     } else if (input.robot.distance(input.plan_start, target_->goal) < 1e-9) {
+      // Reached: a return to the start is over (select again once the map shows the view from
+      // there); a view target was not measured from its pose.
+      const bool view_target = !target_->to_start;
+      if (!view_target) target_.reset();
       if (!input.settled_and_observed) {
         result.status = UpdateStatus::kWaiting;
         result.timing.total_s = seconds_since(t0);
         return result;
       }
-      ++stats_.targets_unmeasurable;
-      target_.reset();
+      if (view_target) {
+        ++stats_.targets_unmeasurable;
+        target_.reset();
+      }
     } else {
       // Waypoints the queued plans have reached are done.
       std::vector<robot::Configuration>& via = target_->via;
@@ -369,11 +368,12 @@ UpdateResult ViewSelector::select(const UpdateInput& input, UpdateResult result)
     // a surface seen from elsewhere), so only the line of sight to its free side counts.
     const bool unmeasured = input.map.is_unmeasured_surface(target.position_W, target.normal_W);
     int plans_for_target = 0;
+    const auto may_plan = [&] {
+      return config_.max_plans_per_target == 0 || plans_for_target < config_.max_plans_per_target;
+    };
     // Filters and planning for one reachable pose q (alg. 1's inner loop); true when selected.
     const auto try_candidate = [&](const CandidatePose& candidate, const robot::Configuration& q) {
-      if (config_.max_plans_per_target > 0 && plans_for_target >= config_.max_plans_per_target) {
-        return false;
-      }
+      if (!may_plan()) return false;
       bool free = false;
       {
         ScopedTimer timer(timing.collision_s);
@@ -437,10 +437,7 @@ UpdateResult ViewSelector::select(const UpdateInput& input, UpdateResult result)
       best_first_.push_back({view_distance_me(T_W_C_start, candidates_[c].T_W_C), c, -1});
     }
     std::make_heap(best_first_.begin(), best_first_.end(), std::greater<>{});
-    while (!best_first_.empty()) {
-      if (config_.max_plans_per_target > 0 && plans_for_target >= config_.max_plans_per_target) {
-        break;
-      }
+    while (!best_first_.empty() && may_plan()) {
       std::pop_heap(best_first_.begin(), best_first_.end(), std::greater<>{});
       const CandidateOrder next = best_first_.back();
       best_first_.pop_back();
