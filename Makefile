@@ -12,7 +12,7 @@ PACKAGES := cmake ninja-build g++ pkg-config libeigen3-dev libsimbody-dev libemb
   libsuitesparse-dev cyclonedds-dev cyclonedds-tools libyaml-cpp-dev libcli11-dev libpng-dev \
   libtinyobjloader-dev liburdfdom-dev liborocos-kdl-dev libgtest-dev libgmock-dev libbenchmark-dev \
   libboost-dev liboctomap-dev libompl-dev libboost-serialization-dev libboost-filesystem-dev \
-  libboost-system-dev
+  libboost-system-dev zlib1g-dev
 
 RUN_CONFIG ?= config/simenv1_free_flyer.yaml
 export CYCLONEDDS_URI ?= file://$(CURDIR)/config/dds/loopback.xml

@@ -10,6 +10,7 @@
 
 #include "vantage/common/file_io.hpp"
 #include "vantage/common/ray_caster.hpp"
+#include "vantage/mapping/map_file.hpp"
 
 namespace vantage::controller {
 
@@ -306,6 +307,8 @@ void write_results(const std::filesystem::path& dir, const RunOutcome& outcome) 
   std::filesystem::create_directories(dir);
   write_file_atomically(dir / "series.csv", series_csv(outcome.series));
   mapping::write_ply(dir / "final_map.ply", outcome.final_mesh);
+  // The map itself, for a later run to load (object_modeling.background_map).
+  if (outcome.final_map) mapping::write_map_file(dir / mapping::kMapFileName, *outcome.final_map);
   write_file_atomically(dir / "unobserved.ply", unobserved_ply(outcome.unobserved_samples));
   write_map_render(dir / "render.png", outcome.final_mesh, outcome.bounds);
   write_file_atomically(dir / "completeness.svg",

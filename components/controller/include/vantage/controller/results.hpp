@@ -1,7 +1,7 @@
 // The results of a run, written atomically into one directory: metrics.json, series.csv,
-// final_map.ply (labeled mesh), render.png (the map from a fixed viewpoint, frontiers green and
-// unseen space black, like the paper's figs. 8-9) and completeness.svg (free-space completeness
-// and surface coverage over iterations, like fig. 7).
+// final_map.ply (labeled mesh), map.vmap (the map itself, mapping/map_file.hpp), render.png (the
+// map from a fixed viewpoint, frontiers green and unseen space black, like the paper's figs. 8-9)
+// and completeness.svg (free-space completeness and surface coverage over iterations, fig. 7).
 // Throws std::runtime_error naming the file when something cannot be written.
 #pragma once
 

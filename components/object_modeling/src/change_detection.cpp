@@ -1,0 +1,141 @@
+#include "vantage/object_modeling/change_detection.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <stdexcept>
+#include <string>
+
+namespace vantage::object_modeling {
+
+void ChangeDetectionConfig::validate() const {
+  auto require = [](bool ok, const char* field, const char* expected) {
+    if (!ok) throw std::invalid_argument(std::string(field) + ": expected " + expected);
+  };
+  require(std::isfinite(noise.sigma_base_m) && noise.sigma_base_m > 0.0, "sigma_base_m",
+          "a number > 0 (m)");
+  require(std::isfinite(noise.sigma_quadratic_per_m2) && noise.sigma_quadratic_per_m2 >= 0.0,
+          "sigma_quadratic_per_m2", "a number >= 0 (1/m)");
+  require(std::isfinite(noise.sigma_offset_m) && noise.sigma_offset_m >= 0.0, "sigma_offset_m",
+          "a number >= 0 (m)");
+  require(std::isfinite(surface_sigma_voxels) && surface_sigma_voxels >= 0.0,
+          "surface_sigma_voxels", "a number >= 0 (voxels)");
+  require(std::isfinite(min_cos) && min_cos > 0.0 && min_cos <= 1.0, "min_cos",
+          "a number in (0, 1]");
+  require(std::isfinite(prior_added) && prior_added > 0.0 && prior_added < 1.0, "prior_added",
+          "a probability in (0, 1)");
+  require(std::isfinite(prior_removed) && prior_removed > 0.0 && prior_removed < 1.0,
+          "prior_removed", "a probability in (0, 1)");
+  require(prior_added + prior_removed < 1.0, "prior_added + prior_removed", "less than 1");
+  require(pixel_stride >= 1 && pixel_stride <= 16, "pixel_stride", "an integer in [1, 16]");
+}
+
+BackgroundModel::BackgroundModel(mapping::MapSnapshot map) : map_(std::move(map)) {
+  mapping::MeshOptions options;
+  options.frontier_on_bounds = true;  // unseen strips on walls that lie on the bounds
+  mesh_ = mapping::mesh_whole_map(map_, options);
+  std::vector<Vec3> vertices(mesh_.vertices_m.size());
+  for (std::size_t i = 0; i < vertices.size(); ++i)
+    vertices[i] = mesh_.vertices_m[i].cast<double>();
+  std::vector<Triangle> triangles(mesh_.triangles.size());
+  for (std::size_t i = 0; i < triangles.size(); ++i) {
+    const auto& t = mesh_.triangles[i];
+    triangles[i] = Triangle(static_cast<int>(t[0]), static_cast<int>(t[1]), static_cast<int>(t[2]));
+  }
+  caster_.set_mesh(vertices, triangles);
+}
+
+ChangePosterior change_posterior(double residual_m, double sigma_m, double range_in_front_m,
+                                 double range_behind_m, double prior_added, double prior_removed) {
+  const double s = std::max(sigma_m, 1e-6);
+  const double r = residual_m / s;
+  const double same = std::exp(-0.5 * r * r) / (s * std::sqrt(2.0 * std::numbers::pi));
+  const double added =
+      residual_m > 0.0 && residual_m <= range_in_front_m ? 1.0 / range_in_front_m : 0.0;
+  const double removed =
+      residual_m < 0.0 && -residual_m <= range_behind_m ? 1.0 / range_behind_m : 0.0;
+  const double a = prior_added * added;
+  const double b = prior_removed * removed;
+  const double den = a + b + (1.0 - prior_added - prior_removed) * same;
+  if (!(den > 0.0)) return {};
+  return {a / den, b / den};
+}
+
+ChangeDetector::ChangeDetector(std::shared_ptr<const BackgroundModel> background,
+                               ChangeDetectionConfig config)
+    : background_(std::move(background)), config_(config) {
+  if (!background_) throw std::invalid_argument("ChangeDetector: no background model");
+  config_.validate();
+}
+
+const ChangeImage& ChangeDetector::detect(const DepthFrame& frame) {
+  const CameraIntrinsics& K = frame.intrinsics;
+  const int s = config_.pixel_stride;
+  // The evaluated pixels as a camera of their own: pixel (i, j) of K_s looks along the ray of
+  // the frame's pixel (s i, s j).
+  CameraIntrinsics K_s = K;
+  K_s.width_px = (K.width_px + s - 1) / s;
+  K_s.height_px = (K.height_px + s - 1) / s;
+  K_s.fx_px = K.fx_px / s;
+  K_s.fy_px = K.fy_px / s;
+  K_s.cx_px = K.cx_px / s;
+  K_s.cy_px = K.cy_px / s;
+  // Beyond the sensor's range the background still tells that the ray crossed free space.
+  background_->caster().render(frame.T_W_C, K_s, 2.0 * K.max_range_m, hits_);
+
+  ChangeImage& out = image_;
+  out.stride = s;
+  out.width = K_s.width_px;
+  out.height = K_s.height_px;
+  const std::size_t n = static_cast<std::size_t>(out.width) * out.height;
+  out.kind.assign(n, PixelChange::kNoReading);
+  out.p_added.assign(n, 0.0f);
+  out.p_removed.assign(n, 0.0f);
+  out.background_z_m.assign(n, 0.0f);
+  out.measured_z_m.assign(n, 0.0f);
+  out.sigma_m.assign(n, 0.0f);
+  out.evidence_pixels = out.added_pixels = out.removed_pixels = 0;
+  if (frame.depth_m.size() != K.pixel_count()) return out;
+
+  const auto& info = background_->mesh().info;
+  const Mat3 R_W_C = frame.T_W_C.linear();
+  const double surface_sigma = config_.surface_sigma_voxels * background_->voxel_size_m();
+  const DepthNoiseModel& noise = config_.noise;
+  for (int j = 0; j < out.height; ++j) {
+    for (int i = 0; i < out.width; ++i) {
+      const std::size_t k = out.index(i, j);
+      const int u = s * i, v = s * j;
+      const double z = frame.depth_at(u, v);
+      if (!std::isfinite(z) || z <= 0.0 || z < K.min_range_m || z > K.max_range_m) continue;
+      out.measured_z_m[k] = static_cast<float>(z);
+      out.kind[k] = PixelChange::kUnknown;
+      const std::uint32_t tri = hits_.primitive[k];
+      if (tri == kNoHit || info[tri].label == mapping::TriangleLabel::kFrontier) continue;
+      const double z_b = hits_.z_m[k];
+      out.background_z_m[k] = static_cast<float>(z_b);
+      // Ray length per metre of z-depth, and the angle between the ray and the surface normal.
+      const Vec3 d_C((u - K.cx_px) / K.fx_px, (v - K.cy_px) / K.fy_px, 1.0);
+      const double ray_per_z = d_C.norm();
+      const double cos_n = std::abs((R_W_C * d_C).dot(info[tri].normal.cast<double>())) / ray_per_z;
+      const double stretch = 1.0 / std::max(cos_n, config_.min_cos);
+      const double sz = noise.sigma_m(z) * ray_per_z, szb = noise.sigma_m(z_b) * ray_per_z;
+      const double sigma =
+          std::sqrt(sz * sz + szb * szb + surface_sigma * surface_sigma * stretch * stretch);
+      const double r = z * ray_per_z, r_b = z_b * ray_per_z;
+      const double in_front = std::max(r_b - K.min_range_m * ray_per_z, sigma);
+      const double behind = std::max((K.max_range_m - z_b) * ray_per_z, sigma);
+      const ChangePosterior p = change_posterior(r_b - r, sigma, in_front, behind,
+                                                 config_.prior_added, config_.prior_removed);
+      out.kind[k] = PixelChange::kEvidence;
+      out.p_added[k] = static_cast<float>(p.p_added);
+      out.p_removed[k] = static_cast<float>(p.p_removed);
+      out.sigma_m[k] = static_cast<float>(sigma);
+      ++out.evidence_pixels;
+      out.added_pixels += p.p_added > 0.5;
+      out.removed_pixels += p.p_removed > 0.5;
+    }
+  }
+  return out;
+}
+
+}  // namespace vantage::object_modeling
