@@ -1,3 +1,3 @@
 vantage_add_library(object_modeling
-  SOURCES src/change_detection.cpp src/change_grid.cpp
+  SOURCES src/change_detection.cpp src/change_grid.cpp src/object_segmentation.cpp
   PUBLIC_DEPS vantage::common vantage::mapping)

@@ -9,9 +9,15 @@ namespace {
 
 using testing::background_of;
 using testing::floor_view;
-using testing::render;
 using testing::room;
 using testing::table_view;
+
+// The detector's frames: 320 x 240, so that the test boxes have an inside away from their
+// silhouettes (see ChangeDetectorTest::inside).
+DepthFrame render(const sim::Scene& scene, const Isometry3& T_W_C, bool noise = false,
+                  std::uint64_t seed = 1) {
+  return testing::render(scene, T_W_C, noise, seed, CameraIntrinsics{}.scaled(0.5));
+}
 
 TEST(ChangePosterior, FollowsTheResidualInUnitsOfSigma) {
   const double s = 0.005;
@@ -55,12 +61,12 @@ class ChangeDetectorTest : public ::testing::Test {
     double elsewhere = 0.0;
     std::size_t object_pixels = 0;
   };
-  // Whether the pixels within 3 of (u, v) all show `object`: away from its silhouette, which a
-  // 4 cm background map places up to a voxel off.
+  // Whether the pixels within 10 of (u, v) all show `object`: away from its silhouette by more
+  // than the detector's silhouette window (a voxel, 4 cm, about 8 px at 1.3 m in this camera).
   static bool inside(const std::vector<std::int32_t>& ids, const CameraIntrinsics& K, int u, int v,
                      std::int32_t object) {
-    for (int dv = -3; dv <= 3; ++dv)
-      for (int du = -3; du <= 3; ++du) {
+    for (int dv = -10; dv <= 10; ++dv)
+      for (int du = -10; du <= 10; ++du) {
         const int x = u + du, y = v + dv;
         if (x < 0 || y < 0 || x >= K.width_px || y >= K.height_px) return false;
         if (ids[static_cast<std::size_t>(y) * K.width_px + x] != object) return false;
@@ -100,7 +106,7 @@ TEST_F(ChangeDetectorTest, TheUnchangedSceneUnderSensorNoiseGivesNoChange) {
     for (std::uint64_t seed : {1u, 2u, 3u}) {
       const DepthFrame f = render(room(false, true), T, /*noise=*/true, seed);
       const ChangeImage& img = detector.detect(f);
-      ASSERT_GT(img.evidence_pixels, img.width * img.height / 2);
+      ASSERT_GT(img.evidence_pixels, img.kind.size() / 2);
       EXPECT_LT(double(img.added_pixels) / img.evidence_pixels, 0.01);
       EXPECT_LT(double(img.removed_pixels) / img.evidence_pixels, 0.01);
     }
@@ -115,7 +121,7 @@ TEST_F(ChangeDetectorTest, AnAddedBoxIsInFrontOfTheBackground) {
   const DepthFrame truth = render(room(false, true), table_view());
   const ChangeImage& img = detector.detect(f);
   const Fractions added = fractions(img, f, truth, f.object_id, box, /*added=*/true);
-  ASSERT_GT(added.object_pixels, 100u);
+  ASSERT_GT(added.object_pixels, 50u);
   EXPECT_GT(added.on_object, 0.97);
   EXPECT_LT(added.elsewhere, 0.01);
   // Nothing reads as removed: the box hides the table, it does not remove it.
@@ -132,7 +138,7 @@ TEST_F(ChangeDetectorTest, ARemovedBoxLeavesTheBackgroundSurfaceBehindTheRay) {
   // The pixels where the background showed the box now see the floor or wall behind it.
   const Fractions removed =
       fractions(img, after, before, before.object_id, background_scene.find("floor_box"), false);
-  ASSERT_GT(removed.object_pixels, 100u);
+  ASSERT_GT(removed.object_pixels, 50u);
   EXPECT_GT(removed.on_object, 0.97);
   EXPECT_LT(removed.elsewhere, 0.01);
   EXPECT_LT(double(img.added_pixels) / img.evidence_pixels, 0.01);
@@ -164,8 +170,8 @@ TEST_F(ChangeDetectorTest, StrideEvaluatesEveryNthPixel) {
   const sim::Scene changed = room(true, true);
   const DepthFrame f = render(changed, table_view());
   const ChangeImage& img = detector.detect(f);
-  EXPECT_EQ(img.width, 80);
-  EXPECT_EQ(img.height, 60);
+  EXPECT_EQ(img.width, 160);
+  EXPECT_EQ(img.height, 120);
   for (int j = 0; j < img.height; ++j)
     for (int i = 0; i < img.width; ++i)
       EXPECT_EQ(img.measured_z_m[img.index(i, j)], f.depth_at(2 * i, 2 * j));

@@ -27,7 +27,10 @@ std::vector<Isometry3> views() {
   for (double a : {-0.4, 0.0, 0.4})
     v.push_back(
         look_at(Vec3(0.3 + 1.0 * std::sin(a), 0.3 - 1.0 * std::cos(a), 1.3), Vec3(0.3, 0.3, 0.75)));
-  v.push_back(look_at(Vec3(-0.1, -0.2, 1.2), Vec3(-0.5, 0.45, 0.2)));
+  for (double a : {-0.5, 0.0, 0.5})  // the floor box from its -x, -y side, and from above
+    v.push_back(look_at(
+        testing::kRemovedBoxCenter + Vec3(-0.6 * std::sin(a + 0.8), -0.6 * std::cos(a + 0.8), 0.8),
+        testing::kRemovedBoxCenter));
   return v;
 }
 
@@ -49,12 +52,14 @@ class ChangeGridTest : public ::testing::Test {
 };
 std::shared_ptr<const BackgroundModel> ChangeGridTest::background_;
 
-// Points on the faces of an axis-aligned box (not the bottom), inset from its edges.
+// Points on the faces of an axis-aligned box (not the bottom), inset from its edges and more
+// than a background voxel (4 cm) above what it stands on: nearer, a change hides in the
+// background map's own uncertainty.
 std::vector<Vec3> box_face_points(const Vec3& center, const Vec3& size) {
   std::vector<Vec3> points;
   const Vec3 h = 0.5 * size;
   for (double a : {-0.5, 0.0, 0.5})
-    for (double b : {-0.5, 0.0, 0.5}) {
+    for (double b : {0.0, 0.5}) {
       points.push_back(center + Vec3(a * h.x(), b * h.y(), h.z()));   // top
       points.push_back(center + Vec3(a * h.x(), -h.y(), b * h.z()));  // -y face
       points.push_back(center + Vec3(-h.x(), a * h.y(), b * h.z()));  // -x face

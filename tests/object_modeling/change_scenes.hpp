@@ -80,10 +80,11 @@ inline std::vector<Vec3> room_eyes() {
 }
 
 inline DepthFrame render(const sim::Scene& scene, const Isometry3& T_W_C, bool noise = false,
-                         std::uint64_t seed = 1) {
+                         std::uint64_t seed = 1,
+                         const CameraIntrinsics& intrinsics = small_kinect()) {
   sim::NoiseConfig n;
   n.enabled = noise;
-  const sim::DepthCamera camera(scene, small_kinect(), n);
+  const sim::DepthCamera camera(scene, intrinsics, n);
   DepthFrame f;
   camera.render(T_W_C, f, seed);
   return f;

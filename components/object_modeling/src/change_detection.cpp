@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <stdexcept>
 #include <string>
@@ -28,6 +29,10 @@ void ChangeDetectionConfig::validate() const {
           "prior_removed", "a probability in (0, 1)");
   require(prior_added + prior_removed < 1.0, "prior_added + prior_removed", "less than 1");
   require(pixel_stride >= 1 && pixel_stride <= 16, "pixel_stride", "an integer in [1, 16]");
+  require(std::isfinite(same_sigmas) && same_sigmas > 0.0, "same_sigmas", "a number > 0");
+  require(std::isfinite(silhouette_tolerance_voxels) && silhouette_tolerance_voxels >= 0.0 &&
+              silhouette_tolerance_voxels <= 8.0,
+          "silhouette_tolerance_voxels", "a number in [0, 8] (voxels)");
 }
 
 BackgroundModel::BackgroundModel(mapping::MapSnapshot map) : map_(std::move(map)) {
@@ -60,6 +65,31 @@ ChangePosterior change_posterior(double residual_m, double sigma_m, double range
   if (!(den > 0.0)) return {};
   return {a / den, b / den};
 }
+
+namespace {
+
+// In place: out[i] = the extreme (min when `take_min`) of in over [i - w, i + w] along rows
+// (step 1) or columns (step = width), for an image of width x height.
+void window_extreme(const std::vector<float>& in, std::vector<float>& out, int width, int height,
+                    int w, bool along_rows, bool take_min) {
+  out.resize(in.size());
+  const int n_lines = along_rows ? height : width;
+  const int length = along_rows ? width : height;
+  const std::size_t step = along_rows ? 1 : static_cast<std::size_t>(width);
+  for (int line = 0; line < n_lines; ++line) {
+    const std::size_t base = along_rows ? static_cast<std::size_t>(line) * width : line;
+    for (int i = 0; i < length; ++i) {
+      float e = in[base + i * step];
+      for (int k = std::max(0, i - w); k <= std::min(length - 1, i + w); ++k) {
+        const float x = in[base + k * step];
+        e = take_min ? std::min(e, x) : std::max(e, x);
+      }
+      out[base + i * step] = e;
+    }
+  }
+}
+
+}  // namespace
 
 ChangeDetector::ChangeDetector(std::shared_ptr<const BackgroundModel> background,
                                ChangeDetectionConfig config)
@@ -101,6 +131,43 @@ const ChangeImage& ChangeDetector::detect(const DepthFrame& frame) {
   const Mat3 R_W_C = frame.T_W_C.linear();
   const double surface_sigma = config_.surface_sigma_voxels * background_->voxel_size_m();
   const DepthNoiseModel& noise = config_.noise;
+  auto is_surface = [&](std::size_t k) {
+    const std::uint32_t tri = hits_.primitive[k];
+    return tri != kNoHit && info[tri].label == mapping::TriangleLabel::kSurface;
+  };
+
+  // The window of the silhouette test, from the frame's median depth.
+  std::vector<float>& depths = scratch_;
+  depths.clear();
+  for (int j = 0; j < out.height; ++j)
+    for (int i = 0; i < out.width; ++i) {
+      const float z = frame.depth_at(s * i, s * j);
+      if (std::isfinite(z) && z > 0.0f) depths.push_back(z);
+    }
+  int w = 0;
+  if (!depths.empty()) {
+    std::nth_element(depths.begin(), depths.begin() + depths.size() / 2, depths.end());
+    const double z_median = depths[depths.size() / 2];
+    w = std::clamp(static_cast<int>(std::lround(K_s.fx_px * config_.silhouette_tolerance_voxels *
+                                                background_->voxel_size_m() / z_median)),
+                   0, 8);
+  }
+  // Window minimum and maximum of the background's z-depth over surface hits (+inf / -inf
+  // elsewhere, so that unseen or empty pixels do not count).
+  const float inf = std::numeric_limits<float>::infinity();
+  std::vector<float>& lo = range_min_;
+  std::vector<float>& hi = range_max_;
+  lo.assign(n, inf);
+  hi.assign(n, -inf);
+  for (std::size_t k = 0; k < n; ++k)
+    if (is_surface(k)) lo[k] = hi[k] = hits_.z_m[k];
+  if (w > 0) {
+    window_extreme(lo, scratch_, out.width, out.height, w, true, true);
+    window_extreme(scratch_, lo, out.width, out.height, w, false, true);
+    window_extreme(hi, scratch_, out.width, out.height, w, true, false);
+    window_extreme(scratch_, hi, out.width, out.height, w, false, false);
+  }
+
   for (int j = 0; j < out.height; ++j) {
     for (int i = 0; i < out.width; ++i) {
       const std::size_t k = out.index(i, j);
@@ -109,8 +176,8 @@ const ChangeImage& ChangeDetector::detect(const DepthFrame& frame) {
       if (!std::isfinite(z) || z <= 0.0 || z < K.min_range_m || z > K.max_range_m) continue;
       out.measured_z_m[k] = static_cast<float>(z);
       out.kind[k] = PixelChange::kUnknown;
+      if (!is_surface(k)) continue;
       const std::uint32_t tri = hits_.primitive[k];
-      if (tri == kNoHit || info[tri].label == mapping::TriangleLabel::kFrontier) continue;
       const double z_b = hits_.z_m[k];
       out.background_z_m[k] = static_cast<float>(z_b);
       // Ray length per metre of z-depth, and the angle between the ray and the surface normal.
@@ -121,10 +188,20 @@ const ChangeImage& ChangeDetector::detect(const DepthFrame& frame) {
       const double sz = noise.sigma_m(z) * ray_per_z, szb = noise.sigma_m(z_b) * ray_per_z;
       const double sigma =
           std::sqrt(sz * sz + szb * szb + surface_sigma * surface_sigma * stretch * stretch);
-      const double r = z * ray_per_z, r_b = z_b * ray_per_z;
-      const double in_front = std::max(r_b - K.min_range_m * ray_per_z, sigma);
-      const double behind = std::max((K.max_range_m - z_b) * ray_per_z, sigma);
-      const ChangePosterior p = change_posterior(r_b - r, sigma, in_front, behind,
+      // The residual outside the window's range of background depths (along the ray). Inside
+      // it and off this pixel's own background surface, the ray passes a silhouette that the
+      // background places only to a voxel: no evidence either way.
+      double residual_z = z_b - z;
+      if (z < lo[k]) {
+        residual_z = lo[k] - z;
+      } else if (z > hi[k]) {
+        residual_z = hi[k] - z;
+      } else if (std::abs(residual_z) * ray_per_z > config_.same_sigmas * sigma) {
+        continue;
+      }
+      const double in_front = std::max((lo[k] - K.min_range_m) * ray_per_z, sigma);
+      const double behind = std::max((K.max_range_m - hi[k]) * ray_per_z, sigma);
+      const ChangePosterior p = change_posterior(residual_z * ray_per_z, sigma, in_front, behind,
                                                  config_.prior_added, config_.prior_removed);
       out.kind[k] = PixelChange::kEvidence;
       out.p_added[k] = static_cast<float>(p.p_added);

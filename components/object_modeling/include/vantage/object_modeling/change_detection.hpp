@@ -7,8 +7,14 @@
 //   - a surface at range r_b, with unit normal n: the ray crossed known free space up to it;
 //   - a frontier triangle, or nothing: the background never saw there, so the pixel carries no
 //     evidence (kUnknown), whatever it measures.
-// With the residual d = r_b - r (m, > 0: the measurement lies in front of the background), three
-// hypotheses explain it:
+// The background map places a silhouette (a table's edge) up to a voxel off, and a ray past it
+// then meets the floor in one and the table in the other. So the measurement is compared with
+// the range [r_min, r_max] of the background's surface ranges over a window of pixels around the
+// ray that spans silhouette_tolerance_voxels at the frame's median depth. The residual is
+// d = r_min - r where the measurement lies in front of every one (d > 0), d = r_max - r where it
+// lies behind every one (d < 0), and d = r_b - r in between (r_b: this pixel's background) when
+// that is within same_sigmas * s; in between and farther from r_b, the ray passes a silhouette
+// and the pixel carries no evidence (kUnknown). Three hypotheses explain d:
 //   same     d ~ Normal(0, s^2), s^2 = sigma_z(z)^2 + sigma_z(z_b)^2 + (sigma_surface / c)^2,
 //            c = max(|cos(ray, n)|, min_cos): the sensor's noise at both depths plus the
 //            background surface's own position error, stretched along an oblique ray;
@@ -61,6 +67,9 @@ struct ChangeDetectionConfig {
   // Every stride-th pixel in u and v is evaluated (1 = all). 2 keeps a 2 cm voxel at 4 m covered
   // by at least one evaluated pixel of a 525 px focal length camera.
   int pixel_stride = 2;
+  // The window of the silhouette test (see the file comment), in background voxels.
+  double silhouette_tolerance_voxels = 1.0;
+  double same_sigmas = 3.0;
 
   // Throws std::invalid_argument naming the field when a value is out of range.
   void validate() const;
@@ -133,6 +142,7 @@ class ChangeDetector {
   ChangeDetectionConfig config_;
   ImageHits hits_;
   ChangeImage image_;
+  std::vector<float> range_min_, range_max_, scratch_;  // window extremes of the background
 };
 
 }  // namespace vantage::object_modeling

@@ -1,0 +1,102 @@
+// Object segmentation (paper §3, §7.3): the likely-changed surface of the map becomes object
+// hypotheses, each with its own model; the background surface seen to be gone becomes removed
+// regions.
+//
+// - A surface triangle of the map mesh is likely changed when the change grid's p_added at its
+//   centroid exceeds likely_changed_probability (paper: 0.6). Frontier triangles never are.
+// - Objects are the connected regions (triangles sharing a vertex) of likely-changed triangles
+//   with at least min_object_area_m2 of surface; smaller ones are left as noise. Objects in
+//   contact form one region (change detection alone cannot split them).
+// - Ids are stable over updates: a region takes the id of the previous object whose voxels
+//   (the grid voxels of its triangles' centroids) it overlaps most, greedily by overlap, each
+//   previous id used once. When regions merge, the merged one keeps the id of the previous
+//   object it overlaps most; when one splits, the part that overlaps it most keeps the id and
+//   the others get new ones. New ids count up from 1 and are never reused.
+// - Each object's model is its own mesh (its triangles of the map mesh, with their vertices);
+//   `frontier_triangles` counts the map's frontier triangles that share a vertex with it: an
+//   object with none is complete (seen all around, as far as the map can tell).
+// - Removed regions: connected regions of the background map's surface triangles whose p_removed
+//   exceeds likely_changed_probability, with at least min_object_area_m2.
+//
+// Frames: world W, metres. Thread safety: an ObjectSegmenter is used by one thread at a time
+// (it keeps the previous objects for the ids); results are plain values.
+#pragma once
+
+#include <cstdint>
+#include <unordered_map>
+#include <vector>
+
+#include "vantage/common/geometry.hpp"
+#include "vantage/mapping/mesh.hpp"
+#include "vantage/object_modeling/change_grid.hpp"
+
+namespace vantage::object_modeling {
+
+struct SegmentationConfig {
+  double likely_changed_probability = 0.6;
+  double min_object_area_m2 = 0.002;  // 20 cm^2 of surface
+  // Throws std::invalid_argument naming the field when a value is out of range.
+  void validate() const;
+};
+
+// A connected region of a mesh: its triangles and what they span.
+struct MeshRegion {
+  std::vector<std::uint32_t> triangles;  // indices into the mesh it was found in
+  Vec3 centroid_m = Vec3::Zero();        // area-weighted
+  Aabb bounds_m{Vec3::Zero(), Vec3::Zero()};
+  double area_m2 = 0.0;
+};
+
+struct ObjectModel {
+  std::uint32_t id = 0;
+  MeshRegion region;
+  mapping::LabeledMesh mesh;           // the object's own surface (the region's triangles)
+  std::size_t frontier_triangles = 0;  // map frontier triangles sharing a vertex with it
+  bool complete() const { return frontier_triangles == 0; }
+};
+
+struct Segmentation {
+  std::vector<std::uint8_t> likely_changed;   // per map mesh triangle: 1 likely changed
+  std::vector<std::int32_t> triangle_object;  // per map mesh triangle: index into objects, -1
+  std::vector<ObjectModel> objects;           // by id
+  std::size_t likely_changed_triangles = 0;
+};
+
+// The connected regions (triangles sharing a vertex) of the triangles with selected[t] != 0,
+// each with at least min_area_m2, in the order of their smallest triangle index.
+std::vector<MeshRegion> connected_regions(const mapping::LabeledMesh& mesh,
+                                          const std::vector<std::uint8_t>& selected,
+                                          double min_area_m2);
+
+// The submesh of `triangles` (their vertices renumbered in order of first use).
+mapping::LabeledMesh submesh(const mapping::LabeledMesh& mesh,
+                             const std::vector<std::uint32_t>& triangles);
+
+// Per triangle of `mesh`: 1 where it is a surface triangle whose channel probability at its
+// centroid exceeds `probability` (added: p_added; else p_removed).
+std::vector<std::uint8_t> likely_changed_triangles(const mapping::LabeledMesh& mesh,
+                                                   const ChangeGridSnapshot& grid,
+                                                   double probability, bool added = true);
+
+class ObjectSegmenter {
+ public:
+  // Throws std::invalid_argument for a bad config.
+  explicit ObjectSegmenter(SegmentationConfig config);
+
+  // Segments the current map mesh with the current change grid (see the file comment).
+  Segmentation segment(const mapping::LabeledMesh& mesh, const ChangeGridSnapshot& grid);
+
+  // The removed regions of the background mesh.
+  std::vector<MeshRegion> removed_regions(const mapping::LabeledMesh& background_mesh,
+                                          const ChangeGridSnapshot& grid) const;
+
+  const SegmentationConfig& config() const { return config_; }
+
+ private:
+  SegmentationConfig config_;
+  // The previous objects' voxels -> id, for stable ids.
+  std::unordered_map<mapping::VoxelIndex, std::uint32_t, mapping::Index3Hash> previous_voxels_;
+  std::uint32_t next_id_ = 1;
+};
+
+}  // namespace vantage::object_modeling

@@ -1,0 +1,245 @@
+#include "vantage/object_modeling/object_segmentation.hpp"
+
+#include <gtest/gtest.h>
+
+#include <sstream>
+
+#include "change_scenes.hpp"
+#include "vantage/mapping/tsdf_map.hpp"
+
+namespace vantage::object_modeling {
+namespace {
+
+// A flat n x n cell grid mesh at z = 0, cells of `cell_m`, two triangles per cell (surface).
+mapping::LabeledMesh flat_mesh(int n, double cell_m) {
+  mapping::LabeledMesh m;
+  for (int j = 0; j <= n; ++j)
+    for (int i = 0; i <= n; ++i)
+      m.vertices_m.emplace_back(static_cast<float>(i * cell_m), static_cast<float>(j * cell_m),
+                                0.0f);
+  auto vid = [&](int i, int j) { return static_cast<std::uint32_t>(j * (n + 1) + i); };
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i < n; ++i) {
+      for (const std::array<std::uint32_t, 3>& t :
+           {std::array<std::uint32_t, 3>{vid(i, j), vid(i + 1, j), vid(i + 1, j + 1)},
+            std::array<std::uint32_t, 3>{vid(i, j), vid(i + 1, j + 1), vid(i, j + 1)}}) {
+        m.triangles.push_back(t);
+        mapping::TriangleInfo info;
+        info.centroid_m = (m.vertices_m[t[0]] + m.vertices_m[t[1]] + m.vertices_m[t[2]]) / 3.0f;
+        info.normal = Eigen::Vector3f::UnitZ();
+        info.area_m2 = static_cast<float>(0.5 * cell_m * cell_m);
+        m.info.push_back(info);
+      }
+    }
+  m.vertex_colors.assign(m.vertices_m.size(), Rgb8{128, 128, 128});
+  return m;
+}
+
+// A change grid (1 cm voxels) whose added channel says "changed" (log-odds 3) over the given
+// rectangles [x0, x1] x [y0, y1] (m) of the z = 0 plane and "not changed" (-3) elsewhere.
+ChangeGridSnapshot grid_with(const std::vector<Aabb>& changed, double size_m) {
+  ChangeGridConfig c;
+  c.voxel_size_m = 0.01;
+  c.bounds_m = {Vec3(-0.1, -0.1, -0.1), Vec3(size_m + 0.1, size_m + 0.1, 0.1)};
+  auto layer = std::make_shared<ChangeLayer>();
+  const int n = static_cast<int>(std::round(size_m / c.voxel_size_m));
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i < n; ++i)
+      for (int k : {-1, 0}) {
+        const mapping::VoxelIndex v{i, j, k};
+        const mapping::BlockIndex b = mapping::block_of_voxel(v);
+        const ChangeBlock* existing = layer->block(b);
+        auto block =
+            existing ? std::make_shared<ChangeBlock>(*existing) : std::make_shared<ChangeBlock>();
+        block->index = b;
+        const Vec3 p((i + 0.5) * 0.01, (j + 0.5) * 0.01, 0.0);
+        bool in = false;
+        for (const Aabb& a : changed)
+          in = in || (p.x() >= a.min_m.x() && p.x() <= a.max_m.x() && p.y() >= a.min_m.y() &&
+                      p.y() <= a.max_m.y());
+        ChangeVoxel& voxel = block->voxels[mapping::local_linear(v)];
+        voxel.added_logodds = in ? 3.0f : -3.0f;
+        voxel.added_frame = 1;
+        layer->put(std::move(block));
+      }
+  return ChangeGridSnapshot(c, std::move(layer), 1);
+}
+
+Aabb rect(double x0, double y0, double x1, double y1) {
+  return {Vec3(x0, y0, -1.0), Vec3(x1, y1, 1.0)};
+}
+
+TEST(ObjectSegmenter, SeparatePatchesAreSeparateObjectsWithTheirOwnMeshes) {
+  const mapping::LabeledMesh mesh = flat_mesh(40, 0.01);  // 40 x 40 cm
+  ObjectSegmenter segmenter({});
+  const Segmentation s = segmenter.segment(
+      mesh, grid_with({rect(0.02, 0.02, 0.12, 0.12), rect(0.25, 0.25, 0.35, 0.30)}, 0.4));
+  ASSERT_EQ(s.objects.size(), 2u);
+  EXPECT_EQ(s.objects[0].id, 1u);
+  EXPECT_EQ(s.objects[1].id, 2u);
+  EXPECT_NEAR(s.objects[0].region.area_m2, 0.01, 0.004);  // 10 x 10 cm, give or take a voxel
+  EXPECT_NEAR(s.objects[0].region.centroid_m.x(), 0.07, 0.01);
+  EXPECT_NEAR(s.objects[1].region.centroid_m.y(), 0.275, 0.01);
+  EXPECT_EQ(s.objects[0].mesh.size(), s.objects[0].region.triangles.size());
+  EXPECT_LT(s.objects[0].mesh.vertices_m.size(), mesh.vertices_m.size());
+  // Every object triangle is likely changed and points back at its object.
+  for (std::size_t o = 0; o < s.objects.size(); ++o)
+    for (std::uint32_t t : s.objects[o].region.triangles) {
+      EXPECT_EQ(s.likely_changed[t], 1);
+      EXPECT_EQ(s.triangle_object[t], static_cast<std::int32_t>(o));
+    }
+  // No frontier in this mesh: both objects are complete.
+  EXPECT_TRUE(s.objects[0].complete());
+}
+
+TEST(ObjectSegmenter, SmallRegionsAreNoise) {
+  const mapping::LabeledMesh mesh = flat_mesh(40, 0.01);
+  ObjectSegmenter segmenter({});
+  const Segmentation s = segmenter.segment(mesh, grid_with({rect(0.1, 0.1, 0.115, 0.115)}, 0.4));
+  EXPECT_GT(s.likely_changed_triangles, 0u);
+  EXPECT_TRUE(s.objects.empty());
+}
+
+TEST(ObjectSegmenter, IdsStayWhileObjectsGrowMergeAndSplit) {
+  const mapping::LabeledMesh mesh = flat_mesh(40, 0.01);
+  ObjectSegmenter segmenter({});
+  auto ids = [](const Segmentation& s) {
+    std::vector<std::uint32_t> out;
+    for (const ObjectModel& o : s.objects) out.push_back(o.id);
+    return out;
+  };
+  // Two objects; the second grows: the ids stay.
+  EXPECT_EQ(
+      ids(segmenter.segment(
+          mesh, grid_with({rect(0.02, 0.02, 0.10, 0.10), rect(0.25, 0.02, 0.30, 0.10)}, 0.4))),
+      (std::vector<std::uint32_t>{1, 2}));
+  EXPECT_EQ(
+      ids(segmenter.segment(
+          mesh, grid_with({rect(0.02, 0.02, 0.10, 0.10), rect(0.22, 0.02, 0.36, 0.14)}, 0.4))),
+      (std::vector<std::uint32_t>{1, 2}));
+  // A bridge joins them: one object, with the id of the one it overlaps most (the larger, 2).
+  const Segmentation merged =
+      segmenter.segment(mesh, grid_with({rect(0.02, 0.02, 0.10, 0.10), rect(0.22, 0.02, 0.36, 0.14),
+                                         rect(0.10, 0.04, 0.22, 0.06)},
+                                        0.4));
+  EXPECT_EQ(ids(merged), (std::vector<std::uint32_t>{2}));
+  // The bridge goes: the larger part keeps 2, the other is new (3); 1 is never reused.
+  const Segmentation split = segmenter.segment(
+      mesh, grid_with({rect(0.02, 0.02, 0.10, 0.10), rect(0.22, 0.02, 0.36, 0.14)}, 0.4));
+  ASSERT_EQ(split.objects.size(), 2u);
+  EXPECT_EQ(ids(split), (std::vector<std::uint32_t>{2, 3}));
+  EXPECT_NEAR(split.objects[0].region.centroid_m.x(), 0.29, 0.01);  // id 2: the larger part
+  // A new object far from the others gets a new id.
+  const Segmentation more =
+      segmenter.segment(mesh, grid_with({rect(0.02, 0.02, 0.10, 0.10), rect(0.22, 0.02, 0.36, 0.14),
+                                         rect(0.1, 0.28, 0.2, 0.38)},
+                                        0.4));
+  EXPECT_EQ(ids(more), (std::vector<std::uint32_t>{2, 3, 4}));
+}
+
+TEST(ObjectSegmenter, FrontierBorderingAnObjectMakesItIncomplete) {
+  mapping::LabeledMesh mesh = flat_mesh(40, 0.01);
+  // The cells of column 11 are frontier: they share vertices with an object over [0.02, 0.11].
+  for (std::size_t t = 0; t < mesh.triangles.size(); ++t)
+    if (std::abs(mesh.info[t].centroid_m.x() - 0.115f) < 0.005f &&
+        mesh.info[t].centroid_m.y() < 0.2f)
+      mesh.info[t].label = mapping::TriangleLabel::kFrontier;
+  ObjectSegmenter segmenter({});
+  const Segmentation s = segmenter.segment(mesh, grid_with({rect(0.02, 0.02, 0.105, 0.12)}, 0.4));
+  ASSERT_EQ(s.objects.size(), 1u);
+  EXPECT_GT(s.objects[0].frontier_triangles, 10u);
+  EXPECT_FALSE(s.objects[0].complete());
+}
+
+std::string describe(const std::vector<MeshRegion>& regions) {
+  std::ostringstream os;
+  for (const MeshRegion& r : regions)
+    os << "[centroid " << r.centroid_m.transpose() << ", " << r.area_m2 << " m^2, "
+       << r.triangles.size() << " triangles] ";
+  return os.str();
+}
+std::string describe(const Segmentation& s) {
+  std::vector<MeshRegion> regions;
+  for (const ObjectModel& o : s.objects) regions.push_back(o.region);
+  return describe(regions);
+}
+
+// The real pipeline on the test room: the box added on the table is found once, where it is.
+TEST(ObjectSegmenter, FindsTheAddedBoxInTheMappedRoom) {
+  const sim::Scene background_scene = testing::room(false, true);
+  const sim::Scene changed = testing::room(true, true);
+  const auto background = testing::background_of(background_scene);
+  mapping::TsdfMap map(testing::grid_config());
+  map.carve_free(mapping::FreeRegion::cube(testing::kSurveyEye, 0.4));
+  ChangeGridConfig gc;
+  gc.voxel_size_m = 0.04;
+  gc.bounds_m = testing::grid_config().bounds_m;
+  ChangeGrid grid(gc);
+  ChangeDetector detector(background, {});
+  std::uint64_t seed = 1;
+  for (const Isometry3& T : testing::survey_poses(testing::room_eyes(), -M_PI, M_PI, 12)) {
+    const DepthFrame f = testing::render(changed, T, /*noise=*/true, seed++);
+    map.integrate(f);
+    grid.integrate(f, detector.detect(f));
+  }
+  const mapping::LabeledMesh mesh = mapping::mesh_whole_map(map.snapshot());
+  ObjectSegmenter segmenter({});
+  const Segmentation s = segmenter.segment(mesh, grid.snapshot());
+  ASSERT_EQ(s.objects.size(), 1u) << describe(s);
+  const MeshRegion& r = s.objects[0].region;
+  EXPECT_LT((r.centroid_m - (testing::kAddedBoxCenter + Vec3(0, 0, 0.02))).norm(), 0.05)
+      << r.centroid_m.transpose();
+  // Its bounds lie around the box (a voxel of slack), not over the table.
+  EXPECT_TRUE((r.bounds_m.min_m.array() >
+               (testing::kAddedBoxCenter - 0.5 * testing::kAddedBoxSize).array() - 0.06)
+                  .all());
+  EXPECT_TRUE((r.bounds_m.max_m.array() <
+               (testing::kAddedBoxCenter + 0.5 * testing::kAddedBoxSize).array() + 0.06)
+                  .all());
+  // The floor box was not removed and nothing else changed.
+  EXPECT_TRUE(segmenter.removed_regions(background->mesh(), grid.snapshot()).empty())
+      << describe(segmenter.removed_regions(background->mesh(), grid.snapshot()));
+}
+
+TEST(ObjectSegmenter, ARemovedBoxIsARemovedRegionNotAnObject) {
+  const sim::Scene background_scene = testing::room(false, true);
+  const sim::Scene changed = testing::room(false, false);
+  const auto background = testing::background_of(background_scene);
+  mapping::TsdfMap map(testing::grid_config());
+  ChangeGridConfig gc;
+  gc.voxel_size_m = 0.04;
+  gc.bounds_m = testing::grid_config().bounds_m;
+  ChangeGrid grid(gc);
+  ChangeDetector detector(background, {});
+  for (const Isometry3& T : testing::survey_poses(testing::room_eyes(), -M_PI, M_PI, 12)) {
+    const DepthFrame f = testing::render(changed, T);
+    map.integrate(f);
+    grid.integrate(f, detector.detect(f));
+  }
+  ObjectSegmenter segmenter({});
+  const Segmentation s =
+      segmenter.segment(mapping::mesh_whole_map(map.snapshot()), grid.snapshot());
+  EXPECT_TRUE(s.objects.empty()) << describe(s);
+  const std::vector<MeshRegion> removed =
+      segmenter.removed_regions(background->mesh(), grid.snapshot());
+  ASSERT_EQ(removed.size(), 1u) << describe(removed);
+  // On the box's surface (its bounds and a voxel), with a good part of its 0.28 m^2.
+  const Vec3 half = 0.5 * testing::kRemovedBoxSize + Vec3::Constant(0.04);
+  EXPECT_TRUE(
+      ((removed[0].centroid_m - testing::kRemovedBoxCenter).cwiseAbs().array() < half.array())
+          .all())
+      << removed[0].centroid_m.transpose();
+  EXPECT_GT(removed[0].area_m2, 0.02);
+}
+
+TEST(SegmentationConfig, RejectsOutOfRangeValues) {
+  SegmentationConfig c;
+  c.likely_changed_probability = 1.0;
+  EXPECT_THROW(ObjectSegmenter{c}, std::invalid_argument);
+  c = {};
+  c.min_object_area_m2 = -1.0;
+  EXPECT_THROW(c.validate(), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace vantage::object_modeling
