@@ -52,13 +52,13 @@ class ChangeGridTest : public ::testing::Test {
 };
 std::shared_ptr<const BackgroundModel> ChangeGridTest::background_;
 
-// Points on the faces of an axis-aligned box (not the bottom), inset from its edges and more
-// than a background voxel (4 cm) above what it stands on: nearer, a change hides in the
-// background map's own uncertainty.
+// Points on the faces of an axis-aligned box (not the bottom), more than a background voxel
+// (4 cm) from its edges and above what it stands on: nearer, a change hides in the background
+// map's own uncertainty and in the detector's silhouette window.
 std::vector<Vec3> box_face_points(const Vec3& center, const Vec3& size) {
   std::vector<Vec3> points;
   const Vec3 h = 0.5 * size;
-  for (double a : {-0.5, 0.0, 0.5})
+  for (double a : {-0.2, 0.0, 0.2})
     for (double b : {0.0, 0.5}) {
       points.push_back(center + Vec3(a * h.x(), b * h.y(), h.z()));   // top
       points.push_back(center + Vec3(a * h.x(), -h.y(), b * h.z()));  // -y face

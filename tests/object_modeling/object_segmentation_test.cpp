@@ -197,8 +197,9 @@ TEST(ObjectSegmenter, FindsTheAddedBoxInTheMappedRoom) {
                (testing::kAddedBoxCenter + 0.5 * testing::kAddedBoxSize).array() + 0.06)
                   .all());
   // The floor box was not removed and nothing else changed.
-  EXPECT_TRUE(segmenter.removed_regions(background->mesh(), grid.snapshot()).empty())
-      << describe(segmenter.removed_regions(background->mesh(), grid.snapshot()));
+  const mapping::MapSnapshot current = map.snapshot();
+  const auto removed = segmenter.removed_regions(background->mesh(), grid.snapshot(), current);
+  EXPECT_TRUE(removed.empty()) << describe(removed);
 }
 
 TEST(ObjectSegmenter, ARemovedBoxIsARemovedRegionNotAnObject) {
@@ -221,7 +222,7 @@ TEST(ObjectSegmenter, ARemovedBoxIsARemovedRegionNotAnObject) {
       segmenter.segment(mapping::mesh_whole_map(map.snapshot()), grid.snapshot());
   EXPECT_TRUE(s.objects.empty()) << describe(s);
   const std::vector<MeshRegion> removed =
-      segmenter.removed_regions(background->mesh(), grid.snapshot());
+      segmenter.removed_regions(background->mesh(), grid.snapshot(), map.snapshot());
   ASSERT_EQ(removed.size(), 1u) << describe(removed);
   // On the box's surface (its bounds and a voxel), with a good part of its 0.28 m^2.
   const Vec3 half = 0.5 * testing::kRemovedBoxSize + Vec3::Constant(0.04);

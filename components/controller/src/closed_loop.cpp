@@ -9,6 +9,7 @@
 
 #include "vantage/execution/execution.hpp"
 #include "vantage/mapping/completeness.hpp"
+#include "vantage/mapping/map_file.hpp"
 #include "vantage/mapping/mapping_component.hpp"
 #include "vantage/robot/free_flyer.hpp"
 #include "vantage/runtime/graph.hpp"
@@ -282,6 +283,20 @@ RunOutcome run_closed_loop(const RunConfig& config, const ProgressCallback& prog
   mc.map = map_config;
   mc.initial_free = setup.initial_free;
 
+  // Object modeling: the background map, checked against this run's map, made renderable.
+  std::shared_ptr<const object_modeling::BackgroundModel> background;
+  object_modeling::ObjectModelingComponentConfig omc = config.object_modeling.component;
+  if (config.object_modeling.enabled()) {
+    const auto& path = config.object_modeling.background_map;
+    mapping::MapSnapshot loaded = mapping::read_map_file(path);
+    mapping::check_map_matches(path, loaded, map_config);
+    background = std::make_shared<const object_modeling::BackgroundModel>(std::move(loaded));
+    omc.detection.noise = {config.noise.sigma_base_m, config.noise.sigma_quadratic_per_m2,
+                           config.noise.sigma_offset_m};
+    omc.grid.voxel_size_m = map_config.voxel_size_m;
+    omc.grid.bounds_m = scene.bounds;
+  }
+
 #ifdef VANTAGE_WITH_DDS
   // DDS starts before anything runs, so a profile that cannot start is an error up front.
   std::unique_ptr<telemetry::TelemetryHub> hub;
@@ -307,6 +322,14 @@ RunOutcome run_closed_loop(const RunConfig& config, const ProgressCallback& prog
   auto& monitor =
       b.add<MonitorComponent>("monitor", runtime::ScheduleConfig{.modeled_duration_s = 0.0}, config,
                               truth, robot, progress, wall_start, std::move(sink));
+  object_modeling::ObjectModelingComponent* objects = nullptr;
+  if (background) {
+    objects = &b.add<object_modeling::ObjectModelingComponent>(
+        "object_modeling", runtime::ScheduleConfig{.modeled_duration_s = 0.0}, background, omc);
+    b.connect("camera.frames", "object_modeling.frames",
+              {.capacity = 2, .policy = runtime::OverflowPolicy::kDropOldest});
+    b.connect("mapping.snapshot", "object_modeling.map");
+  }
   b.connect("execution.state", "camera.robot");
   b.connect("camera.frames", "mapping.frames",
             {.capacity = 2, .policy = runtime::OverflowPolicy::kDropOldest});
@@ -411,6 +434,25 @@ RunOutcome run_closed_loop(const RunConfig& config, const ProgressCallback& prog
       m.terminated_because = runtime::to_string(result.status);
     }
     out.series = monitor.series();
+    if (objects) {
+      m.object_modeling = true;
+      out.objects = objects->latest();
+      out.objects_map_mesh = objects->mesh();
+      out.triangle_object = objects->triangle_object();
+      out.removed_regions = objects->removed_regions();
+      std::vector<std::uint32_t> removed_triangles;
+      for (const object_modeling::MeshRegion& r : out.removed_regions)
+        removed_triangles.insert(removed_triangles.end(), r.triangles.begin(), r.triangles.end());
+      out.removed_mesh = object_modeling::submesh(objects->background().mesh(), removed_triangles);
+      m.objects_found = out.objects ? out.objects->objects.size() : 0;
+      m.removed_regions = out.removed_regions.size();
+      m.likely_changed_triangles = out.objects ? out.objects->likely_changed_triangles : 0;
+      const object_modeling::ObjectModelingStats& st = objects->stats();
+      const double frames = std::max<double>(1.0, static_cast<double>(st.frames));
+      m.change_detection_ms = 1e3 * st.total_detect_s / frames;
+      m.change_fusion_ms = 1e3 * st.total_fuse_s / frames;
+      m.segmentation_ms = 1e3 * st.total_segment_s / frames;
+    }
   };
   if (config.executor == ExecutorKind::kStepped) {
     runtime::SteppedExecutor executor(

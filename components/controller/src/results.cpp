@@ -11,6 +11,7 @@
 #include "vantage/common/file_io.hpp"
 #include "vantage/common/ray_caster.hpp"
 #include "vantage/mapping/map_file.hpp"
+#include "vantage/object_modeling/object_segmentation.hpp"
 
 namespace vantage::controller {
 
@@ -73,49 +74,59 @@ std::vector<MetricField> metric_fields(const Metrics& m) {
     return MetricField{key, std::to_string(v), false};
   };
   auto t = [](const char* key, const std::string& v) { return MetricField{key, v, true}; };
-  return {t("config", m.config),
-          t("scene", m.scene),
-          t("valuation", m.valuation),
-          t("executor", m.executor),
-          u("seed", m.seed),
-          u("iterations", m.iterations),
-          n("runtime_virtual_s", m.runtime_virtual_s),
-          n("runtime_wall_s", m.runtime_wall_s),
-          n("distance_traveled_m", m.distance_traveled_m),
-          n("distance_traveled_me", m.distance_traveled_me),
-          u("view_targets", m.view_targets),
-          u("updates", m.updates),
-          u("plans_tried", m.plans_tried),
-          u("plans_succeeded", m.plans_succeeded),
-          u("plans_via_path", m.plans_via_path),
-          u("paths_gave_up", m.paths_gave_up),
-          u("paths_not_found", m.paths_not_found),
-          n("planning_success_rate", m.planning_success_rate),
-          n("avg_update_time_s", m.avg_update_time_s),
-          n("p99_update_time_s", m.p99_update_time_s),
-          n("surface_coverage", m.surface_coverage),
-          n("free_space_completeness", m.free_space_completeness),
-          u("frontier_triangles_remaining", m.frontier_triangles_remaining),
-          u("surface_triangles", m.surface_triangles),
-          u("rejected_reachability", m.rejected_reachability),
-          u("rejected_collision", m.rejected_collision),
-          u("rejected_visibility", m.rejected_visibility),
-          u("rejected_measurability", m.rejected_measurability),
-          u("targets_seen", m.targets_seen),
-          u("targets_unmeasurable", m.targets_unmeasurable),
-          u("look_from_here_fallbacks", m.look_from_here_fallbacks),
-          u("returns_to_start", m.returns_to_start),
-          u("targets_in_queued_view", m.targets_in_queued_view),
-          u("view_targets_after_bounds_frontier", m.view_targets_after_bounds_frontier),
-          u("valuation_evaluations", m.valuation_evaluations),
-          u("valuation_candidates", m.valuation_candidates),
-          u("valuation_candidates_scored", m.valuation_candidates_scored),
-          t("robot", m.robot),
-          n("robot_observable_fraction", m.robot_observable_fraction),
-          n("max_camera_tracking_error_m", m.max_camera_tracking_error_m),
-          u("collisions", m.collisions),
-          u("self_filtered_pixels", m.self_filtered_pixels),
-          t("terminated_because", m.terminated_because)};
+  std::vector<MetricField> fields = {
+      t("config", m.config),
+      t("scene", m.scene),
+      t("valuation", m.valuation),
+      t("executor", m.executor),
+      u("seed", m.seed),
+      u("iterations", m.iterations),
+      n("runtime_virtual_s", m.runtime_virtual_s),
+      n("runtime_wall_s", m.runtime_wall_s),
+      n("distance_traveled_m", m.distance_traveled_m),
+      n("distance_traveled_me", m.distance_traveled_me),
+      u("view_targets", m.view_targets),
+      u("updates", m.updates),
+      u("plans_tried", m.plans_tried),
+      u("plans_succeeded", m.plans_succeeded),
+      u("plans_via_path", m.plans_via_path),
+      u("paths_gave_up", m.paths_gave_up),
+      u("paths_not_found", m.paths_not_found),
+      n("planning_success_rate", m.planning_success_rate),
+      n("avg_update_time_s", m.avg_update_time_s),
+      n("p99_update_time_s", m.p99_update_time_s),
+      n("surface_coverage", m.surface_coverage),
+      n("free_space_completeness", m.free_space_completeness),
+      u("frontier_triangles_remaining", m.frontier_triangles_remaining),
+      u("surface_triangles", m.surface_triangles),
+      u("rejected_reachability", m.rejected_reachability),
+      u("rejected_collision", m.rejected_collision),
+      u("rejected_visibility", m.rejected_visibility),
+      u("rejected_measurability", m.rejected_measurability),
+      u("targets_seen", m.targets_seen),
+      u("targets_unmeasurable", m.targets_unmeasurable),
+      u("look_from_here_fallbacks", m.look_from_here_fallbacks),
+      u("returns_to_start", m.returns_to_start),
+      u("targets_in_queued_view", m.targets_in_queued_view),
+      u("view_targets_after_bounds_frontier", m.view_targets_after_bounds_frontier),
+      u("valuation_evaluations", m.valuation_evaluations),
+      u("valuation_candidates", m.valuation_candidates),
+      u("valuation_candidates_scored", m.valuation_candidates_scored),
+      t("robot", m.robot),
+      n("robot_observable_fraction", m.robot_observable_fraction),
+      n("max_camera_tracking_error_m", m.max_camera_tracking_error_m),
+      u("collisions", m.collisions),
+      u("self_filtered_pixels", m.self_filtered_pixels)};
+  if (m.object_modeling) {
+    for (MetricField f :
+         {u("objects_found", m.objects_found), u("removed_regions", m.removed_regions),
+          u("likely_changed_triangles", m.likely_changed_triangles),
+          n("change_detection_ms", m.change_detection_ms),
+          n("change_fusion_ms", m.change_fusion_ms), n("segmentation_ms", m.segmentation_ms)})
+      fields.push_back(std::move(f));
+  }
+  fields.push_back(t("terminated_because", m.terminated_because));
+  return fields;
 }
 
 std::string metrics_json(const Metrics& m) {
@@ -303,6 +314,57 @@ std::string unobserved_ply(const std::vector<sim::SurfaceSample>& samples) {
   return out;
 }
 
+namespace {
+
+std::string objects_json(const RunOutcome& outcome) {
+  std::ostringstream os;
+  auto vec = [](const Vec3& v) {
+    std::ostringstream o;  // (not "[" + ...: GCC 12 warns falsely on it, -Wrestrict)
+    o << '[' << num(v.x()) << ", " << num(v.y()) << ", " << num(v.z()) << ']';
+    return o.str();
+  };
+  os << "{\n  \"objects\": [";
+  const auto& objects = outcome.objects->objects;
+  for (std::size_t i = 0; i < objects.size(); ++i) {
+    const object_modeling::ObjectModel& o = objects[i];
+    const object_modeling::MeshRegion& r = o.region;
+    os << (i ? "," : "") << "\n    {\"id\": " << o.id << ", \"centroid_m\": " << vec(r.centroid_m)
+       << ", \"bounds_min_m\": " << vec(r.bounds_m.min_m)
+       << ", \"bounds_max_m\": " << vec(r.bounds_m.max_m) << ", \"area_m2\": " << num(r.area_m2)
+       << ", \"triangles\": " << r.triangles.size()
+       << ", \"frontier_triangles\": " << o.frontier_triangles
+       << ", \"complete\": " << (o.complete() ? "true" : "false")
+       << ", \"mesh\": " << json_string("objects/object_" + std::to_string(o.id) + ".ply") << "}";
+  }
+  os << (objects.empty() ? "" : "\n  ") << "],\n  \"removed_regions\": [";
+  for (std::size_t i = 0; i < outcome.removed_regions.size(); ++i) {
+    const object_modeling::MeshRegion& r = outcome.removed_regions[i];
+    os << (i ? "," : "") << "\n    {\"centroid_m\": " << vec(r.centroid_m)
+       << ", \"bounds_min_m\": " << vec(r.bounds_m.min_m)
+       << ", \"bounds_max_m\": " << vec(r.bounds_m.max_m) << ", \"area_m2\": " << num(r.area_m2)
+       << "}";
+  }
+  os << (outcome.removed_regions.empty() ? "" : "\n  ") << "]\n}\n";
+  return os.str();
+}
+
+// objects/object_<id>.ply, background.ply (the segmented map without the objects), removed.ply
+// and objects.json.
+void write_object_results(const std::filesystem::path& dir, const RunOutcome& outcome) {
+  std::filesystem::create_directories(dir / "objects");
+  for (const object_modeling::ObjectModel& o : outcome.objects->objects)
+    mapping::write_ply(dir / "objects" / ("object_" + std::to_string(o.id) + ".ply"), o.mesh);
+  std::vector<std::uint32_t> background;
+  for (std::size_t t = 0; t < outcome.triangle_object.size(); ++t)
+    if (outcome.triangle_object[t] < 0) background.push_back(static_cast<std::uint32_t>(t));
+  mapping::write_ply(dir / "background.ply",
+                     object_modeling::submesh(outcome.objects_map_mesh, background));
+  mapping::write_ply(dir / "removed.ply", outcome.removed_mesh);
+  write_file_atomically(dir / "objects.json", objects_json(outcome));
+}
+
+}  // namespace
+
 void write_results(const std::filesystem::path& dir, const RunOutcome& outcome) {
   std::filesystem::create_directories(dir);
   write_file_atomically(dir / "series.csv", series_csv(outcome.series));
@@ -311,6 +373,7 @@ void write_results(const std::filesystem::path& dir, const RunOutcome& outcome) 
   if (outcome.final_map) mapping::write_map_file(dir / mapping::kMapFileName, *outcome.final_map);
   write_file_atomically(dir / "unobserved.ply", unobserved_ply(outcome.unobserved_samples));
   write_map_render(dir / "render.png", outcome.final_mesh, outcome.bounds);
+  if (outcome.objects) write_object_results(dir, outcome);
   write_file_atomically(dir / "completeness.svg",
                         completeness_svg(outcome.series, outcome.metrics.config + " (" +
                                                              outcome.metrics.valuation + ")"));

@@ -69,6 +69,36 @@ void read_arm(YamlReader& r, ArmRunConfig& a) {
   r.finish();
 }
 
+void read_object_modeling(YamlReader& r, ObjectModelingRunConfig& o) {
+  std::string background;
+  r.read("background_map", background);
+  if (!background.empty()) o.background_map = r.resolve_path(background);
+  // A probability strictly inside (above, 1).
+  auto read_probability = [&](const char* key, double& value, double above = 0.0) {
+    const std::string expected =
+        above > 0.0 ? "a probability in (0.5, 1)" : "a probability in (0, 1)";
+    if (r.read(key, value, Range{above, 1.0, true}) && value >= 1.0) r.fail(key, expected);
+  };
+  object_modeling::ChangeDetectionConfig& d = o.component.detection;
+  r.read("surface_sigma_voxels", d.surface_sigma_voxels, Range::non_negative());
+  r.read("min_cos", d.min_cos, Range{0.0, 1.0, true});
+  read_probability("prior_added", d.prior_added);
+  read_probability("prior_removed", d.prior_removed);
+  if (d.prior_added + d.prior_removed >= 1.0)
+    r.fail("prior_removed", "a prior whose sum with prior_added is below 1");
+  r.read("pixel_stride", d.pixel_stride, Range{1, 16});
+  r.read("silhouette_tolerance_voxels", d.silhouette_tolerance_voxels, Range{0.0, 8.0});
+  r.read("same_sigmas", d.same_sigmas, Range::positive());
+  object_modeling::ChangeGridConfig& g = o.component.grid;
+  r.read("band_sigmas", g.band_sigmas, Range::positive());
+  read_probability("max_frame_probability", g.max_frame_probability, 0.5);
+  r.read("max_logodds", g.max_logodds, Range::positive());
+  object_modeling::SegmentationConfig& s = o.component.segmentation;
+  read_probability("likely_changed_probability", s.likely_changed_probability);
+  r.read("min_object_area_m2", s.min_object_area_m2, Range::non_negative());
+  r.finish();
+}
+
 }  // namespace
 
 RunConfig load_run_config(const std::filesystem::path& file,
@@ -122,6 +152,7 @@ RunConfig load_run_config(const std::filesystem::path& file,
   if (auto cam = r.optional_child("camera")) read_camera(*cam, c.camera, c.noise);
   if (auto vs = r.optional_child("view_selection")) c.view_selection.read(*vs);
   if (auto vo = r.optional_child("valuation_options")) c.valuation_options.read(*vo);
+  if (auto om = r.optional_child("object_modeling")) read_object_modeling(*om, c.object_modeling);
   if (auto t = r.optional_child("timing")) read_timing(*t, c.timing);
   if (auto l = r.optional_child("limits")) read_limits(*l, c.limits);
   if (auto o = r.optional_child("output")) read_output(*o, c.output);

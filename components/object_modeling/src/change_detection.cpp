@@ -146,10 +146,10 @@ const ChangeImage& ChangeDetector::detect(const DepthFrame& frame) {
     }
   int w = 0;
   if (!depths.empty()) {
-    std::nth_element(depths.begin(), depths.begin() + depths.size() / 2, depths.end());
-    const double z_median = depths[depths.size() / 2];
+    const auto median = depths.begin() + depths.size() / 2;
+    std::nth_element(depths.begin(), median, depths.end());
     w = std::clamp(static_cast<int>(std::lround(K_s.fx_px * config_.silhouette_tolerance_voxels *
-                                                background_->voxel_size_m() / z_median)),
+                                                background_->voxel_size_m() / *median)),
                    0, 8);
   }
   // Window minimum and maximum of the background's z-depth over surface hits (+inf / -inf

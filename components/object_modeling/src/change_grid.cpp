@@ -42,10 +42,19 @@ std::optional<double> ChangeGridSnapshot::interpolate(const Vec3& p_W, Channel c
   const Vec3 f = g - base;
   const VoxelIndex v0{static_cast<std::int32_t>(base.x()), static_cast<std::int32_t>(base.y()),
                       static_cast<std::int32_t>(base.z())};
+  // Mostly the 8 voxels lie in one block: one table lookup then.
+  const BlockIndex b0 = mapping::block_of_voxel(v0);
+  const int lx = v0.x - mapping::kBlockSide * b0.x, ly = v0.y - mapping::kBlockSide * b0.y,
+            lz = v0.z - mapping::kBlockSide * b0.z;
+  const bool one_block =
+      lx < mapping::kBlockSide - 1 && ly < mapping::kBlockSide - 1 && lz < mapping::kBlockSide - 1;
+  const ChangeBlock* block = one_block ? layer_->block(b0) : nullptr;
+  if (one_block && !block) return std::nullopt;
   double sum = 0.0, weight = 0.0;
   for (int c = 0; c < 8; ++c) {
     const int dx = c & 1, dy = (c >> 1) & 1, dz = (c >> 2) & 1;
-    const ChangeVoxel* vox = voxel(v0 + VoxelIndex{dx, dy, dz});
+    const ChangeVoxel* vox =
+        one_block ? &block->at(lx + dx, ly + dy, lz + dz) : voxel(v0 + VoxelIndex{dx, dy, dz});
     if (!vox) continue;
     const auto [logodds, frame] = channel(*vox);
     if (frame == 0) continue;
@@ -184,6 +193,13 @@ ChangeIntegrationStats ChangeGrid::integrate(const DepthFrame& frame, const Chan
     for (int i = 0; i < image.width; ++i) {
       const std::size_t k = image.index(i, j);
       if (image.kind[k] != PixelChange::kEvidence) continue;
+      // Voxels are found by walking rays; a voxel spans `footprint` evaluated pixels at this
+      // depth, so rays every footprint / 1.5 pixels meet every voxel of the band. (Each voxel
+      // then takes the evidence of the pixel it projects to, whichever ray found it.)
+      const double footprint =
+          K.fx_px * vs / (s * std::min<double>(image.measured_z_m[k], image.background_z_m[k]));
+      const int ray_step = std::clamp(static_cast<int>(footprint / 1.5), 1, 8);
+      if (i % ray_step != 0 || j % ray_step != 0) continue;
       const Vec3 d_C((s * i - K.cx_px) / K.fx_px, (s * j - K.cy_px) / K.fy_px, 1.0);
       const double ray_per_z = d_C.norm();
       const Vec3 d_W = R_W_C * d_C;  // a point at z-depth z lies at origin + z * d_W

@@ -200,12 +200,17 @@ Segmentation ObjectSegmenter::segment(const mapping::LabeledMesh& mesh,
 }
 
 std::vector<MeshRegion> ObjectSegmenter::removed_regions(
-    const mapping::LabeledMesh& background_mesh, const ChangeGridSnapshot& grid) const {
-  return connected_regions(
-      background_mesh,
-      likely_changed_triangles(background_mesh, grid, config_.likely_changed_probability,
-                               /*added=*/false),
-      config_.min_object_area_m2);
+    const mapping::LabeledMesh& background_mesh, const ChangeGridSnapshot& grid,
+    const mapping::MapSnapshot& current_map) const {
+  std::vector<std::uint8_t> removed = likely_changed_triangles(
+      background_mesh, grid, config_.likely_changed_probability, /*added=*/false);
+  const double voxel = current_map.voxel_size_m();
+  for (std::size_t t = 0; t < removed.size(); ++t) {
+    if (!removed[t]) continue;
+    const auto sdf = current_map.sdf_at(background_mesh.info[t].centroid_m.cast<double>());
+    removed[t] = sdf && *sdf > voxel;
+  }
+  return connected_regions(background_mesh, removed, config_.min_object_area_m2);
 }
 
 }  // namespace vantage::object_modeling

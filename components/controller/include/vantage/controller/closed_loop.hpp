@@ -18,6 +18,7 @@
 #include "vantage/controller/run_config.hpp"
 #include "vantage/mapping/map_snapshot.hpp"
 #include "vantage/mapping/mesh.hpp"
+#include "vantage/object_modeling/object_modeling_component.hpp"
 #include "vantage/robot/robot_model.hpp"
 #include "vantage/runtime/run_result.hpp"
 #include "vantage/sim/ground_truth.hpp"
@@ -93,6 +94,15 @@ struct Metrics {
   double max_camera_tracking_error_m = 0.0;
   std::uint64_t collisions = 0;
   std::uint64_t self_filtered_pixels = 0;
+  // Object modeling runs (object_modeling.background_map): objects found and removed regions at
+  // the end; the component's mean cost per frame (wall, ms).
+  bool object_modeling = false;
+  std::uint64_t objects_found = 0;
+  std::uint64_t removed_regions = 0;
+  std::uint64_t likely_changed_triangles = 0;
+  double change_detection_ms = 0.0;
+  double change_fusion_ms = 0.0;
+  double segmentation_ms = 0.0;
 };
 
 struct RunOutcome {
@@ -108,6 +118,14 @@ struct RunOutcome {
   // The observable ground-truth samples the final map has not observed (what surface coverage
   // misses; unobserved.ply): where to look when a run ends short of full coverage.
   std::vector<sim::SurfaceSample> unobserved_samples;
+  // Runs with object modeling: what it knew at the end (null otherwise), the map mesh it
+  // segmented with each triangle's object (index into objects->objects, -1: background), and
+  // the background map's surface seen to be gone, with the background mesh it lies on.
+  object_modeling::ObjectSnapshotPtr objects;
+  mapping::LabeledMesh objects_map_mesh;
+  std::vector<std::int32_t> triangle_object;
+  std::vector<object_modeling::MeshRegion> removed_regions;
+  mapping::LabeledMesh removed_mesh;  // the removed regions' triangles of the background mesh
 };
 
 using ProgressCallback = std::function<void(const SeriesRow&)>;

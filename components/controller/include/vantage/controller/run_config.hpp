@@ -11,6 +11,7 @@
 
 #include "vantage/common/camera.hpp"
 #include "vantage/mapping/map_config.hpp"
+#include "vantage/object_modeling/object_modeling_component.hpp"
 #include "vantage/sim/arm_plant.hpp"
 #include "vantage/sim/depth_camera.hpp"
 #include "vantage/telemetry/telemetry_config.hpp"
@@ -63,6 +64,14 @@ struct ArmRunConfig {
   int observable_max_configurations = 20000;
 };
 
+// object_modeling.*: change detection against a background map and object segmentation (paper
+// §7.3); on when background_map is given. The detector's depth noise model is the camera's.
+struct ObjectModelingRunConfig {
+  std::filesystem::path background_map;  // a map.vmap of an earlier run (relative to the file)
+  object_modeling::ObjectModelingComponentConfig component;
+  bool enabled() const { return !background_map.empty(); }
+};
+
 struct RunConfig {
   std::filesystem::path file;        // the config file it came from
   std::string name;                  // file stem, e.g. simenv1_free_flyer
@@ -79,6 +88,7 @@ struct RunConfig {
   CameraIntrinsics camera;
   sim::NoiseConfig noise;
   view_selection::ViewSelectionConfig view_selection;
+  ObjectModelingRunConfig object_modeling;
   TimingConfig timing;
   LimitsConfig limits;
   OutputConfig output;

@@ -12,8 +12,10 @@
 // pixel, but at least half a voxel diagonal, so that every surface crossing has a voxel
 // updated); once per frame whatever the number of pixels that see it. Per-frame probabilities
 // are clamped to [1 - max_frame_probability, max_frame_probability] and the sums to
-// +-max_logodds, so one frame cannot overturn an established belief. Work per frame is
-// proportional to the pixels evaluated, not to the video's length.
+// +-max_logodds, so one frame cannot overturn an established belief. Voxels are found by walking
+// the band along rays spaced 2/3 of a voxel apart at their depth (not every evaluated pixel's:
+// many see the same voxel). Work per frame is proportional to the pixels evaluated, not to the
+// video's length.
 //
 // Frames: world W (metres), the grid of voxel size voxel_size_m with voxel (i, j, k) centred at
 // ((i, j, k) + 0.5) * voxel_size_m, like the map. Thread safety: integrate() and the queries
