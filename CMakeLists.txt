@@ -50,6 +50,7 @@ else()
   find_package(Simbody 3.7 REQUIRED)
   find_package(CLI11 REQUIRED)
   find_package(urdfdom REQUIRED)  # URDF arms (components/robot)
+  find_package(CHOLMOD REQUIRED)  # geodesic distances (components/object_modeling); cmake/FindCHOLMOD.cmake
   if(NOT VANTAGE_CONCURRENCY_TESTS_ONLY AND (VANTAGE_BUILD_TESTS OR VANTAGE_BUILD_PERF))
     find_package(orocos_kdl REQUIRED)  # the arms' kinematics reference (tests/robot, perf/)
   endif()

@@ -49,3 +49,11 @@ if(NOT VANTAGE_CONCURRENCY_TESTS_ONLY)
   target_include_directories(bench_robot SYSTEM PRIVATE ${orocos_kdl_INCLUDE_DIRS})
   target_compile_definitions(bench_robot PRIVATE VANTAGE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endif()
+
+# Object modeling: geodesic distances on the SIMENV2 map mesh at 2 cm from the moved objects'
+# surface triangles, the heat method (CHOLMOD) vs Dijkstra over mesh edges on the same mesh.
+if(NOT VANTAGE_CONCURRENCY_TESTS_ONLY)
+  vantage_add_executable(bench_object_modeling SOURCES bench_object_modeling.cpp
+                         DEPS vantage::object_modeling vantage::sim benchmark::benchmark)
+  target_compile_definitions(bench_object_modeling PRIVATE VANTAGE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+endif()
