@@ -12,18 +12,22 @@
 // triangles whose centroid lies inside a moved object (pillar_left, pillar_right, beam, ball)
 // inflated by kSourceInflation_m. All frames are rendered and meshes built before any timing.
 // Measured (wall clock, medians; the machine is shared and noisy, compare as ratios):
-// - cold: HeatGeodesics::clear_cache() then compute (max_distance_m = 1.0, and unrestricted);
+// - cold: HeatGeodesics::clear_cache() then compute (max_distance_m = kMaxDistance_m, the
+//   shipped object_modeling.geodesic_max_distance_m, and unrestricted);
 // - update after one more frame: compute on each extra frame's mesh with the caches of the
-//   previous mesh (max_distance_m = 1.0: geodesic_update_ms; and unrestricted);
+//   previous mesh (kMaxDistance_m: geodesic_update_ms; and unrestricted);
 // - same mesh again (factors reused), and after moving a few vertices (same pattern: numeric
 //   refactorization only);
 // - the same updates with the two factorizations one after the other (parallel_factorization
 //   off), and with max_distance_m 0.05, 0.25 and 0.5 (the cost against the domain's size);
 // - Dijkstra on the same meshes and sources, with the same cut-off.
-// dijkstra_over_heat_time_ratio = Dijkstra within 1 m / geodesic_update_ms, on the same meshes.
-// Accuracy on the real mesh (no exact distances there): heat / Dijkstra per vertex within 1 m
-// (Dijkstra overestimates, so below 1 is expected), and the §7.3 score (frontier triangles
-// within 3 cm) by each.
+// dijkstra_over_heat_time_ratio = Dijkstra within kMaxDistance_m / geodesic_update_ms, on the
+// same meshes. Accuracy on the real mesh (no exact distances there): heat / Dijkstra per vertex
+// within kMaxDistance_m (Dijkstra overestimates, so below 1 is expected), and the §7.3 score
+// (frontier triangles within 3 cm) by each.
+// Change detection: kFrames SIMENV2 frames (640 x 480) against a 2 cm SIMENV0 background map made
+// from the same sweep; ChangeDetector::detect and ChangeGrid::integrate per frame
+// (change_detection_ms: both, the component's cost per frame before segmentation).
 // `--supernodal` runs every heat-method measurement with CHOLMOD's supernodal factorization.
 // Ends with the `summary: <key> = <value>` lines.
 #include <benchmark/benchmark.h>
@@ -40,6 +44,8 @@
 #include "bench_util.hpp"
 #include "vantage/mapping/mesh.hpp"
 #include "vantage/mapping/tsdf_map.hpp"
+#include "vantage/object_modeling/change_detection.hpp"
+#include "vantage/object_modeling/change_grid.hpp"
 #include "vantage/object_modeling/geodesic.hpp"
 #include "vantage/sim/depth_camera.hpp"
 #include "vantage/sim/scene.hpp"
@@ -55,7 +61,8 @@ namespace om = object_modeling;
 constexpr int kFrames = 24;                  // the map before the timed updates
 constexpr int kExtraFrames = 9;              // one more frame each: the update samples
 constexpr double kSourceInflation_m = 0.03;  // 1.5 voxels: the mesh lies within a voxel
-constexpr double kMaxDistance_m = 1.0;
+// The shipped range of view selection's D_m (object_modeling.geodesic_max_distance_m).
+constexpr double kMaxDistance_m = 0.5;
 constexpr int kRepeats = 5;  // repetitions of the cold / warm measurements
 
 std::vector<DepthFrame> record_frames(const sim::Scene& scene, int count, double phase) {
@@ -260,7 +267,8 @@ void print_summary() {
   }
 
   // One more frame each: the realistic update. Also how much of the domain (the vertices within
-  // 1 m) the frame changed: the share of its vertex positions not in the previous mesh's domain.
+  // the cap) the frame changed: the share of its vertex positions not in the previous mesh's
+  // domain.
   Timing update_restricted, update_full;
   std::vector<double> dijkstra_restricted_ms, dijkstra_full_ms, domain_changed;
   std::size_t analyses = 0, reused = 0;
@@ -360,16 +368,16 @@ void print_summary() {
               frontier_within(h), frontier_within(d));
 
   std::printf("\n%-40s %9s\n", "heat method (median ms)", "total");
-  cold_restricted.print("cold, max 1 m");
+  cold_restricted.print("cold, restricted");
   cold_full.print("cold, unrestricted");
-  update_restricted.print("one more frame, max 1 m");
+  update_restricted.print("one more frame, restricted");
   update_full.print("one more frame, unrestricted");
-  update_serial.print("one more frame, max 1 m, serial factors");
-  same_restricted.print("same mesh again, max 1 m");
-  moved_restricted.print("10 vertices moved 1 mm, max 1 m");
+  update_serial.print("one more frame, restricted, serial factors");
+  same_restricted.print("same mesh again, restricted");
+  moved_restricted.print("10 vertices moved 1 mm, restricted");
   std::printf(
-      "one more frame, max 1 m: %zu symbolic analyses, %zu reused factors in %zu updates; the "
-      "frame changed %.1f %% (median; %.1f .. %.1f) of the vertices within 1 m\n",
+      "one more frame, restricted: %zu symbolic analyses, %zu reused factors in %zu updates; the "
+      "frame changed %.1f %% (median; %.1f .. %.1f) of the vertices within max_distance\n",
       analyses, reused, f.extra.size(), median(domain_changed),
       *std::min_element(domain_changed.begin(), domain_changed.end()),
       *std::max_element(domain_changed.begin(), domain_changed.end()));
@@ -377,12 +385,13 @@ void print_summary() {
     std::printf("one more frame, max %.2f m: %.2f ms (%zu vertices solved)\n", cap, median(t.first),
                 t.second);
   }
-  std::printf("dijkstra: %.2f ms within 1 m, %.2f ms unrestricted\n",
+  std::printf("dijkstra: %.2f ms within max_distance, %.2f ms unrestricted\n",
               median(dijkstra_restricted_ms), median(dijkstra_full_ms));
 
   std::printf("summary: geodesic_vertices = %zu\n", s.mesh.vertices_m.size());
   std::printf("summary: geodesic_triangles = %zu\n", s.mesh.size());
-  std::printf("summary: geodesic_domain_vertices_1m = %zu\n", restricted_stats.solved_vertices);
+  std::printf("summary: geodesic_max_distance_m = %.2f\n", kMaxDistance_m);
+  std::printf("summary: geodesic_domain_vertices = %zu\n", restricted_stats.solved_vertices);
   std::printf("summary: geodesic_update_ms = %.3f\n", median(update_restricted.total));
   std::printf("summary: geodesic_update_unrestricted_ms = %.3f\n", median(update_full.total));
   std::printf("summary: geodesic_cold_ms = %.3f\n", median(cold_restricted.total));
@@ -393,6 +402,44 @@ void print_summary() {
   std::printf("summary: dijkstra_over_heat_time_ratio = %.3f\n",
               median(dijkstra_restricted_ms) / median(update_restricted.total));
   std::printf("summary: heat_over_dijkstra_distance_median = %.3f\n", ratio[ratio.size() / 2]);
+
+  // Change detection: SIMENV2 frames (640 x 480) against a SIMENV0 background map at 2 cm,
+  // detection and fusion per frame, as the object modeling component runs them.
+  const sim::Scene background_scene =
+      sim::load_scene(perf::source_file("config/scenes/simenv0.yaml"));
+  mapping::MapConfig config;
+  config.voxel_size_m = 0.02;
+  config.truncation_voxels = 2;
+  config.bounds_m = background_scene.bounds;
+  config.threads = 2;
+  mapping::TsdfMap background_map(config);
+  background_map.carve_free(
+      mapping::FreeRegion::cube(background_scene.start_pose.translation(), 0.4));
+  for (const DepthFrame& frame : record_frames(background_scene, kFrames, 0.0))
+    (void)background_map.integrate(frame);
+  auto background = std::make_shared<const om::BackgroundModel>(background_map.snapshot());
+  om::ChangeDetector detector(background, om::ChangeDetectionConfig{});
+  om::ChangeGridConfig grid_config;
+  grid_config.voxel_size_m = 0.02;
+  grid_config.bounds_m = background_scene.bounds;
+  om::ChangeGrid grid(grid_config);
+  std::vector<double> detect_ms, fuse_ms, total_ms;
+  std::size_t added = 0;
+  for (const DepthFrame& frame : record_frames(f.scene, kFrames, 0.25)) {
+    const auto t0 = Clock::now();
+    const om::ChangeImage& image = detector.detect(frame);
+    detect_ms.push_back(ms_since(t0));
+    const auto t1 = Clock::now();
+    grid.integrate(frame, image);
+    fuse_ms.push_back(ms_since(t1));
+    total_ms.push_back(ms_since(t0));
+    added += image.added_pixels;
+  }
+  std::printf("change detection: %d SIMENV2 frames against SIMENV0, %zu pixels likely added\n",
+              kFrames, added);
+  std::printf("summary: change_detect_ms = %.3f\n", median(detect_ms));
+  std::printf("summary: change_fusion_ms = %.3f\n", median(fuse_ms));
+  std::printf("summary: change_detection_ms = %.3f\n", median(total_ms));
 }
 
 }  // namespace
@@ -410,15 +457,15 @@ int main(int argc, char** argv) {
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
   tbb::global_control threads(tbb::global_control::max_allowed_parallelism, 2);
   (void)fixture();
-  benchmark::RegisterBenchmark("heat/cold/max_1m", BM_HeatCold, restricted_config())
+  benchmark::RegisterBenchmark("heat/cold/restricted", BM_HeatCold, restricted_config())
       ->Unit(benchmark::kMillisecond)
       ->Iterations(3);
   benchmark::RegisterBenchmark("heat/cold/unrestricted", BM_HeatCold, full_config())
       ->Unit(benchmark::kMillisecond)
       ->Iterations(3);
-  benchmark::RegisterBenchmark("heat/same_mesh/max_1m", BM_HeatSameMesh, restricted_config())
+  benchmark::RegisterBenchmark("heat/same_mesh/restricted", BM_HeatSameMesh, restricted_config())
       ->Unit(benchmark::kMillisecond);
-  benchmark::RegisterBenchmark("dijkstra/max_1m", BM_Dijkstra, kMaxDistance_m)
+  benchmark::RegisterBenchmark("dijkstra/restricted", BM_Dijkstra, kMaxDistance_m)
       ->Unit(benchmark::kMillisecond);
   benchmark::RegisterBenchmark("dijkstra/unrestricted", BM_Dijkstra,
                                std::numeric_limits<double>::infinity())

@@ -2,6 +2,7 @@
 #include "vantage/controller/closed_loop.hpp"
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include "vantage/controller/results.hpp"
 #include "vantage/mapping/completeness.hpp"
@@ -198,6 +199,121 @@ TEST(ClosedLoopTest, ArmReplayWithModeledTimingIsBitIdentical) {
   for (auto& r : b.series) r.wall_time_s = 0;
   EXPECT_EQ(series_csv(a.series), series_csv(b.series));
   EXPECT_EQ(a.final_configuration, b.final_configuration);
+}
+
+// Object modeling (paper §7.3) in the reduced loop: a reduced SIMENV0 run's map.vmap is the
+// background of reduced SIMENV2 runs with change detection on. SIMENV2's moved solids form two
+// groups (the beam on its two pillars, and the ball): each must be found once.
+const std::filesystem::path kReducedEnv0 = "tests/controller/data/reduced_simenv0.yaml";
+const std::filesystem::path kReducedObjects = "tests/controller/data/reduced_simenv2_objects.yaml";
+const Vec3 kArchCentroid(0.35, 0.30, 0.85);  // the beam and pillars' surface, give or take
+const Vec3 kBallCentroid(-0.50, -0.25, 0.71);
+
+class ObjectLoopTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    // One folder per process: CTest runs each test in its own process, several at once.
+    dir_ = std::filesystem::temp_directory_path() /
+           ("vantage_object_loop_test_" + std::to_string(::getpid()));
+    const RunOutcome background = run_closed_loop(load_run_config(kReducedEnv0));
+    ASSERT_TRUE(background.run.ok()) << background.run.error;
+    write_results(dir_ / "background", background);
+  }
+  static void TearDownTestSuite() { std::filesystem::remove_all(dir_); }
+  static std::vector<std::string> with_background(std::vector<std::string> overrides) {
+    overrides.push_back("object_modeling.background_map=" +
+                        (dir_ / "background" / "map.vmap").string());
+    return overrides;
+  }
+  // Each of SIMENV2's groups found exactly once (an object whose centroid lies within 6 cm of
+  // the group's), nothing else.
+  static void expect_groups_found(const RunOutcome& o) {
+    ASSERT_NE(o.objects, nullptr);
+    int arch = 0, ball = 0, other = 0;
+    for (const object_modeling::ObjectModel& object : o.objects->objects) {
+      const Vec3& c = object.region.centroid_m;
+      if ((c - kArchCentroid).norm() < 0.06) {
+        ++arch;
+      } else if ((c - kBallCentroid).norm() < 0.06) {
+        ++ball;
+      } else {
+        ++other;
+        ADD_FAILURE() << "spurious object at " << c.transpose() << ", " << object.region.area_m2
+                      << " m^2";
+      }
+    }
+    EXPECT_EQ(arch, 1);
+    EXPECT_EQ(ball, 1);
+    EXPECT_EQ(o.metrics.objects_found, 2u);
+    EXPECT_EQ(other, 0);
+  }
+  static std::filesystem::path dir_;
+};
+std::filesystem::path ObjectLoopTest::dir_;
+
+TEST_F(ObjectLoopTest, FindsSimenv2sGroupsStepped) {
+  const RunOutcome o = run_closed_loop(load_run_config(kReducedObjects, with_background({})));
+  EXPECT_TRUE(o.run.ok()) << o.run.error;
+  expect_groups_found(o);
+  EXPECT_TRUE(o.metrics.object_modeling);
+  // The §7.3 score was recorded along the run and is zero at the end of a completed map.
+  EXPECT_GT(o.metrics.near_changed_frontier_peak, 0);
+  EXPECT_GT(o.metrics.near_changed_frontier_last_iteration, 0);
+  ASSERT_FALSE(o.series.empty());
+  EXPECT_EQ(o.series.back().near_changed_frontier, 0);
+  const auto out = dir_ / "simenv2";
+  write_results(out, o);
+  for (const char* f : {"objects.json", "background.ply", "removed.ply", "map.vmap"})
+    EXPECT_TRUE(std::filesystem::exists(out / f)) << f;
+  for (const object_modeling::ObjectModel& object : o.objects->objects)
+    EXPECT_TRUE(std::filesystem::exists(out / "objects" /
+                                        ("object_" + std::to_string(object.id) + ".ply")));
+}
+
+TEST_F(ObjectLoopTest, FindsSimenv2sGroupsThreaded) {
+  const RunOutcome o = run_closed_loop(
+      load_run_config(kReducedObjects, with_background({"executor=threaded", "timing.t_map_s=0.03",
+                                                        "limits.max_virtual_time_s=300"})));
+  EXPECT_TRUE(o.run.ok()) << o.run.error;
+  expect_groups_found(o);
+}
+
+// COMBINED-CHDET-CAMDIST finishes the frontier next to what changed first, and with
+// stop_when_objects_complete the run ends there.
+TEST_F(ObjectLoopTest, CombinedFinishesTheObjectsBeforeDistanceToCam) {
+  const RunOutcome dtc = run_closed_loop(load_run_config(kReducedObjects, with_background({})));
+  const RunOutcome combined = run_closed_loop(
+      load_run_config(kReducedObjects, with_background({"valuation=combined-chdet-camdist"})));
+  ASSERT_TRUE(combined.run.ok()) << combined.run.error;
+  expect_groups_found(combined);
+  EXPECT_LT(combined.metrics.near_changed_frontier_last_iteration,
+            dtc.metrics.near_changed_frontier_last_iteration);
+  const RunOutcome stopped = run_closed_loop(load_run_config(
+      kReducedObjects, with_background({"valuation=combined-chdet-camdist",
+                                        "view_selection.stop_when_objects_complete=true"})));
+  EXPECT_EQ(stopped.metrics.terminated_because, "objects complete");
+  EXPECT_LT(stopped.metrics.iterations, combined.metrics.iterations);
+  EXPECT_LE(stopped.metrics.near_changed_frontier_last_iteration,
+            static_cast<std::int64_t>(stopped.metrics.iterations));
+}
+
+TEST_F(ObjectLoopTest, ABackgroundMapOfAnotherGridIsAOneLineError) {
+  try {
+    run_closed_loop(load_run_config(kReducedObjects, with_background({"map.voxel_size_m=0.05"})));
+    FAIL() << "a 4 cm background passed for a 5 cm run";
+  } catch (const std::exception& e) {
+    const std::string message = e.what();
+    EXPECT_NE(message.find("map.vmap: voxel size 0.04 m does not match the run's map (0.05 m)"),
+              std::string::npos)
+        << message;
+  }
+  try {
+    run_closed_loop(
+        load_run_config(kReducedObjects, {"object_modeling.background_map=/nope.vmap"}));
+    FAIL() << "a missing background map passed";
+  } catch (const std::exception& e) {
+    EXPECT_NE(std::string(e.what()).find("/nope.vmap: cannot read"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace

@@ -198,7 +198,7 @@ TEST(ObjectSegmenter, FindsTheAddedBoxInTheMappedRoom) {
                   .all());
   // The floor box was not removed and nothing else changed.
   const mapping::MapSnapshot current = map.snapshot();
-  const auto removed = segmenter.removed_regions(background->mesh(), grid.snapshot(), current);
+  const auto removed = segmenter.removed_regions(*background, grid.snapshot(), current);
   EXPECT_TRUE(removed.empty()) << describe(removed);
 }
 
@@ -222,7 +222,7 @@ TEST(ObjectSegmenter, ARemovedBoxIsARemovedRegionNotAnObject) {
       segmenter.segment(mapping::mesh_whole_map(map.snapshot()), grid.snapshot());
   EXPECT_TRUE(s.objects.empty()) << describe(s);
   const std::vector<MeshRegion> removed =
-      segmenter.removed_regions(background->mesh(), grid.snapshot(), map.snapshot());
+      segmenter.removed_regions(*background, grid.snapshot(), map.snapshot());
   ASSERT_EQ(removed.size(), 1u) << describe(removed);
   // On the box's surface (its bounds and a voxel), with a good part of its 0.28 m^2.
   const Vec3 half = 0.5 * testing::kRemovedBoxSize + Vec3::Constant(0.04);

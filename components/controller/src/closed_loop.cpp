@@ -179,6 +179,8 @@ class MonitorComponent final : public runtime::Component {
     row.view_targets = report_.stats.view_targets;
     row.planning_success_rate = report_.stats.planning_success_rate();
     row.update_time_s = report_.duration_s;
+    row.likely_changed_triangles = report_.likely_changed_triangles;
+    row.near_changed_frontier = report_.near_changed_frontier;
     row.updates = report_.stats.updates;
     if (state_.configuration.size() > 0) {
       const Isometry3 T_W_B = robot_->camera_body_pose(state_.configuration);
@@ -276,6 +278,9 @@ RunOutcome run_closed_loop(const RunConfig& config, const ProgressCallback& prog
   vs.modeled_timing = config.timing.mode == TimingMode::kModeled;
   vs.modeled_update_s = config.timing.modeled_update_s;
   vs.camera = config.camera;
+  vs.geodesic.max_distance_m = config.object_modeling.geodesic_max_distance_m;
+  vs.likely_changed_probability =
+      config.object_modeling.component.segmentation.likely_changed_probability;
   auto valuation = view_selection::ValuationRegistry::instance().create(
       config.valuation, {config.seed, config.camera, config.valuation_options});
 
@@ -329,6 +334,7 @@ RunOutcome run_closed_loop(const RunConfig& config, const ProgressCallback& prog
     b.connect("camera.frames", "object_modeling.frames",
               {.capacity = 2, .policy = runtime::OverflowPolicy::kDropOldest});
     b.connect("mapping.snapshot", "object_modeling.map");
+    b.connect("object_modeling.objects", "view_selection.objects");
   }
   b.connect("execution.state", "camera.robot");
   b.connect("camera.frames", "mapping.frames",
@@ -452,6 +458,19 @@ RunOutcome run_closed_loop(const RunConfig& config, const ProgressCallback& prog
       m.change_detection_ms = 1e3 * st.total_detect_s / frames;
       m.change_fusion_ms = 1e3 * st.total_fuse_s / frames;
       m.segmentation_ms = 1e3 * st.total_segment_s / frames;
+      // The §7.3 score from the series.
+      for (const SeriesRow& row : out.series) {
+        if (row.likely_changed_triangles <= 0) continue;
+        if (m.near_changed_frontier_start < 0)
+          m.near_changed_frontier_start = row.near_changed_frontier;
+        m.near_changed_frontier_peak =
+            std::max(m.near_changed_frontier_peak, row.near_changed_frontier);
+        if (row.near_changed_frontier > 0) {
+          m.near_changed_frontier_last_iteration = static_cast<std::int64_t>(row.iteration);
+          m.near_changed_frontier_last_time_s = row.virtual_time_s;
+        }
+      }
+      m.objects_update_ms = 1e3 * vsel.objects_update_s().mean_s();
     }
   };
   if (config.executor == ExecutorKind::kStepped) {

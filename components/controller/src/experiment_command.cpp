@@ -4,6 +4,7 @@
 
 #include <atomic>
 #include <chrono>
+#include <condition_variable>
 #include <ctime>
 #include <fstream>
 #include <iomanip>
@@ -127,16 +128,42 @@ int experiment_command(const ExperimentOptions& options, std::ostream& out, std:
   std::atomic<std::size_t> next{0};
   std::mutex out_mutex;
   std::size_t finished = 0;
+  std::condition_variable slot_filled;
+  // A run with background_from waits for that earlier run (taken earlier, by this or another
+  // worker) and maps against its map.vmap; it fails without running when that run failed.
+  auto background_of = [&](std::size_t i, RunConfig& config) -> std::string {
+    const SuiteRun& run = suite.runs[i];
+    if (run.background_from.empty()) return {};
+    std::size_t src = 0;
+    while (suite.runs[src].name != run.background_from) ++src;
+    std::unique_lock lock(out_mutex);
+    while (!slots[src] && runtime::stop_signal_received() == 0)
+      slot_filled.wait_for(lock, std::chrono::milliseconds(200));
+    config.object_modeling.background_map = dir / "runs" / run.background_from / "map.vmap";
+    if (slots[src] && slots[src]->status == RunRecordStatus::kDone) return {};
+    return "its background run " + run.background_from + " did not finish";
+  };
   auto worker = [&] {
     while (runtime::stop_signal_received() == 0) {
       const std::size_t i = next.fetch_add(1);
       if (i >= total) return;
+      RunConfig config = configs[i];
+      const std::string blocked = background_of(i, config);
       const auto run_start = Clock::now();
-      RunRecord record = run_one(suite.runs[i], configs[i], dir / "runs" / suite.runs[i].name);
+      RunRecord record;
+      if (blocked.empty()) {
+        record = run_one(suite.runs[i], config, dir / "runs" / suite.runs[i].name);
+      } else {
+        record.name = suite.runs[i].name;
+        record.group = suite.runs[i].group;
+        record.status = RunRecordStatus::kFailed;
+        record.error = blocked;
+      }
       const std::lock_guard lock(out_mutex);
       ++finished;
       out << progress_line(finished, total, record, seconds_since(run_start)) << std::flush;
       slots[i] = std::move(record);
+      slot_filled.notify_all();
     }
   };
   const std::size_t threads = std::min<std::size_t>(static_cast<std::size_t>(options.jobs), total);

@@ -91,6 +91,14 @@ Suite load_suite(const std::filesystem::path& file) {
     }
     std::vector<std::string> overrides;
     if (auto set = b.optional_child("set")) flatten_overrides(*set, set->node(), "", overrides);
+    std::string background_from;
+    b.read("background_from", background_from);
+    if (!background_from.empty() && !names.count(background_from)) {
+      b.fail("background_from", "the name of a run of an earlier block (e.g. " +
+                                    (suite.runs.empty() ? std::string("<config>-<valuation>-s1")
+                                                        : suite.runs.front().name) +
+                                    "), got '" + background_from + "'");
+    }
     b.finish();
     if (configs.empty()) b.fail("configs", "at least one config");
     if (valuations.empty()) b.fail("valuations", "at least one valuation");
@@ -111,6 +119,7 @@ Suite load_suite(const std::filesystem::path& file) {
           run.name = config.stem().string() + "-" + run.valuation + "-s" + std::to_string(seed) +
                      (tag.empty() ? "" : "-" + tag);
           run.overrides = overrides;
+          run.background_from = background_from;
           run.overrides.push_back("valuation=" + run.valuation);
           run.overrides.push_back("seed=" + std::to_string(seed));
           run.where = b.where("configs", c);

@@ -74,6 +74,9 @@ std::vector<MetricField> metric_fields(const Metrics& m) {
     return MetricField{key, std::to_string(v), false};
   };
   auto t = [](const char* key, const std::string& v) { return MetricField{key, v, true}; };
+  auto i = [](const char* key, std::int64_t v) {
+    return MetricField{key, std::to_string(v), false};
+  };
   std::vector<MetricField> fields = {
       t("config", m.config),
       t("scene", m.scene),
@@ -117,14 +120,18 @@ std::vector<MetricField> metric_fields(const Metrics& m) {
       n("max_camera_tracking_error_m", m.max_camera_tracking_error_m),
       u("collisions", m.collisions),
       u("self_filtered_pixels", m.self_filtered_pixels)};
-  if (m.object_modeling) {
-    for (MetricField f :
-         {u("objects_found", m.objects_found), u("removed_regions", m.removed_regions),
-          u("likely_changed_triangles", m.likely_changed_triangles),
-          n("change_detection_ms", m.change_detection_ms),
-          n("change_fusion_ms", m.change_fusion_ms), n("segmentation_ms", m.segmentation_ms)})
-      fields.push_back(std::move(f));
-  }
+  // Object modeling (zeros and -1 without it: every run has the same fields, for runs.csv).
+  for (MetricField f :
+       {t("object_modeling", m.object_modeling ? "true" : "false"),
+        u("objects_found", m.objects_found), u("removed_regions", m.removed_regions),
+        u("likely_changed_triangles", m.likely_changed_triangles),
+        i("near_changed_frontier_start", m.near_changed_frontier_start),
+        i("near_changed_frontier_peak", m.near_changed_frontier_peak),
+        i("near_changed_frontier_last_iteration", m.near_changed_frontier_last_iteration),
+        n("near_changed_frontier_last_time_s", m.near_changed_frontier_last_time_s),
+        n("change_detection_ms", m.change_detection_ms), n("change_fusion_ms", m.change_fusion_ms),
+        n("segmentation_ms", m.segmentation_ms), n("objects_update_ms", m.objects_update_ms)})
+    fields.push_back(std::move(f));
   fields.push_back(t("terminated_because", m.terminated_because));
   return fields;
 }
@@ -147,7 +154,8 @@ std::string series_csv(const std::vector<SeriesRow>& rows) {
   std::ostringstream os;
   os << "iteration,virtual_time_s,wall_time_s,surface_coverage,free_space_completeness,"
         "frontier_triangles,distance_traveled_m,distance_traveled_me,view_targets,"
-        "planning_success_rate,update_time_s,updates,x_m,y_m,z_m,qw,qx,qy,qz\n";
+        "planning_success_rate,update_time_s,updates,x_m,y_m,z_m,qw,qx,qy,qz,"
+        "likely_changed_triangles,near_changed_frontier\n";
   for (const SeriesRow& r : rows) {
     os << r.iteration << ',' << num(r.virtual_time_s) << ',' << num(r.wall_time_s) << ','
        << num(r.surface_coverage) << ',' << num(r.free_space_completeness) << ','
@@ -157,7 +165,8 @@ std::string series_csv(const std::vector<SeriesRow>& rows) {
        << num(r.camera_position_m.x()) << ',' << num(r.camera_position_m.y()) << ','
        << num(r.camera_position_m.z()) << ',' << num(r.camera_orientation.w()) << ','
        << num(r.camera_orientation.x()) << ',' << num(r.camera_orientation.y()) << ','
-       << num(r.camera_orientation.z()) << '\n';
+       << num(r.camera_orientation.z()) << ',' << r.likely_changed_triangles << ','
+       << r.near_changed_frontier << '\n';
   }
   return os.str();
 }

@@ -68,24 +68,38 @@ ChangePosterior change_posterior(double residual_m, double sigma_m, double range
 
 namespace {
 
-// In place: out[i] = the extreme (min when `take_min`) of in over [i - w, i + w] along rows
-// (step 1) or columns (step = width), for an image of width x height.
+// out[i] = the extreme (min when `take_min`) of in over [i - w, i + w] along rows (step 1) or
+// columns (step = width) of a width x height image: van Herk / Gil-Werman, three comparisons per
+// pixel whatever w. `line` and `prefix`/`suffix` are scratch.
 void window_extreme(const std::vector<float>& in, std::vector<float>& out, int width, int height,
-                    int w, bool along_rows, bool take_min) {
+                    int w, bool along_rows, bool take_min, std::vector<float>& prefix,
+                    std::vector<float>& suffix) {
   out.resize(in.size());
   const int n_lines = along_rows ? height : width;
   const int length = along_rows ? width : height;
   const std::size_t step = along_rows ? 1 : static_cast<std::size_t>(width);
+  const int k = 2 * w + 1;
+  const float pad =
+      take_min ? std::numeric_limits<float>::infinity() : -std::numeric_limits<float>::infinity();
+  auto pick = [take_min](float a, float b) { return take_min ? std::min(a, b) : std::max(a, b); };
+  // The line padded by w on both sides, rounded up to whole blocks of k.
+  const int padded = ((length + 2 * w + k - 1) / k) * k;
+  prefix.resize(padded);
+  suffix.resize(padded);
   for (int line = 0; line < n_lines; ++line) {
     const std::size_t base = along_rows ? static_cast<std::size_t>(line) * width : line;
-    for (int i = 0; i < length; ++i) {
-      float e = in[base + i * step];
-      for (int k = std::max(0, i - w); k <= std::min(length - 1, i + w); ++k) {
-        const float x = in[base + k * step];
-        e = take_min ? std::min(e, x) : std::max(e, x);
-      }
-      out[base + i * step] = e;
+    auto at = [&](int p) {  // padded index p -> value
+      const int i = p - w;
+      return i >= 0 && i < length ? in[base + i * step] : pad;
+    };
+    for (int b = 0; b < padded; b += k) {
+      prefix[b] = at(b);
+      for (int p = b + 1; p < b + k; ++p) prefix[p] = pick(prefix[p - 1], at(p));
+      suffix[b + k - 1] = at(b + k - 1);
+      for (int p = b + k - 2; p >= b; --p) suffix[p] = pick(suffix[p + 1], at(p));
     }
+    // The window of output i covers padded [i, i + 2w]: suffix from its start, prefix to its end.
+    for (int i = 0; i < length; ++i) out[base + i * step] = pick(suffix[i], prefix[i + 2 * w]);
   }
 }
 
@@ -162,10 +176,10 @@ const ChangeImage& ChangeDetector::detect(const DepthFrame& frame) {
   for (std::size_t k = 0; k < n; ++k)
     if (is_surface(k)) lo[k] = hi[k] = hits_.z_m[k];
   if (w > 0) {
-    window_extreme(lo, scratch_, out.width, out.height, w, true, true);
-    window_extreme(scratch_, lo, out.width, out.height, w, false, true);
-    window_extreme(hi, scratch_, out.width, out.height, w, true, false);
-    window_extreme(scratch_, hi, out.width, out.height, w, false, false);
+    window_extreme(lo, scratch_, out.width, out.height, w, true, true, prefix_, suffix_);
+    window_extreme(scratch_, lo, out.width, out.height, w, false, true, prefix_, suffix_);
+    window_extreme(hi, scratch_, out.width, out.height, w, true, false, prefix_, suffix_);
+    window_extreme(scratch_, hi, out.width, out.height, w, false, false, prefix_, suffix_);
   }
 
   for (int j = 0; j < out.height; ++j) {

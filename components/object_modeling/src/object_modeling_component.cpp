@@ -65,7 +65,7 @@ bool ObjectModelingComponent::step(runtime::Context& context) {
 
 std::vector<MeshRegion> ObjectModelingComponent::removed_regions() const {
   if (!latest_ || !map_) return {};
-  return segmenter_.removed_regions(detector_.background().mesh(), latest_->grid, *map_);
+  return segmenter_.removed_regions(detector_.background(), latest_->grid, *map_);
 }
 
 }  // namespace vantage::object_modeling

@@ -200,15 +200,22 @@ Segmentation ObjectSegmenter::segment(const mapping::LabeledMesh& mesh,
 }
 
 std::vector<MeshRegion> ObjectSegmenter::removed_regions(
-    const mapping::LabeledMesh& background_mesh, const ChangeGridSnapshot& grid,
+    const BackgroundModel& background, const ChangeGridSnapshot& grid,
     const mapping::MapSnapshot& current_map) const {
+  const mapping::LabeledMesh& background_mesh = background.mesh();
+  const mapping::MapSnapshot& background_map = background.map();
   std::vector<std::uint8_t> removed = likely_changed_triangles(
       background_mesh, grid, config_.likely_changed_probability, /*added=*/false);
   const double voxel = current_map.voxel_size_m();
   for (std::size_t t = 0; t < removed.size(); ++t) {
     if (!removed[t]) continue;
-    const auto sdf = current_map.sdf_at(background_mesh.info[t].centroid_m.cast<double>());
-    removed[t] = sdf && *sdf > voxel;
+    const Vec3 c = background_mesh.info[t].centroid_m.cast<double>();
+    const mapping::VoxelIndex v = background_map.voxel_index(c);
+    const mapping::TsdfVoxel* bv = background_map.voxel(v);
+    const bool measured = (bv && (bv->flags & mapping::kVoxelFrontBand)) ||
+                          background_map.face_neighbour_has_front_band(v);
+    const auto sdf = current_map.sdf_at(c);
+    removed[t] = measured && sdf && *sdf > voxel;
   }
   return connected_regions(background_mesh, removed, config_.min_object_area_m2);
 }

@@ -111,6 +111,36 @@ void DistanceToCamValuation::evaluate(const ValuationInput& input, std::span<dou
   count_evaluation(input.candidates.size(), input.candidates.size());
 }
 
+double ObjectContext::distance_m(std::uint32_t t, const Vec3& p_W) const {
+  if (t < changed_distance_m.size() && std::isfinite(changed_distance_m[t]))
+    return changed_distance_m[t];
+  double nearest_sq = std::numeric_limits<double>::infinity();
+  for (const Vec3& c : changed_centroids_W)
+    nearest_sq = std::min(nearest_sq, (c - p_W).squaredNorm());
+  return std::isfinite(nearest_sq) ? std::max(geodesic_max_distance_m, std::sqrt(nearest_sq))
+                                   : std::numeric_limits<double>::infinity();
+}
+
+void CombinedChdetCamdistValuation::evaluate(const ValuationInput& input,
+                                             std::span<double> values) {
+  // Eq. 5's constants: D_m capped at 10 m, D_p weighted by 0.4.
+  constexpr double kMaxChangedDistanceM = 10.0;
+  constexpr double kPoseWeight = 0.4;
+  for (std::size_t i = 0; i < input.targets.size(); ++i) {
+    double best = std::numeric_limits<double>::infinity();
+    for (std::uint32_t c = input.candidate_begin[i]; c < input.candidate_begin[i + 1]; ++c) {
+      best = std::min(best, pose_distance_me(input.T_W_C_start, input.candidates[c].T_W_C));
+    }
+    const ViewTarget& target = input.targets[i];
+    const double d_m = input.objects
+                           ? std::min(input.objects->distance_m(target.triangle, target.position_W),
+                                      kMaxChangedDistanceM)
+                           : kMaxChangedDistanceM;
+    values[i] = std::isfinite(best) ? std::exp(-d_m - kPoseWeight * best) : 0.0;
+  }
+  count_evaluation(input.candidates.size(), input.candidates.size());
+}
+
 void RandomFrontierValuation::evaluate(const ValuationInput& input, std::span<double> values) {
   ++calls_;
   count_evaluation(input.candidates.size(), 0);  // it values targets, not poses
@@ -127,6 +157,8 @@ void RandomFrontierValuation::evaluate(const ValuationInput& input, std::span<do
 ValuationRegistry::ValuationRegistry() {
   add("distance-to-cam",
       [](const ValuationSetup&) { return std::make_unique<DistanceToCamValuation>(); });
+  add("combined-chdet-camdist",
+      [](const ValuationSetup&) { return std::make_unique<CombinedChdetCamdistValuation>(); });
   add("random-frontier", [](const ValuationSetup& setup) {
     return std::make_unique<RandomFrontierValuation>(setup.seed);
   });

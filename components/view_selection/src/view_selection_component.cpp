@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <limits>
 
 namespace vantage::view_selection {
 
@@ -16,11 +17,16 @@ ViewSelectionComponent::ViewSelectionComponent(const ViewSelectionComponentConfi
       valuation_(valuation.get()),
       selector_(config.selection, std::move(valuation)),
       t_plan_(config.t_plan_prior_s, config.ewma_alpha),
-      plan_end_(std::move(start)) {}
+      plan_end_(std::move(start)),
+      geodesics_(config.geodesic) {}
 
 bool ViewSelectionComponent::step(runtime::Context& context) {
   if (const auto view = map.read(); view.value != nullptr && view.is_new) {
     snapshot_ = *view.value;
+  }
+  if (const auto view = objects.read(); view.value != nullptr && view.is_new) {
+    object_snapshot_ = *view.value;
+    objects_changed_ = true;
   }
   // The carved map before the first frame says nothing worth planning on.
   if (snapshot_ == nullptr || snapshot_->integration_count() == 0) return false;
@@ -46,7 +52,9 @@ bool ViewSelectionComponent::step(runtime::Context& context) {
     const mapping::LabeledMesh& mesh = mesher_.mesh();
     surface_triangles_ = mesh.size() - extract_frontier_triangles(mesh, frontier_);
     rep.mesh_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    objects_changed_ = true;
   }
+  if (object_snapshot_ && objects_changed_) update_objects(rep);
   rep.surface_triangles = surface_triangles_;
   rep.frontier_triangles = frontier_.size();
   const double d_planmax =
@@ -65,7 +73,8 @@ bool ViewSelectionComponent::step(runtime::Context& context) {
   }
   const bool robot_settled = idle_since_plans_ != kNotIdle && snapshot_->stamp_s() >= idle_since_s_;
   const UpdateResult result = selector_.update({queries, frontier_, *robot_, plan_end_, d_planmax,
-                                                robot_settled, &mesher_.mesh(), &config_.camera});
+                                                robot_settled, &mesher_.mesh(), &config_.camera,
+                                                object_snapshot_ ? &object_context_ : nullptr});
   map_changed_ = false;
   last_update_planned_ = result.plan.has_value();
   // kWaiting: nothing to do until a new snapshot shows the map from where the robot rests.
@@ -90,6 +99,10 @@ bool ViewSelectionComponent::step(runtime::Context& context) {
   } else if (ends_run) {
     terminated_because_ = std::string(to_string(result.status));
     context.request_stop();
+  } else if (config_.selection.stop_when_objects_complete && likely_changed_ > 0 &&
+             near_changed_frontier_ == 0) {
+    terminated_because_ = "objects complete";
+    context.request_stop();
   }
 
   const double wall_s =
@@ -110,10 +123,40 @@ bool ViewSelectionComponent::step(runtime::Context& context) {
     rep.target_W = selector_.current_target()->target.position_W;
   }
   rep.plan_length_limit_me = d_planmax;
+  rep.likely_changed_triangles = likely_changed_;
+  rep.near_changed_frontier = near_changed_frontier_;
   rep.duration_s = duration_s;
   last_report_ = rep;
   (void)report.try_push(std::move(rep));
   return true;
+}
+
+void ViewSelectionComponent::update_objects(ViewSelectionReport& rep) {
+  const auto t0 = std::chrono::steady_clock::now();
+  objects_changed_ = false;
+  const mapping::LabeledMesh& mesh = mesher_.mesh();
+  const std::vector<std::uint8_t> likely = object_modeling::likely_changed_triangles(
+      mesh, object_snapshot_->grid, config_.likely_changed_probability);
+  changed_triangles_.clear();
+  changed_centroids_W_.clear();
+  for (std::uint32_t t = 0; t < likely.size(); ++t) {
+    if (!likely[t]) continue;
+    changed_triangles_.push_back(t);
+    changed_centroids_W_.push_back(mesh.info[t].centroid_m.cast<double>());
+  }
+  if (changed_triangles_.empty()) {
+    changed_distance_m_.assign(mesh.size(), std::numeric_limits<double>::infinity());
+  } else {
+    changed_distance_m_ = geodesics_.compute(mesh, changed_triangles_).triangle_m;
+  }
+  likely_changed_ = static_cast<std::int64_t>(changed_triangles_.size());
+  near_changed_frontier_ = 0;
+  for (std::size_t t = 0; t < mesh.size(); ++t)
+    near_changed_frontier_ += mesh.info[t].label == mapping::TriangleLabel::kFrontier &&
+                              changed_distance_m_[t] <= config_.selection.near_changed_distance_m;
+  object_context_ = {changed_distance_m_, changed_centroids_W_, config_.geodesic.max_distance_m};
+  rep.objects_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  objects_update_durations_.add(rep.objects_s);
 }
 
 }  // namespace vantage::view_selection

@@ -73,6 +73,8 @@ void ViewSelectionConfig::read(YamlReader& r) {
   r.read("measurability_bin_m", measurability_bin_m, Range::positive());
   r.read("min_target_value", min_target_value, Range::non_negative());
   r.read("return_to_start_when_stuck", return_to_start_when_stuck);
+  r.read("stop_when_objects_complete", stop_when_objects_complete);
+  r.read("near_changed_distance_m", near_changed_distance_m, Range::positive());
   r.read("skip_targets_in_queued_view", skip_targets_in_queued_view);
   r.read("queued_view_margin", queued_view_margin, Range{0.0, 0.45});
   r.read("frontier_on_bounds_before_ending", frontier_on_bounds_before_ending);
@@ -331,7 +333,7 @@ UpdateResult ViewSelector::select(const UpdateInput& input, UpdateResult result)
     ScopedTimer timer(timing.valuation_s);
     values_.assign(targets_.size(), 0.0);
     valuation_->evaluate({input.map, targets_, candidates_, candidate_begin_, T_W_C_start,
-                          input.robot, input.mesh, &input.plan_start},
+                          input.robot, input.mesh, &input.plan_start, input.objects},
                          values_);
     order_.resize(targets_.size());
     std::iota(order_.begin(), order_.end(), 0u);

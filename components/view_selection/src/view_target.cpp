@@ -38,11 +38,13 @@ std::size_t extract_frontier_triangles(const mapping::LabeledMesh& mesh,
                                        std::vector<FrontierTriangle>& out) {
   out.clear();
   std::size_t frontier_labels = 0;
-  for (const mapping::TriangleInfo& info : mesh.info) {
+  for (std::size_t t = 0; t < mesh.info.size(); ++t) {
+    const mapping::TriangleInfo& info = mesh.info[t];
     if (info.label != mapping::TriangleLabel::kFrontier) continue;
     ++frontier_labels;
     if (info.normal.isZero()) continue;  // degenerate: no direction to view it from
-    out.push_back({info.centroid_m.cast<double>(), info.normal.cast<double>(), info.area_m2});
+    out.push_back({info.centroid_m.cast<double>(), info.normal.cast<double>(), info.area_m2,
+                   static_cast<std::uint32_t>(t)});
   }
   return frontier_labels;
 }
@@ -113,6 +115,7 @@ std::vector<ViewTarget> extract_view_targets(std::span<const FrontierTriangle> t
     target.normal_W = normal.normalized();
     target.frontier_area_m2 = acc->area;
     target.id = static_cast<std::uint32_t>(out.size());
+    target.triangle = best->triangle;
     out.push_back(target);
   }
   return out;

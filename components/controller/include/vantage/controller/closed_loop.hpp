@@ -43,6 +43,10 @@ struct SeriesRow {
   std::uint64_t updates = 0;
   Vec3 camera_position_m = Vec3::Zero();
   Quat camera_orientation = Quat::Identity();  // body frame, world
+  // Object modeling runs (-1 otherwise): likely-changed triangles of the update's mesh, and the
+  // paper's §7.3 score, frontier triangles within 3 cm (geodesic) of them.
+  std::int64_t likely_changed_triangles = -1;
+  std::int64_t near_changed_frontier = -1;
 };
 
 // metrics.json.
@@ -103,6 +107,14 @@ struct Metrics {
   double change_detection_ms = 0.0;
   double change_fusion_ms = 0.0;
   double segmentation_ms = 0.0;
+  // The §7.3 score over the run (series.csv's near_changed_frontier): its value when something
+  // first was likely changed, its peak, and the last iteration (and virtual time) at which it
+  // was above zero; -1 without object modeling or before anything changed.
+  std::int64_t near_changed_frontier_start = -1;
+  std::int64_t near_changed_frontier_peak = -1;
+  std::int64_t near_changed_frontier_last_iteration = -1;
+  double near_changed_frontier_last_time_s = -1.0;
+  double objects_update_ms = 0.0;  // view selection's labeling + geodesics per update (mean)
 };
 
 struct RunOutcome {

@@ -9,6 +9,8 @@
 //       seeds: [1, 2, 3]               # default [1]
 //       set: {telemetry.enabled: false, limits: {max_virtual_time_s: 3000}}   # like --set
 //       tag: short                     # optional: appended to run names and table rows
+//       background_from: <run name>    # optional: object_modeling.background_map is that earlier
+//                                      # run's map.vmap (it runs first; §7.3's change detection)
 //
 // load_suite() reads it strictly (an unknown key is a one-line error naming the file, line and
 // key); validate_suite() then loads every run's config with its overrides, checks its valuation
@@ -35,6 +37,8 @@ struct SuiteRun {
   std::uint64_t seed = 1;
   std::string tag;
   std::vector<std::string> overrides;  // the block's set:, then valuation= and seed=
+  // background_from: the earlier run whose map.vmap is this run's background map (empty: none).
+  std::string background_from;
   // For messages: "<suite>:<line>: runs[i].configs[j]" and "...: runs[i].valuations[k]".
   std::string where, valuation_where;
 };
@@ -48,7 +52,8 @@ struct Suite {
 
 // Reads and expands a suite. Throws ConfigError (one line: "<file>:<line>: <key>: expected ...")
 // for unknown keys, wrong types, a config file that does not exist, an empty cross product,
-// valuation/seed inside set:, or two runs with the same name.
+// valuation/seed inside set:, two runs with the same name, or a background_from that names no
+// earlier run.
 Suite load_suite(const std::filesystem::path& file);
 
 // Validates every run and returns their configs, in run order. Throws ConfigError naming the

@@ -143,6 +143,7 @@ class ChangeDetector {
   ImageHits hits_;
   ChangeImage image_;
   std::vector<float> range_min_, range_max_, scratch_;  // window extremes of the background
+  std::vector<float> prefix_, suffix_;
 };
 
 }  // namespace vantage::object_modeling

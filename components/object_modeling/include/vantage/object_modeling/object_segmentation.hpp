@@ -16,10 +16,12 @@
 //   `frontier_triangles` counts the map's frontier triangles that share a vertex with it: an
 //   object with none is complete (seen all around, as far as the map can tell).
 // - Removed regions: connected regions of the background map's surface triangles whose p_removed
-//   exceeds likely_changed_probability and where the current map now holds known free space (the
-//   signed distance at the centroid more than a voxel: rays have crossed where the surface was),
-//   with at least min_object_area_m2. Per-pixel evidence alone is fooled where the background
-//   map placed a thin part (a table leg) a voxel off; the current map's free space is not.
+//   exceeds likely_changed_probability, that the background measured (a ray ended less than the
+//   truncation behind the voxel at the centroid or a face neighbour: not the closed band under a
+//   thin top that only rays from above made), and where the current map now holds known free
+//   space (the signed distance at the centroid more than a voxel: rays crossed where the surface
+//   was), with at least min_object_area_m2. Per-pixel evidence alone is fooled where the
+//   background map placed a thin part a voxel off, or inferred a surface it never measured.
 //
 // Frames: world W, metres. Thread safety: an ObjectSegmenter is used by one thread at a time
 // (it keeps the previous objects for the ids); results are plain values.
@@ -90,7 +92,7 @@ class ObjectSegmenter {
   Segmentation segment(const mapping::LabeledMesh& mesh, const ChangeGridSnapshot& grid);
 
   // The removed regions of the background mesh, given the current map.
-  std::vector<MeshRegion> removed_regions(const mapping::LabeledMesh& background_mesh,
+  std::vector<MeshRegion> removed_regions(const BackgroundModel& background,
                                           const ChangeGridSnapshot& grid,
                                           const mapping::MapSnapshot& current_map) const;
 

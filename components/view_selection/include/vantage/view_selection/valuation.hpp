@@ -35,6 +35,22 @@ struct CandidatePose {
   bool from_here = false;  // a pure rotation at the planning start (look_from_here)
 };
 
+// What object modeling says about the update's mesh (paper §7.3), for valuations that favour
+// finishing the objects: per triangle of ValuationInput::mesh, D_m, the geodesic distance (m)
+// on the mesh to the nearest likely-changed surface triangle, +inf where it lies farther than
+// geodesic_max_distance_m or on a part of the mesh with none; and the likely-changed
+// triangles' centroids (world frame), whose straight-line distance bounds D_m from below where
+// the geodesic was not computed.
+struct ObjectContext {
+  std::span<const double> changed_distance_m;  // one per mesh triangle
+  std::span<const Vec3> changed_centroids_W;
+  double geodesic_max_distance_m = 0.0;
+  // D_m of triangle t: the geodesic when known, else the larger of geodesic_max_distance_m and
+  // the distance from `p_W` (the triangle's centroid) to the nearest likely-changed centroid;
+  // +inf when nothing is likely changed.
+  double distance_m(std::uint32_t t, const Vec3& p_W) const;
+};
+
 struct ValuationInput {
   const MapQueries& map;
   std::span<const ViewTarget> targets;
@@ -51,6 +67,8 @@ struct ValuationInput {
   // kinematics for valuations that check candidates as the filters do. Valuations that need it
   // throw std::invalid_argument without it.
   const robot::Configuration* plan_start = nullptr;
+  // Object modeling's view of the mesh; nullptr when the run has no object modeling.
+  const ObjectContext* objects = nullptr;
 };
 
 // Counters of one valuation instance over a run.
@@ -157,6 +175,17 @@ void order_targets(const ValuationInput& input, std::span<const double> key,
 class DistanceToCamValuation final : public Valuation {
  public:
   std::string_view name() const override { return "distance-to-cam"; }
+  void evaluate(const ValuationInput& input, std::span<double> values) override;
+};
+
+// COMBINED-CHDET-CAMDIST (paper eq. 5): U = e^{-min(D_m, 10) - 0.4 D_p(X)}, D_m the geodesic
+// distance on the map mesh from the target's triangle to the nearest likely-changed surface
+// triangle (ObjectContext::distance_m), D_p the pose distance (eq. 1) from the planning start
+// to the best candidate. Without object modeling (or with nothing likely changed) D_m counts as
+// 10 everywhere: the valuation then orders targets as distance-to-cam does.
+class CombinedChdetCamdistValuation final : public Valuation {
+ public:
+  std::string_view name() const override { return "combined-chdet-camdist"; }
   void evaluate(const ValuationInput& input, std::span<double> values) override;
 };
 

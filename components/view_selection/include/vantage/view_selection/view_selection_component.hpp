@@ -6,12 +6,18 @@
 // never below D_map (a plan covers at least one mapping iteration's motion).
 //
 // Ports: "map" (latest MapSnapshot), "feedback" (latest PlanFeedback from execution),
+// "objects" (latest ObjectSnapshot from object modeling; optional: with it, each re-meshed
+// update labels its mesh's likely-changed triangles from the change grid, computes the geodesic
+// distance D_m of every triangle to them (heat method, within geodesic.max_distance_m) for the
+// valuation, and reports the paper's §7.3 score: frontier triangles within
+// near_changed_distance_m of a likely-changed triangle),
 // "plans" (output into the plan queue: connect with capacity k, reject policy),
 // "report" (latest ViewSelectionReport, for monitoring and telemetry).
 // Virtual time (SteppedExecutor): an update lasts its measured wall time (timing mode measured) or
 // modeled_update_s (modeled, deterministic); reported through Context::report_duration_s().
 // Termination (reported by name): no frontier left, no frontier that can be planned to (while the
-// robot is idle and the map has seen where it stands), no target above the minimum value.
+// robot is idle and the map has seen where it stands), no target above the minimum value, and
+// (stop_when_objects_complete) no frontier near what changed.
 // Thread safety: stepped by one executor thread; the accessors are for after the run.
 #pragma once
 
@@ -22,6 +28,8 @@
 
 #include "vantage/mapping/map_snapshot.hpp"
 #include "vantage/mapping/mesh.hpp"
+#include "vantage/object_modeling/geodesic.hpp"
+#include "vantage/object_modeling/object_modeling_component.hpp"
 #include "vantage/runtime/component.hpp"
 #include "vantage/runtime/run_result.hpp"
 #include "vantage/runtime/timing.hpp"
@@ -41,6 +49,10 @@ struct ViewSelectionComponentConfig {
   bool modeled_timing = false;  // report modeled_update_s instead of the measured time
   double modeled_update_s = 0.02;
   CameraIntrinsics camera;  // the robot's depth camera (skip_targets_in_queued_view)
+  // D_m on the mesh (with an objects input). The geodesic's range bounds its cost: beyond it the
+  // valuation uses a straight-line lower bound (ObjectContext).
+  object_modeling::HeatGeodesicsConfig geodesic{.max_distance_m = 0.5};
+  double likely_changed_probability = 0.6;  // object modeling's threshold (paper: p(m) > 0.6)
 };
 
 // What the component publishes after each update.
@@ -58,6 +70,12 @@ struct ViewSelectionReport {
   std::size_t view_target_candidates = 0;
   std::optional<Vec3> target_W;
   double plan_length_limit_me = 0.0;
+  // With an objects input: likely-changed triangles of the mesh, the frontier triangles within
+  // near_changed_distance_m (geodesic) of them (the paper's §7.3 score; -1 without objects), and
+  // the wall time of labeling and geodesics.
+  std::int64_t likely_changed_triangles = -1;
+  std::int64_t near_changed_frontier = -1;
+  double objects_s = 0.0;
 };
 
 class ViewSelectionComponent final : public runtime::Component {
@@ -71,12 +89,16 @@ class ViewSelectionComponent final : public runtime::Component {
   runtime::InputPort<PlanFeedback>& feedback = add_latest_input<PlanFeedback>("feedback");
   runtime::OutputPort<Plan>& plans = add_output<Plan>("plans");
   runtime::OutputPort<ViewSelectionReport>& report = add_output<ViewSelectionReport>("report");
+  runtime::InputPort<object_modeling::ObjectSnapshotPtr>& objects =
+      add_latest_input<object_modeling::ObjectSnapshotPtr>("objects", runtime::kOptional);
 
   // After (or between) runs, on the stepping thread.
   const ViewSelector& selector() const { return selector_; }
   const ValuationStats& valuation_stats() const { return valuation_->stats(); }
   const std::string& terminated_because() const { return terminated_because_; }
   const runtime::DurationStats& update_durations() const { return update_durations_; }
+  // Wall time of labeling the mesh from the objects input and computing D_m, per time it ran.
+  const runtime::DurationStats& objects_update_s() const { return objects_update_durations_; }
   const mapping::LabeledMesh& mesh() const { return mesher_.mesh(); }
   const ViewSelectionReport& last_report() const { return last_report_; }
   // View targets selected before the mesher added the frontier on the bounds' faces
@@ -86,6 +108,9 @@ class ViewSelectionComponent final : public runtime::Component {
   }
 
  private:
+  // Labels the mesh from the object snapshot and computes D_m (see the file comment).
+  void update_objects(ViewSelectionReport& rep);
+
   ViewSelectionComponentConfig config_;
   robot::RobotModelPtr robot_;
   const Valuation* valuation_;  // owned by selector_
@@ -109,6 +134,17 @@ class ViewSelectionComponent final : public runtime::Component {
   std::optional<std::uint64_t> view_targets_before_bounds_frontier_;
   runtime::DurationStats update_durations_;
   ViewSelectionReport last_report_;
+  // Object modeling (with an objects input).
+  object_modeling::ObjectSnapshotPtr object_snapshot_;
+  bool objects_changed_ = false;
+  object_modeling::HeatGeodesics geodesics_;
+  std::vector<double> changed_distance_m_;  // per mesh triangle
+  std::vector<Vec3> changed_centroids_W_;
+  std::vector<std::uint32_t> changed_triangles_;
+  ObjectContext object_context_;
+  std::int64_t likely_changed_ = -1;
+  std::int64_t near_changed_frontier_ = -1;
+  runtime::DurationStats objects_update_durations_;
 };
 
 }  // namespace vantage::view_selection

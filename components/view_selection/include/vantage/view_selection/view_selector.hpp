@@ -63,6 +63,12 @@ struct ViewSelectionConfig {
   // ends: an arm can wedge itself where every view's path crosses unseen space. At most once
   // per stall (a selection made since re-arms it).
   bool return_to_start_when_stuck = false;
+  // End the run once no frontier triangle lies within near_changed_distance_m (geodesic) of a
+  // likely-changed triangle, after something was found to have changed (paper §7.3: "if the goal
+  // of mapping is specifically to complete known objects, mapping can stop"). Needs object
+  // modeling.
+  bool stop_when_objects_complete = false;
+  double near_changed_distance_m = 0.03;
   // Skip a target that the camera will see from where the queued plans end (inside the image
   // less `queued_view_margin` of its size on each side, within range, in front of the frontier,
   // with a known-free line of sight), while that view is not yet in the map: the motion already
@@ -151,6 +157,8 @@ struct UpdateInput {
   const mapping::LabeledMesh* mesh = nullptr;
   // The depth camera, for skip_targets_in_queued_view (null: no target is skipped).
   const CameraIntrinsics* camera = nullptr;
+  // Object modeling's view of `mesh`, for the valuation (null: none).
+  const ObjectContext* objects = nullptr;
 };
 
 struct UpdateResult {

@@ -17,6 +17,7 @@ struct FrontierTriangle {
   Vec3 centroid_W = Vec3::Zero();
   Vec3 normal_W = Vec3::UnitZ();  // unit, pointing into known-free space
   double area_m2 = 0.0;
+  std::uint32_t triangle = 0;  // its index in the labeled mesh it came from
 };
 
 // A candidate view target: a representative frontier triangle of a spacing cell.
@@ -25,6 +26,7 @@ struct ViewTarget {
   Vec3 normal_W = Vec3::UnitZ();  // unit, into free space
   double frontier_area_m2 = 0.0;  // total frontier area of the cell it represents
   std::uint32_t id = 0;           // index in the target list (stable for one update)
+  std::uint32_t triangle = 0;     // the representative triangle's index in the labeled mesh
 };
 
 // The frontier triangles of a labeled mesh as view selection sees them (what the component

@@ -1,0 +1,11 @@
+# SIMENV0 reduced for CI (as reduced_simenv1.yaml, but 4 cm voxels): the background map of the
+# object tests.
+scene: ../../../config/scenes/simenv0.yaml
+valuation: distance-to-cam
+executor: stepped
+seed: 3
+map: {voxel_size_m: 0.04}   # every 4 cm table leg holds voxel centres (not so at 5 cm)
+camera: {width_px: 160, height_px: 120, fx_px: 131.25, fy_px: 131.25, cx_px: 79.5, cy_px: 59.5}
+timing: {mode: modeled, modeled_update_s: 0.02}
+limits: {max_virtual_time_s: 2000}
+output: {metrics_every_iterations: 20}
