@@ -62,7 +62,7 @@ constexpr int kFrames = 24;                  // the map before the timed updates
 constexpr int kExtraFrames = 9;              // one more frame each: the update samples
 constexpr double kSourceInflation_m = 0.03;  // 1.5 voxels: the mesh lies within a voxel
 // The shipped range of view selection's D_m (object_modeling.geodesic_max_distance_m).
-constexpr double kMaxDistance_m = 0.5;
+constexpr double kMaxDistance_m = 0.25;
 constexpr int kRepeats = 5;  // repetitions of the cold / warm measurements
 
 std::vector<DepthFrame> record_frames(const sim::Scene& scene, int count, double phase) {

@@ -1,7 +1,7 @@
 vantage_add_library(controller
   SOURCES src/run_config.cpp src/closed_loop.cpp src/results.cpp src/run_command.cpp
           src/experiment_suite.cpp src/experiment_report.cpp src/experiment_command.cpp
-          src/robot_setup.cpp
+          src/robot_setup.cpp src/object_evaluation.cpp
   PUBLIC_DEPS vantage::runtime vantage::sim vantage::sim_plant vantage::robot vantage::mapping
               vantage::object_modeling vantage::view_selection
               vantage::execution vantage::telemetry_config)

@@ -13,3 +13,15 @@ runs:
     valuations: [distance-to-cam, combined-chdet-camdist]
     background_from: simenv0_free_flyer-distance-to-cam-s1
     set: {telemetry.enabled: false}
+  # Scene pairs of our own: an object hidden behind another (paper fig. 1; SIMENV0 background),
+  # and SIMENV2 with the ball taken away (the SIMENV2 run above as the background).
+  - configs: [../simenv2_objects.yaml]
+    valuations: [combined-chdet-camdist]
+    tag: hidden
+    background_from: simenv0_free_flyer-distance-to-cam-s1
+    set: {telemetry.enabled: false, scene: scenes/hidden_object.yaml}
+  - configs: [../simenv2_objects.yaml]
+    valuations: [distance-to-cam]
+    tag: ball_removed
+    background_from: simenv2_objects-distance-to-cam-s1
+    set: {telemetry.enabled: false, scene: scenes/simenv2_ball_removed.yaml}

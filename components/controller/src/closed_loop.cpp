@@ -1,5 +1,6 @@
 #include "vantage/controller/closed_loop.hpp"
 
+#include "vantage/controller/object_evaluation.hpp"
 #include "vantage/controller/results.hpp"
 
 #include "robot_setup.hpp"
@@ -458,19 +459,35 @@ RunOutcome run_closed_loop(const RunConfig& config, const ProgressCallback& prog
       m.change_detection_ms = 1e3 * st.total_detect_s / frames;
       m.change_fusion_ms = 1e3 * st.total_fuse_s / frames;
       m.segmentation_ms = 1e3 * st.total_segment_s / frames;
-      // The §7.3 score from the series.
+      // The §7.3 score from the series. Frontier next to what changed that no view can finish
+      // (where an object rests on a table) stays to the end: the last iteration is the last one
+      // at which the score was above its final value, when the last finishable such triangle
+      // went (the paper's measure where the final value is 0).
+      m.near_changed_frontier_end =
+          out.series.empty() ? -1 : out.series.back().near_changed_frontier;
       for (const SeriesRow& row : out.series) {
         if (row.likely_changed_triangles <= 0) continue;
         if (m.near_changed_frontier_start < 0)
           m.near_changed_frontier_start = row.near_changed_frontier;
         m.near_changed_frontier_peak =
             std::max(m.near_changed_frontier_peak, row.near_changed_frontier);
-        if (row.near_changed_frontier > 0) {
+        if (row.near_changed_frontier > m.near_changed_frontier_end) {
           m.near_changed_frontier_last_iteration = static_cast<std::int64_t>(row.iteration);
           m.near_changed_frontier_last_time_s = row.virtual_time_s;
         }
       }
       m.objects_update_ms = 1e3 * vsel.objects_update_s().mean_s();
+      if (out.objects && final_map) {
+        const ObjectEvaluation ev = evaluate_objects(
+            scene, truth->observable_samples(), out.objects->objects,
+            mapping::make_observed_predicate(*final_map), 1.5 * map_config.voxel_size_m);
+        m.object_groups_expected = ev.groups_expected;
+        m.object_groups_found_once = ev.groups_found_once;
+        m.objects_spurious = ev.objects_spurious;
+        m.object_precision = ev.worst_precision;
+        m.object_recall = ev.worst_recall;
+        m.object_model_coverage = ev.worst_model_coverage;
+      }
     }
   };
   if (config.executor == ExecutorKind::kStepped) {

@@ -4,6 +4,7 @@
 #include <cctype>
 #include <cmath>
 #include <iomanip>
+#include <optional>
 #include <sstream>
 
 #include "vantage/common/file_io.hpp"
@@ -330,11 +331,35 @@ std::string experiment_completeness_svg(const Suite& suite, const std::vector<Ru
                            "view-selection updates");
 }
 
+std::optional<std::string> objects_frontier_svg(const Suite& suite,
+                                                const std::vector<RunRecord>& records) {
+  std::vector<PlotCurve> curves;
+  double y_max = 1.0;
+  for (const RunRecord& r : records) {
+    PlotCurve curve;
+    curve.label = r.group;
+    for (const SeriesRow& row : r.series) {
+      if (row.near_changed_frontier < 0) continue;
+      curve.points_xy.emplace_back(static_cast<double>(row.iteration),
+                                   static_cast<double>(row.near_changed_frontier));
+      y_max = std::max(y_max, static_cast<double>(row.near_changed_frontier));
+    }
+    if (!curve.points_xy.empty()) curves.push_back(std::move(curve));
+  }
+  if (curves.empty()) return std::nullopt;
+  return fraction_plot_svg(curves,
+                           suite.name + ": frontier triangles within 3 cm of likely-changed ones",
+                           "mapping iteration", y_max);
+}
+
 void write_experiment_report(const std::filesystem::path& dir, const Suite& suite,
                              const std::vector<RunRecord>& records, const std::string& provenance) {
   std::filesystem::create_directories(dir);
   write_file_atomically(dir / "runs.csv", runs_csv(records));
   write_file_atomically(dir / "completeness.svg", experiment_completeness_svg(suite, records));
+  // Object modeling runs (paper §7.3): the score over iterations, one curve per run.
+  if (const auto svg = objects_frontier_svg(suite, records))
+    write_file_atomically(dir / "objects_frontier.svg", *svg);
   write_file_atomically(dir / "table.md", experiment_table_md(suite, records, provenance));
 }
 

@@ -122,15 +122,20 @@ std::vector<MetricField> metric_fields(const Metrics& m) {
       u("self_filtered_pixels", m.self_filtered_pixels)};
   // Object modeling (zeros and -1 without it: every run has the same fields, for runs.csv).
   for (MetricField f :
-       {t("object_modeling", m.object_modeling ? "true" : "false"),
+       {MetricField{"object_modeling", m.object_modeling ? "true" : "false", false},
         u("objects_found", m.objects_found), u("removed_regions", m.removed_regions),
         u("likely_changed_triangles", m.likely_changed_triangles),
         i("near_changed_frontier_start", m.near_changed_frontier_start),
         i("near_changed_frontier_peak", m.near_changed_frontier_peak),
+        i("near_changed_frontier_end", m.near_changed_frontier_end),
         i("near_changed_frontier_last_iteration", m.near_changed_frontier_last_iteration),
         n("near_changed_frontier_last_time_s", m.near_changed_frontier_last_time_s),
         n("change_detection_ms", m.change_detection_ms), n("change_fusion_ms", m.change_fusion_ms),
-        n("segmentation_ms", m.segmentation_ms), n("objects_update_ms", m.objects_update_ms)})
+        n("segmentation_ms", m.segmentation_ms), n("objects_update_ms", m.objects_update_ms),
+        u("object_groups_expected", m.object_groups_expected),
+        u("object_groups_found_once", m.object_groups_found_once),
+        u("objects_spurious", m.objects_spurious), n("object_precision", m.object_precision),
+        n("object_recall", m.object_recall), n("object_model_coverage", m.object_model_coverage)})
     fields.push_back(std::move(f));
   fields.push_back(t("terminated_because", m.terminated_because));
   return fields;
@@ -186,7 +191,7 @@ std::string row_json(const SeriesRow& r) {
 }
 
 std::string fraction_plot_svg(const std::vector<PlotCurve>& curves, const std::string& title,
-                              const std::string& x_label) {
+                              const std::string& x_label, double y_max) {
   // Matplotlib's default cycle: distinct, readable on white.
   static constexpr const char* kColors[] = {"#1f77b4", "#d62728", "#2ca02c", "#ff7f0e", "#9467bd",
                                             "#8c564b", "#e377c2", "#7f7f7f", "#bcbd22", "#17becf"};
@@ -196,6 +201,7 @@ std::string fraction_plot_svg(const std::vector<PlotCurve>& curves, const std::s
     for (const auto& [x, y] : c.points_xy) max_x = std::max(max_x, x);
   }
   auto x_of = [&](double x) { return left + (w - left - right) * x / max_x; };
+  y_max = std::max(y_max, 1e-9);
   auto y_of = [&](double f) { return top + (h - top - bottom) * (1.0 - f); };
   std::ostringstream os;
   os << std::fixed << std::setprecision(2);
@@ -208,7 +214,8 @@ std::string fraction_plot_svg(const std::vector<PlotCurve>& curves, const std::s
     const double f = i / 10.0;
     os << "<line x1=\"" << left << "\" x2=\"" << w - right << "\" y1=\"" << y_of(f) << "\" y2=\""
        << y_of(f) << "\" stroke=\"#ddd\"/>\n"
-       << "<text x=\"" << left - 6 << "\" y=\"" << y_of(f) + 4 << "\" text-anchor=\"end\">" << f
+       << "<text x=\"" << left - 6 << "\" y=\"" << y_of(f) + 4 << "\" text-anchor=\"end\">"
+       << std::setprecision(y_max > 1.0 ? 0 : 2) << f * y_max << std::setprecision(2)
        << "</text>\n";
   }
   for (int i = 0; i <= 5; ++i) {
@@ -222,12 +229,15 @@ std::string fraction_plot_svg(const std::vector<PlotCurve>& curves, const std::s
   for (std::size_t i = 0; i < curves.size(); ++i) {
     os << "<polyline fill=\"none\" stroke=\"" << kColors[i % n_colors]
        << "\" stroke-width=\"2\" points=\"";
-    for (const auto& [x, y] : curves[i].points_xy) os << x_of(x) << ',' << y_of(y) << ' ';
+    for (const auto& [x, y] : curves[i].points_xy) os << x_of(x) << ',' << y_of(y / y_max) << ' ';
     os << "\"/>\n";
   }
-  // The legend, bottom right (completeness curves rise from the left, that corner stays clear).
+  // The legend, bottom right (completeness curves rise from the left, that corner stays clear);
+  // top right for counts, which fall toward the end.
   for (std::size_t i = 0; i < curves.size(); ++i) {
-    const double y = h - bottom - 14 - 16.0 * static_cast<double>(curves.size() - 1 - i);
+    const double y = y_max > 1.0
+                         ? top + 16.0 + 16.0 * static_cast<double>(i)
+                         : h - bottom - 14 - 16.0 * static_cast<double>(curves.size() - 1 - i);
     os << "<text x=\"" << w - right - 10 << "\" y=\"" << y << "\" text-anchor=\"end\" fill=\""
        << kColors[i % n_colors] << "\">" << xml_text(curves[i].label) << "</text>\n";
   }

@@ -25,10 +25,23 @@ void ChangeGridConfig::validate() const {
   require(std::isfinite(max_logodds) && max_logodds > 0.0, "max_logodds", "a number > 0");
 }
 
-ChangeGridSnapshot::ChangeGridSnapshot(ChangeGridConfig config,
-                                       std::shared_ptr<const ChangeLayer> layer,
-                                       std::uint32_t frames)
-    : config_(std::move(config)), layer_(std::move(layer)), frames_(frames) {}
+ChangeGridSnapshot::ChangeGridSnapshot(
+    ChangeGridConfig config, std::shared_ptr<const ChangeLayer> layer, std::uint32_t frames,
+    std::shared_ptr<const std::vector<mapping::BlockIndex>> warm_added,
+    std::shared_ptr<const std::vector<mapping::BlockIndex>> warm_removed)
+    : config_(std::move(config)),
+      layer_(std::move(layer)),
+      frames_(frames),
+      warm_added_(std::move(warm_added)),
+      warm_removed_(std::move(warm_removed)) {}
+
+const std::shared_ptr<const std::vector<mapping::BlockIndex>>& ChangeGrid::WarmBlocks::shared() {
+  if (changed) {
+    list = std::make_shared<const std::vector<mapping::BlockIndex>>(set.begin(), set.end());
+    changed = false;
+  }
+  return list;
+}
 
 const ChangeVoxel* ChangeGridSnapshot::voxel(const VoxelIndex& v) const {
   const ChangeBlock* b = layer_->block(mapping::block_of_voxel(v));
@@ -132,7 +145,8 @@ ChangeVoxel* ChangeGrid::writable_voxel(const VoxelIndex& v) {
 }
 
 ChangeGridSnapshot ChangeGrid::snapshot() {
-  ChangeGridSnapshot s(config_, std::make_shared<const ChangeLayer>(*layer_), frame_);
+  ChangeGridSnapshot s(config_, std::make_shared<const ChangeLayer>(*layer_), frame_,
+                       warm_added_.shared(), warm_removed_.shared());
   shared_epoch_ = epoch_;
   ++epoch_;
   cached_block_ = nullptr;
@@ -220,6 +234,7 @@ ChangeIntegrationStats ChangeGrid::integrate(const DepthFrame& frame, const Chan
           return;
         ChangeVoxel* vox = writable_voxel(v);
         fuse(vox->added_logodds, vox->added_frame, image.p_added[p->k]);
+        if (vox->added_logodds > 0.0f) warm_added_.add(mapping::block_of_voxel(v));
         ++stats.added_updates;
       });
       if (image.p_added[k] >= 0.5f) continue;  // the background is hidden behind something new
@@ -232,6 +247,7 @@ ChangeIntegrationStats ChangeGrid::integrate(const DepthFrame& frame, const Chan
         ChangeVoxel* vox = writable_voxel(v);
         fuse(vox->removed_logodds, vox->removed_frame,
              image.p_removed[p->k] / std::max(1e-9, 1.0 - image.p_added[p->k]));
+        if (vox->removed_logodds > 0.0f) warm_removed_.add(mapping::block_of_voxel(v));
         ++stats.removed_updates;
       });
     }

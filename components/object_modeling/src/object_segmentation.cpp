@@ -112,10 +112,49 @@ std::vector<std::uint8_t> likely_changed_triangles(const mapping::LabeledMesh& m
   // In log-odds, to compare without an exp per triangle.
   const double threshold = std::log(probability / (1.0 - probability));
   std::vector<std::uint8_t> out(mesh.triangles.size(), 0);
+  // Above p = 0.5 a triangle needs a warm voxel among the 8 it interpolates: a bitmap of the warm
+  // blocks (over their bounding range) rejects the others without touching the grid.
+  const std::vector<mapping::BlockIndex>* warm = grid.warm_blocks(added);
+  const bool prefilter = warm != nullptr && threshold > 0.0;
+  if (prefilter && warm->empty()) return out;
+  mapping::BlockIndex lo{0, 0, 0}, hi{-1, -1, -1};
+  std::vector<std::uint8_t> bitmap;
+  if (prefilter) {
+    lo = hi = warm->front();
+    for (const mapping::BlockIndex& b : *warm) {
+      lo = {std::min(lo.x, b.x), std::min(lo.y, b.y), std::min(lo.z, b.z)};
+      hi = {std::max(hi.x, b.x), std::max(hi.y, b.y), std::max(hi.z, b.z)};
+    }
+    bitmap.assign(static_cast<std::size_t>(hi.x - lo.x + 1) * (hi.y - lo.y + 1) * (hi.z - lo.z + 1),
+                  0);
+    for (const mapping::BlockIndex& b : *warm)
+      bitmap[(static_cast<std::size_t>(b.z - lo.z) * (hi.y - lo.y + 1) + (b.y - lo.y)) *
+                 (hi.x - lo.x + 1) +
+             (b.x - lo.x)] = 1;
+  }
+  const double vs = grid.config().voxel_size_m;
+  auto warm_near = [&](const Vec3& c) {
+    // The blocks of the 8 voxels around c (as ChangeGridSnapshot interpolates).
+    const Vec3 g = c / vs - Vec3::Constant(0.5);
+    const mapping::VoxelIndex v0{static_cast<std::int32_t>(std::floor(g.x())),
+                                 static_cast<std::int32_t>(std::floor(g.y())),
+                                 static_cast<std::int32_t>(std::floor(g.z()))};
+    const mapping::BlockIndex b0 = mapping::block_of_voxel(v0);
+    const mapping::BlockIndex b1 = mapping::block_of_voxel(v0 + mapping::VoxelIndex{1, 1, 1});
+    for (std::int32_t z = std::max(b0.z, lo.z); z <= std::min(b1.z, hi.z); ++z)
+      for (std::int32_t y = std::max(b0.y, lo.y); y <= std::min(b1.y, hi.y); ++y)
+        for (std::int32_t x = std::max(b0.x, lo.x); x <= std::min(b1.x, hi.x); ++x)
+          if (bitmap[(static_cast<std::size_t>(z - lo.z) * (hi.y - lo.y + 1) + (y - lo.y)) *
+                         (hi.x - lo.x + 1) +
+                     (x - lo.x)])
+            return true;
+    return false;
+  };
   for (std::size_t t = 0; t < out.size(); ++t) {
     const mapping::TriangleInfo& info = mesh.info[t];
     if (info.label != mapping::TriangleLabel::kSurface) continue;
     const Vec3 c = info.centroid_m.cast<double>();
+    if (prefilter && !warm_near(c)) continue;
     const auto l = added ? grid.added_logodds_at(c) : grid.removed_logodds_at(c);
     out[t] = l && *l > threshold;
   }

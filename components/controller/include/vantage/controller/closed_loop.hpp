@@ -108,13 +108,22 @@ struct Metrics {
   double change_fusion_ms = 0.0;
   double segmentation_ms = 0.0;
   // The §7.3 score over the run (series.csv's near_changed_frontier): its value when something
-  // first was likely changed, its peak, and the last iteration (and virtual time) at which it
-  // was above zero; -1 without object modeling or before anything changed.
+  // first was likely changed, its peak, its value at the end, and the last iteration (and
+  // virtual time) at which it was above that end value; -1 without object modeling or before
+  // anything changed.
   std::int64_t near_changed_frontier_start = -1;
+  std::int64_t near_changed_frontier_end = -1;
   std::int64_t near_changed_frontier_peak = -1;
   std::int64_t near_changed_frontier_last_iteration = -1;
   double near_changed_frontier_last_time_s = -1.0;
   double objects_update_ms = 0.0;  // view selection's labeling + geodesics per update (mean)
+  // Against the scene's moved solids (controller/object_evaluation.hpp; the worst group's).
+  std::uint64_t object_groups_expected = 0;
+  std::uint64_t object_groups_found_once = 0;
+  std::uint64_t objects_spurious = 0;
+  double object_precision = 0.0;
+  double object_recall = 0.0;
+  double object_model_coverage = 0.0;
 };
 
 struct RunOutcome {

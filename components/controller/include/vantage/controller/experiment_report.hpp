@@ -2,11 +2,13 @@
 // valuation, ours as mean (min–max) over the completed runs, the paper's per-run figures beside),
 // runs.csv (one row per run with every figure of its metrics.json) and completeness.svg
 // (free-space completeness over view-selection updates, one curve per table row: the mean over
-// its completed runs, like the paper's fig. 7).
+// its completed runs, like the paper's fig. 7), and for suites with object modeling runs
+// objects_frontier.svg (the paper's §7.3 score over mapping iterations, one curve per run).
 // Thread safety: pure functions; write_experiment_report() writes each file atomically.
 #pragma once
 
 #include <filesystem>
+#include <optional>
 #include <span>
 #include <string>
 #include <string_view>
@@ -56,9 +58,12 @@ std::string runs_csv(const std::vector<RunRecord>& records);
 std::vector<PlotCurve> completeness_curves(const Suite& suite,
                                            const std::vector<RunRecord>& records);
 std::string experiment_completeness_svg(const Suite& suite, const std::vector<RunRecord>& records);
+// The §7.3 score (SeriesRow::near_changed_frontier) over iterations; nullopt when no run has it.
+std::optional<std::string> objects_frontier_svg(const Suite& suite,
+                                                const std::vector<RunRecord>& records);
 
-// Writes table.md, runs.csv and completeness.svg into `dir`. Throws std::runtime_error naming
-// the file when one cannot be written.
+// Writes table.md, runs.csv, completeness.svg (and objects_frontier.svg) into `dir`. Throws
+// std::runtime_error naming the file when one cannot be written.
 void write_experiment_report(const std::filesystem::path& dir, const Suite& suite,
                              const std::vector<RunRecord>& records, const std::string& provenance);
 

@@ -28,13 +28,14 @@ std::string metrics_json(const Metrics& m);
 std::string series_csv(const std::vector<SeriesRow>& rows);
 
 // A line plot of fractions in [0, 1] (y) over x >= 0: one colored polyline per curve, a legend
-// with the labels, x from 0 to the largest x of any curve.
+// with the labels, x from 0 to the largest x of any curve. With y_max > 1, y runs from 0 to
+// y_max instead (counts), with the legend top right.
 struct PlotCurve {
   std::string label;
   std::vector<std::pair<double, double>> points_xy;
 };
 std::string fraction_plot_svg(const std::vector<PlotCurve>& curves, const std::string& title,
-                              const std::string& x_label);
+                              const std::string& x_label, double y_max = 1.0);
 // Free-space completeness and surface coverage over mapping iterations (one run).
 std::string completeness_svg(const std::vector<SeriesRow>& rows, const std::string& title);
 // unobserved.ply: a binary point cloud of the samples (position, outward normal, object index).

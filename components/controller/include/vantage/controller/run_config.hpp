@@ -70,7 +70,7 @@ struct ObjectModelingRunConfig {
   std::filesystem::path background_map;  // a map.vmap of an earlier run (relative to the file)
   object_modeling::ObjectModelingComponentConfig component;
   // View selection's geodesic D_m is computed this far from the likely-changed surface (m).
-  double geodesic_max_distance_m = 0.5;
+  double geodesic_max_distance_m = 0.25;
   bool enabled() const { return !background_map.empty(); }
 };
 

@@ -25,6 +25,8 @@
 #include <cstdint>
 #include <memory>
 #include <optional>
+#include <unordered_set>
+#include <vector>
 
 #include "vantage/common/camera.hpp"
 #include "vantage/common/geometry.hpp"
@@ -62,7 +64,15 @@ class ChangeGridSnapshot {
  public:
   ChangeGridSnapshot() = default;
   ChangeGridSnapshot(ChangeGridConfig config, std::shared_ptr<const ChangeLayer> layer,
-                     std::uint32_t frames);
+                     std::uint32_t frames,
+                     std::shared_ptr<const std::vector<mapping::BlockIndex>> warm_added = {},
+                     std::shared_ptr<const std::vector<mapping::BlockIndex>> warm_removed = {});
+  // The blocks in which some voxel's channel log-odds has ever been above 0: outside them no
+  // point has p > 0.5 in that channel (a prefilter for labeling meshes). Null: not tracked
+  // (every block may be warm).
+  const std::vector<mapping::BlockIndex>* warm_blocks(bool added) const {
+    return added ? warm_added_.get() : warm_removed_.get();
+  }
   // Trilinear interpolation of the channel's log-odds over the 8 voxel centres around p_W,
   // normalized over those the channel has evidence for; nullopt when none has.
   std::optional<double> added_logodds_at(const Vec3& p_W) const;
@@ -81,6 +91,7 @@ class ChangeGridSnapshot {
   ChangeGridConfig config_;
   std::shared_ptr<const ChangeLayer> layer_ = std::make_shared<ChangeLayer>();
   std::uint32_t frames_ = 0;
+  std::shared_ptr<const std::vector<mapping::BlockIndex>> warm_added_, warm_removed_;
 };
 
 struct ChangeIntegrationStats {
@@ -110,6 +121,17 @@ class ChangeGrid {
   ChangeGridConfig config_;
   std::shared_ptr<ChangeLayer> layer_;
   std::uint32_t frame_ = 0;
+  // Warm blocks (ChangeGridSnapshot::warm_blocks) per channel, shared with snapshots until the
+  // next change.
+  struct WarmBlocks {
+    std::unordered_set<mapping::BlockIndex, mapping::Index3Hash> set;
+    std::shared_ptr<const std::vector<mapping::BlockIndex>> list =
+        std::make_shared<const std::vector<mapping::BlockIndex>>();
+    bool changed = false;
+    void add(const mapping::BlockIndex& b) { changed |= set.insert(b).second; }
+    const std::shared_ptr<const std::vector<mapping::BlockIndex>>& shared();
+  };
+  WarmBlocks warm_added_, warm_removed_;
   // Blocks allocated in an epoch > shared_epoch_ are held by no snapshot: changed in place.
   std::uint64_t epoch_ = 1;
   std::uint64_t shared_epoch_ = 0;

@@ -51,7 +51,7 @@ struct ViewSelectionComponentConfig {
   CameraIntrinsics camera;  // the robot's depth camera (skip_targets_in_queued_view)
   // D_m on the mesh (with an objects input). The geodesic's range bounds its cost: beyond it the
   // valuation uses a straight-line lower bound (ObjectContext).
-  object_modeling::HeatGeodesicsConfig geodesic{.max_distance_m = 0.5};
+  object_modeling::HeatGeodesicsConfig geodesic{.max_distance_m = 0.25};
   double likely_changed_probability = 0.6;  // object modeling's threshold (paper: p(m) > 0.6)
 };
 
