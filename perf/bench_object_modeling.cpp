@@ -417,14 +417,33 @@ void print_summary() {
       mapping::FreeRegion::cube(background_scene.start_pose.translation(), 0.4));
   for (const DepthFrame& frame : record_frames(background_scene, kFrames, 0.0))
     (void)background_map.integrate(frame);
+  // The sweep's cameras stand closer to each other than the camera's 0.5 m minimum range: views
+  // from a wider circle, looking in, observe the free space around them (else every ray of the
+  // frames below first meets the unseen space there, and says nothing).
+  {
+    const sim::DepthCamera camera(background_scene);
+    const Vec3 c(background_scene.bounds.center_m().x(), background_scene.bounds.center_m().y(),
+                 background_scene.start_pose.translation().z());
+    for (int i = 0; i < kFrames; ++i) {
+      const double yaw = 2.0 * M_PI * i / kFrames;
+      const Vec3 p = c + Vec3(0.75 * std::cos(yaw), 0.75 * std::sin(yaw), 0.0);
+      DepthFrame frame;
+      camera.render(optical_from_body(make_pose(p, Vec3(0.0, 0.35, yaw + M_PI))), frame);
+      frame.stamp_s = 10.0 + 0.1 * i;
+      (void)background_map.integrate(frame);
+    }
+  }
   auto background = std::make_shared<const om::BackgroundModel>(background_map.snapshot());
+  std::printf("background: %zu blocks, mesh %zu triangles (%zu frontier)\n",
+              background->map().block_count(), background->mesh().size(),
+              background->mesh().count(mapping::TriangleLabel::kFrontier));
   om::ChangeDetector detector(background, om::ChangeDetectionConfig{});
   om::ChangeGridConfig grid_config;
   grid_config.voxel_size_m = 0.02;
   grid_config.bounds_m = background_scene.bounds;
   om::ChangeGrid grid(grid_config);
   std::vector<double> detect_ms, fuse_ms, total_ms;
-  std::size_t added = 0;
+  std::size_t added = 0, evidence = 0;
   for (const DepthFrame& frame : record_frames(f.scene, kFrames, 0.25)) {
     const auto t0 = Clock::now();
     const om::ChangeImage& image = detector.detect(frame);
@@ -434,9 +453,12 @@ void print_summary() {
     fuse_ms.push_back(ms_since(t1));
     total_ms.push_back(ms_since(t0));
     added += image.added_pixels;
+    evidence += image.evidence_pixels;
   }
-  std::printf("change detection: %d SIMENV2 frames against SIMENV0, %zu pixels likely added\n",
-              kFrames, added);
+  std::printf(
+      "change detection: %d SIMENV2 frames against SIMENV0, %zu pixels with evidence, %zu likely "
+      "added\n",
+      kFrames, evidence, added);
   std::printf("summary: change_detect_ms = %.3f\n", median(detect_ms));
   std::printf("summary: change_fusion_ms = %.3f\n", median(fuse_ms));
   std::printf("summary: change_detection_ms = %.3f\n", median(total_ms));

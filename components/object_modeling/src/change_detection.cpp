@@ -1,5 +1,7 @@
 #include "vantage/object_modeling/change_detection.hpp"
 
+#include <tbb/parallel_for.h>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -182,7 +184,8 @@ const ChangeImage& ChangeDetector::detect(const DepthFrame& frame) {
     window_extreme(scratch_, hi, out.width, out.height, w, false, false, prefix_, suffix_);
   }
 
-  for (int j = 0; j < out.height; ++j) {
+  // Rows are independent (each writes its own pixels): spread over the caller's TBB arena.
+  tbb::parallel_for(0, out.height, [&](int j) {
     for (int i = 0; i < out.width; ++i) {
       const std::size_t k = out.index(i, j);
       const int u = s * i, v = s * j;
@@ -221,10 +224,13 @@ const ChangeImage& ChangeDetector::detect(const DepthFrame& frame) {
       out.p_added[k] = static_cast<float>(p.p_added);
       out.p_removed[k] = static_cast<float>(p.p_removed);
       out.sigma_m[k] = static_cast<float>(sigma);
-      ++out.evidence_pixels;
-      out.added_pixels += p.p_added > 0.5;
-      out.removed_pixels += p.p_removed > 0.5;
     }
+  });
+  for (std::size_t k = 0; k < n; ++k) {
+    if (out.kind[k] != PixelChange::kEvidence) continue;
+    ++out.evidence_pixels;
+    out.added_pixels += out.p_added[k] > 0.5f;
+    out.removed_pixels += out.p_removed[k] > 0.5f;
   }
   return out;
 }

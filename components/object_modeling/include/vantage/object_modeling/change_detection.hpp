@@ -27,8 +27,8 @@
 // background (c small) can hardly tell anything.
 //
 // Frames: T_W_C of the frame (optical: x right, y down, z forward), world W for the mesh.
-// Thread safety: a ChangeDetector is used by one thread at a time; the BackgroundModel it refers
-// to is immutable and may be shared.
+// Thread safety: a ChangeDetector is used by one thread at a time (it renders and evaluates rows
+// on the caller's TBB arena); the BackgroundModel it refers to is immutable and may be shared.
 #pragma once
 
 #include <cstdint>
