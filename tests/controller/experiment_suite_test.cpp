@@ -193,5 +193,29 @@ TEST(ExperimentSuiteTest, StructuralErrors) {
             std::string::npos);
 }
 
+// background_from: a later block maps against an earlier run's map; it must name such a run.
+TEST(ExperimentSuiteTest, BackgroundFromNamesAnEarlierRun) {
+  const Suite s = load_suite(write_suite(
+      "background.yaml", block("    valuations: [distance-to-cam]\n") + "  - configs: [" + kConfig +
+                             "]\n    valuations: [combined-chdet-camdist]\n"
+                             "    background_from: smoke_simenv1-distance-to-cam-s1\n"));
+  ASSERT_EQ(s.runs.size(), 2u);
+  EXPECT_TRUE(s.runs[0].background_from.empty());
+  EXPECT_EQ(s.runs[1].background_from, "smoke_simenv1-distance-to-cam-s1");
+  const std::string unknown = error_of([] {
+    load_suite(write_suite("background_unknown.yaml",
+                           block("    valuations: [distance-to-cam]\n"
+                                 "    background_from: smoke_simenv1-distance-to-cam-s1\n")));
+  });
+  EXPECT_NE(unknown.find("background_from: expected the name of a run of an earlier block"),
+            std::string::npos)
+      << unknown;
+  // An objects suite loads and validates (the background map is only read when the run starts).
+  const Suite objects = load_suite("config/experiments/objects.yaml");
+  EXPECT_EQ(objects.runs.size(), 5u);
+  EXPECT_EQ(objects.runs[2].background_from, "simenv0_free_flyer-distance-to-cam-s1");
+  EXPECT_EQ(validate_suite(objects).size(), 5u);
+}
+
 }  // namespace
 }  // namespace vantage::controller
