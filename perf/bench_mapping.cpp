@@ -22,6 +22,7 @@
 #include <vector>
 
 #include "bench_util.hpp"
+#include "sweep_frames.hpp"
 #include "vantage/mapping/mesh.hpp"
 #include "vantage/mapping/tsdf_map.hpp"
 #include "vantage/sim/depth_camera.hpp"
@@ -33,25 +34,6 @@ using namespace vantage;
 using perf::Clock;
 using perf::median;
 using perf::ms_since;
-
-std::vector<DepthFrame> record_frames(const sim::Scene& scene, int count) {
-  const sim::DepthCamera camera(scene);
-  // Around the middle of the room at the start pose's height, so every frame sees the walls
-  // beyond the camera's 0.5 m minimum range.
-  const Vec3 start(scene.bounds.center_m().x(), scene.bounds.center_m().y(),
-                   scene.start_pose.translation().z());
-  const Vec3 rpy0 = rpy_from_rotation(scene.start_pose.linear());
-  std::vector<DepthFrame> frames(count);
-  for (int i = 0; i < count; ++i) {
-    const double yaw = rpy0.z() + 2.0 * M_PI * i / count;
-    const double pitch = (i % 2 ? 0.45 : 0.1);
-    const Vec3 p = start + Vec3(0.2 * std::cos(yaw), 0.2 * std::sin(yaw), 0.1 * std::sin(3.0 * i));
-    camera.render(optical_from_body(make_pose(p, Vec3(0.0, pitch, yaw))), frames[i]);
-    frames[i].stamp_s = 0.1 * i;
-    frames[i].sequence = static_cast<std::uint64_t>(i);
-  }
-  return frames;
-}
 
 octomap::Pointcloud to_cloud(const DepthFrame& f) {
   octomap::Pointcloud cloud;
@@ -86,7 +68,7 @@ int main(int argc, char** argv) {
   constexpr int kFrames = 24;
   constexpr int kOctomapFrames =
       6;  // OctoMap takes seconds per frame; the first frames of the same sequence
-  const std::vector<DepthFrame> frames = record_frames(scene, kFrames);
+  const std::vector<DepthFrame> frames = perf::sweep_frames(scene, kFrames, 0.45);
 
   mapping::MapConfig config;
   config.voxel_size_m = 0.02;

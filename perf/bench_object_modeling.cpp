@@ -42,6 +42,7 @@
 #include <vector>
 
 #include "bench_util.hpp"
+#include "sweep_frames.hpp"
 #include "vantage/mapping/mesh.hpp"
 #include "vantage/mapping/tsdf_map.hpp"
 #include "vantage/object_modeling/change_detection.hpp"
@@ -64,23 +65,6 @@ constexpr double kSourceInflation_m = 0.03;  // 1.5 voxels: the mesh lies within
 // The shipped range of view selection's D_m (object_modeling.geodesic_max_distance_m).
 constexpr double kMaxDistance_m = 0.25;
 constexpr int kRepeats = 5;  // repetitions of the cold / warm measurements
-
-std::vector<DepthFrame> record_frames(const sim::Scene& scene, int count, double phase) {
-  const sim::DepthCamera camera(scene);
-  const Vec3 start(scene.bounds.center_m().x(), scene.bounds.center_m().y(),
-                   scene.start_pose.translation().z());
-  const Vec3 rpy0 = rpy_from_rotation(scene.start_pose.linear());
-  std::vector<DepthFrame> frames(count);
-  for (int i = 0; i < count; ++i) {
-    const double yaw = rpy0.z() + 2.0 * M_PI * (i + phase) / count;
-    const double pitch = (i % 2 ? 0.6 : 0.1);
-    const Vec3 p = start + Vec3(0.2 * std::cos(yaw), 0.2 * std::sin(yaw), 0.1 * std::sin(3.0 * i));
-    camera.render(optical_from_body(make_pose(p, Vec3(0.0, pitch, yaw))), frames[i]);
-    frames[i].stamp_s = 0.1 * i;
-    frames[i].sequence = static_cast<std::uint64_t>(i);
-  }
-  return frames;
-}
 
 // Surface triangles whose centroid lies inside a moved object, inflated.
 std::vector<std::uint32_t> likely_changed(const sim::Scene& scene, const mapping::LabeledMesh& m) {
@@ -113,8 +97,8 @@ const Fixture& fixture() {
   static const std::unique_ptr<Fixture> f = [] {
     auto out = std::make_unique<Fixture>();
     out->scene = sim::load_scene(perf::source_file("config/scenes/simenv2.yaml"));
-    const std::vector<DepthFrame> frames = record_frames(out->scene, kFrames, 0.0);
-    const std::vector<DepthFrame> more = record_frames(out->scene, kExtraFrames, 0.5);
+    const std::vector<DepthFrame> frames = perf::sweep_frames(out->scene, kFrames, 0.6, 0.0);
+    const std::vector<DepthFrame> more = perf::sweep_frames(out->scene, kExtraFrames, 0.6, 0.5);
     mapping::MapConfig config;
     config.voxel_size_m = 0.02;
     config.bounds_m = out->scene.bounds;
@@ -415,7 +399,7 @@ void print_summary() {
   mapping::TsdfMap background_map(config);
   background_map.carve_free(
       mapping::FreeRegion::cube(background_scene.start_pose.translation(), 0.4));
-  for (const DepthFrame& frame : record_frames(background_scene, kFrames, 0.0))
+  for (const DepthFrame& frame : perf::sweep_frames(background_scene, kFrames, 0.6, 0.0))
     (void)background_map.integrate(frame);
   // The sweep's cameras stand closer to each other than the camera's 0.5 m minimum range: views
   // from a wider circle, looking in, observe the free space around them (else every ray of the
@@ -444,7 +428,7 @@ void print_summary() {
   om::ChangeGrid grid(grid_config);
   std::vector<double> detect_ms, fuse_ms, total_ms;
   std::size_t added = 0, evidence = 0;
-  for (const DepthFrame& frame : record_frames(f.scene, kFrames, 0.25)) {
+  for (const DepthFrame& frame : perf::sweep_frames(f.scene, kFrames, 0.6, 0.25)) {
     const auto t0 = Clock::now();
     const om::ChangeImage& image = detector.detect(frame);
     detect_ms.push_back(ms_since(t0));

@@ -94,6 +94,21 @@ void RayCaster::set_mesh(std::span<const Vec3> vertices, std::span<const Triangl
       throw std::invalid_argument("RayCaster::set_mesh: vertex index out of range");
     }
   }
+  assign(vertices, triangles);
+}
+
+void RayCaster::set_mesh(std::span<const Vec3f> vertices,
+                         std::span<const std::array<std::uint32_t, 3>> triangles) {
+  for (const auto& t : triangles) {
+    if (t[0] >= vertices.size() || t[1] >= vertices.size() || t[2] >= vertices.size()) {
+      throw std::invalid_argument("RayCaster::set_mesh: vertex index out of range");
+    }
+  }
+  assign(vertices, triangles);
+}
+
+template <class VertexSpan, class TriangleSpan>
+void RayCaster::assign(const VertexSpan& vertices, const TriangleSpan& triangles) {
   const bool same_capacity =
       impl_->geometry && vertices.size() == vertex_count_ && triangles.size() == triangle_count_;
   vertices_.resize(3 * vertices.size() + 1);  // +1: Embree reads 16 bytes per vertex

@@ -297,8 +297,7 @@ RunOutcome run_closed_loop(const RunConfig& config, const ProgressCallback& prog
     mapping::MapSnapshot loaded = mapping::read_map_file(path);
     mapping::check_map_matches(path, loaded, map_config);
     background = std::make_shared<const object_modeling::BackgroundModel>(std::move(loaded));
-    omc.detection.noise = {config.noise.sigma_base_m, config.noise.sigma_quadratic_per_m2,
-                           config.noise.sigma_offset_m};
+    omc.detection.noise = config.noise;  // the camera's model (on or off in the simulation)
     omc.grid.voxel_size_m = map_config.voxel_size_m;
     omc.grid.bounds_m = scene.bounds;
   }

@@ -96,16 +96,8 @@ ObjectEvaluation evaluate_objects(const sim::Scene& scene,
       e.worst_precision = e.worst_recall = e.worst_model_coverage = 0.0;
       continue;
     }
-    const mapping::LabeledMesh& mesh = objects[model].mesh;
-    std::vector<Vec3> vertices(mesh.vertices_m.size());
-    for (std::size_t v = 0; v < vertices.size(); ++v)
-      vertices[v] = mesh.vertices_m[v].cast<double>();
-    std::vector<Triangle> triangles(mesh.triangles.size());
-    for (std::size_t t = 0; t < triangles.size(); ++t)
-      triangles[t] =
-          Triangle(static_cast<int>(mesh.triangles[t][0]), static_cast<int>(mesh.triangles[t][1]),
-                   static_cast<int>(mesh.triangles[t][2]));
-    const RayCaster caster(vertices, triangles);
+    RayCaster caster;
+    caster.set_mesh(objects[model].mesh.vertices_m, objects[model].mesh.triangles);
     std::size_t samples = 0, held = 0, seen = 0, seen_held = 0;
     for (const sim::SurfaceSample& s : observable_samples) {
       if (std::find(groups[g].begin(), groups[g].end(), s.object) == groups[g].end()) continue;

@@ -41,15 +41,7 @@ BackgroundModel::BackgroundModel(mapping::MapSnapshot map) : map_(std::move(map)
   mapping::MeshOptions options;
   options.frontier_on_bounds = true;  // unseen strips on walls that lie on the bounds
   mesh_ = mapping::mesh_whole_map(map_, options);
-  std::vector<Vec3> vertices(mesh_.vertices_m.size());
-  for (std::size_t i = 0; i < vertices.size(); ++i)
-    vertices[i] = mesh_.vertices_m[i].cast<double>();
-  std::vector<Triangle> triangles(mesh_.triangles.size());
-  for (std::size_t i = 0; i < triangles.size(); ++i) {
-    const auto& t = mesh_.triangles[i];
-    triangles[i] = Triangle(static_cast<int>(t[0]), static_cast<int>(t[1]), static_cast<int>(t[2]));
-  }
-  caster_.set_mesh(vertices, triangles);
+  caster_.set_mesh(mesh_.vertices_m, mesh_.triangles);
 }
 
 ChangePosterior change_posterior(double residual_m, double sigma_m, double range_in_front_m,

@@ -47,15 +47,7 @@ void InfoGainValuation::sync_scene(const mapping::LabeledMesh& mesh) {
                     (nt == 0 || std::memcmp(caster_.index_data(), mesh.triangles.data(),
                                             nt * sizeof(mesh.triangles[0])) == 0);
   if (!same) {
-    vertices_.resize(nv);
-    for (std::size_t i = 0; i < nv; ++i) vertices_[i] = mesh.vertices_m[i].cast<double>();
-    triangles_.resize(nt);
-    for (std::size_t i = 0; i < nt; ++i) {
-      const auto& t = mesh.triangles[i];
-      triangles_[i] =
-          Triangle(static_cast<int>(t[0]), static_cast<int>(t[1]), static_cast<int>(t[2]));
-    }
-    caster_.set_mesh(vertices_, triangles_);
+    caster_.set_mesh(mesh.vertices_m, mesh.triangles);
     ++scene_builds_;
   }
   // Labels change without geometry (a surface crossing becoming a frontier one moves a vertex,

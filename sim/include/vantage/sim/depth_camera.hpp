@@ -23,16 +23,9 @@
 
 namespace vantage::sim {
 
-struct NoiseConfig {
+// The model (vantage::DepthNoiseModel) and whether the camera draws from it.
+struct NoiseConfig : DepthNoiseModel {
   bool enabled = false;
-  double sigma_base_m = 0.0012;
-  double sigma_quadratic_per_m2 = 0.0019;  // 1/m: sigma grows with (z - offset)^2
-  double sigma_offset_m = 0.4;
-  // Sigma (m) at z-depth z_m.
-  double sigma_m(double z_m) const {
-    const double d = z_m - sigma_offset_m;
-    return sigma_base_m + sigma_quadratic_per_m2 * d * d;
-  }
 };
 
 // DepthFrame::object_id of a pixel that shows the robot itself.

@@ -38,6 +38,19 @@ struct CameraIntrinsics {
   std::size_t pixel_count() const { return static_cast<std::size_t>(width_px) * height_px; }
 };
 
+// A depth sensor's noise, sigma_z(z) = base + quadratic * (z - offset)^2 (m): a Kinect-like
+// model. The simulated camera draws its noise from it; change detection weighs residuals by it.
+struct DepthNoiseModel {
+  double sigma_base_m = 0.0012;
+  double sigma_quadratic_per_m2 = 0.0019;  // 1/m: sigma grows with (z - offset)^2
+  double sigma_offset_m = 0.4;
+  // Sigma (m) at z-depth z_m.
+  double sigma_m(double z_m) const {
+    const double d = z_m - sigma_offset_m;
+    return sigma_base_m + sigma_quadratic_per_m2 * d * d;
+  }
+};
+
 // One depth image with its pose. depth_m is row-major (index v * width + u), z-depth in metres,
 // 0 where there is no reading. color and object_id are either empty or one entry per pixel.
 struct DepthFrame {

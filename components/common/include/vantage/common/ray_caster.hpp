@@ -74,6 +74,10 @@ class RayCaster {
   // index out of range.
   void set_mesh(std::span<const Vec3> vertices, std::span<const Triangle> triangles);
   void set_mesh(const TriangleMesh& mesh) { set_mesh(mesh.vertices, mesh.triangles); }
+  // The same from float vertices and unsigned index triples (a map's labeled mesh:
+  // set_mesh(mesh.vertices_m, mesh.triangles)).
+  void set_mesh(std::span<const Vec3f> vertices,
+                std::span<const std::array<std::uint32_t, 3>> triangles);
   // Moves the vertices of the current mesh (same count, same triangles) and re-commits (a BVH
   // refit-quality rebuild, about 1 ms). Throws std::invalid_argument on a count mismatch.
   void update_vertices(std::span<const Vec3> vertices);
@@ -113,6 +117,9 @@ class RayCaster {
   void* embree_scene() const;  // RTCScene, for callers that need raw Embree queries
 
  private:
+  template <class VertexSpan, class TriangleSpan>
+  void assign(const VertexSpan& vertices, const TriangleSpan& triangles);
+
   struct Impl;
   std::unique_ptr<Impl> impl_;
   std::vector<float> vertices_;  // xyz per vertex, padded by one float (Embree reads 16 bytes)

@@ -42,20 +42,8 @@
 
 namespace vantage::object_modeling {
 
-// The sensor's depth noise, sigma_z(z) = base + quadratic * (z - offset)^2 (m): a Kinect-like
-// model (the simulated camera's noise uses the same form and defaults).
-struct DepthNoiseModel {
-  double sigma_base_m = 0.0012;
-  double sigma_quadratic_per_m2 = 0.0019;  // 1/m
-  double sigma_offset_m = 0.4;
-  double sigma_m(double z_m) const {
-    const double d = z_m - sigma_offset_m;
-    return sigma_base_m + sigma_quadratic_per_m2 * d * d;
-  }
-};
-
 struct ChangeDetectionConfig {
-  DepthNoiseModel noise;
+  DepthNoiseModel noise;  // the camera's (common/camera.hpp)
   // The background surface's position error (m) along its normal: the zero crossing of a TSDF
   // interpolated between voxel centres. A fraction of the background's voxel size.
   double surface_sigma_voxels = 0.25;

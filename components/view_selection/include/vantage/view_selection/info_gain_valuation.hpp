@@ -114,8 +114,6 @@ class InfoGainValuation final : public Valuation {
   std::uint64_t scene_builds_ = 0;
   mutable std::atomic<std::uint64_t> rays_{0};
   // Scratch.
-  std::vector<Vec3> vertices_;
-  std::vector<Triangle> triangles_;
   std::vector<std::uint8_t> render_;
   std::vector<TargetBest> best_;
   std::vector<double> nearest_me_;  // per target: pose distance of its nearest candidate
