@@ -46,9 +46,9 @@ class TelemetryRunTest : public ::testing::Test {
   }
   void TearDown() override { std::filesystem::remove_all(dir_); }
 
-  int run(const std::string& out, const std::string& extra) {
+  int run(const std::string& out, const std::string& extra, const std::string& config = kConfig) {
     const std::string cmd =
-        kBinary + " run " + kConfig +
+        kBinary + " run " + config +
         " --set limits.max_iterations=60 --set telemetry.domain_id=" + std::to_string(domain_) +
         " " + extra + " --out " + (dir_ / out).string() + " --quiet";
     return std::system(cmd.c_str());
@@ -64,7 +64,11 @@ class TelemetryRunTest : public ::testing::Test {
 };
 
 TEST_F(TelemetryRunTest, EveryTopicArrivesAndAgreesWithTheResults) {
-  const std::string sub = kBinary + " telemetry --format jsonl --count 1 --timeout 120 --domain " +
+  // Every topic but object_stats (this run has no object modeling).
+  const std::string sub = kBinary +
+                          " telemetry --topic camera_pose --topic map_stats --topic "
+                          "view_selection_stats --topic component_timing --topic run_summary "
+                          "--format jsonl --count 1 --timeout 120 --domain " +
                           std::to_string(domain_);
   FILE* pipe = ::popen(sub.c_str(), "r");
   ASSERT_NE(pipe, nullptr);
@@ -131,6 +135,60 @@ TEST_F(TelemetryRunTest, EveryTopicArrivesAndAgreesWithTheResults) {
     if (c != '\n') one_line += c;
   }
   EXPECT_NE(summary.find("\"metrics\":" + one_line), std::string::npos) << summary;
+}
+
+// std::strtod of the value after "key": (0 when absent).
+double json_number(const std::string& text, const std::string& key) {
+  return std::strtod(json_value(text, key).c_str(), nullptr);
+}
+
+// A run with object modeling (a reduced SIMENV2 against a reduced SIMENV0 background) publishes
+// vantage/object_stats: what object modeling knows after each frame.
+TEST_F(TelemetryRunTest, ObjectStatsArriveFromARunWithObjectModeling) {
+  const std::string data = std::string(VANTAGE_SOURCE_DIR) + "/tests/controller/data/";
+  ASSERT_EQ(run("background", "", data + "reduced_simenv0.yaml"), 0);
+  const std::string sub = kBinary + " telemetry --topic object_stats --format jsonl --timeout 60 " +
+                          "--domain " + std::to_string(domain_);
+  FILE* pipe = ::popen(sub.c_str(), "r");
+  ASSERT_NE(pipe, nullptr);
+  std::this_thread::sleep_for(std::chrono::milliseconds(1500));  // discovery
+  ASSERT_EQ(run("objects",
+                "--set telemetry.enabled=true --set telemetry.object_stats_rate_hz=10000 "
+                "--set valuation=combined-chdet-camdist --set object_modeling.background_map=" +
+                    (dir_ / "background" / "map.vmap").string(),
+                data + "reduced_simenv2_objects.yaml"),
+            0);
+  // The subscriber records for its whole time-out; a run's last samples are long in by then.
+  std::string received;
+  char buf[4096];
+  while (std::fgets(buf, sizeof(buf), pipe) != nullptr) received += buf;
+  ASSERT_EQ(::pclose(pipe), 0) << received;
+
+  std::vector<std::string> samples;
+  std::istringstream lines(received);
+  for (std::string line; std::getline(lines, line);) {
+    if (json_value(line, "topic") == "vantage/object_stats") samples.push_back(line);
+  }
+  ASSERT_GE(samples.size(), 10u) << received;
+  const std::string metrics = vantage::read_file(dir_ / "objects" / "metrics.json");
+  double previous_frames = 0.0;
+  bool scored = false, found = false;
+  for (const std::string& s : samples) {
+    const double frames = json_number(s, "frames");
+    EXPECT_GT(frames, previous_frames) << s;  // one sample per frame, in order
+    previous_frames = frames;
+    EXPECT_LE(json_number(s, "objects_complete"), json_number(s, "objects")) << s;
+    EXPECT_LE(json_number(s, "map_iteration"), json_number(metrics, "iterations")) << s;
+    EXPECT_GT(json_number(s, "evidence_pixels"), 0.0) << s;
+    EXPECT_LE(json_number(s, "evidence_pixels"), 160.0 * 120.0) << s;
+    EXPECT_GT(json_number(s, "detect_s"), 0.0) << s;
+    EXPECT_GT(json_number(s, "fuse_s"), 0.0) << s;
+    scored = scored || json_number(s, "near_changed_frontier") >= 0.0;
+    found = found || (json_number(s, "objects") > 0 && json_number(s, "object_area_m2") > 0.0 &&
+                      json_number(s, "likely_changed_triangles") > 0);
+  }
+  EXPECT_TRUE(scored) << "no sample carries the §7.3 score";
+  EXPECT_TRUE(found) << "no sample has an object";
 }
 
 TEST_F(TelemetryRunTest, PublishingWithoutSubscriberChangesNoResult) {

@@ -114,6 +114,15 @@ TEST(TelemetryFormat, TextIsOneLineOfKeyValuePairs) {
             "target_z=1.75");
   ComponentTimingSample t = component_timing("view selection");
   EXPECT_EQ(format_text(t).rfind("vantage/component_timing component=\"view selection\" ", 0), 0u);
+  ObjectStatsSample o = object_stats();
+  o.frames = 9;
+  EXPECT_EQ(format_text(o),
+            "vantage/object_stats stamp_s=7.125 frames=9 map_iteration=311 objects=2 "
+            "objects_complete=1 object_frontier_triangles=37 object_area_m2=0.0625 "
+            "likely_changed_triangles=4242 near_changed_frontier=-1 added_pixels=1234 "
+            "removed_pixels=56 evidence_pixels=300000 detect_s=0.0045 fuse_s=0.00225 "
+            "segment_s=0.00675");
+  EXPECT_NE(format_jsonl(o).find("\"near_changed_frontier\":-1,"), std::string::npos);
 }
 
 TEST(TelemetryCommand, RejectsBadOptions) {
@@ -172,6 +181,7 @@ void publish_until(TelemetryHub& hub, const std::atomic<bool>& finished, double 
     reporter.report(map_stats());
     reporter.report(view_selection());
     reporter.report(component_timing("mapping"));
+    reporter.report(object_stats());
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }
 }
@@ -179,7 +189,8 @@ void publish_until(TelemetryHub& hub, const std::atomic<bool>& finished, double 
 TelemetryConfig fast_config(int domain) {
   TelemetryConfig c;
   c.domain_id = domain;
-  c.camera_pose_rate_hz = c.map_stats_rate_hz = c.view_selection_rate_hz = c.timing_rate_hz = 1000;
+  c.camera_pose_rate_hz = c.map_stats_rate_hz = c.view_selection_rate_hz = c.timing_rate_hz =
+      c.object_stats_rate_hz = 1000;
   return c;
 }
 
@@ -254,8 +265,9 @@ TEST(TelemetryTool, ReceivesEveryTopicExactlyFromAnotherProcess) {
   ASSERT_EQ(tool.rc, kTelemetryExitOk) << tool.err();
 
   const std::set<std::string> expected = {
-      format_jsonl(camera_pose()), format_jsonl(map_stats()), format_jsonl(view_selection()),
-      format_jsonl(component_timing("mapping")), format_jsonl(run_summary())};
+      format_jsonl(camera_pose()),    format_jsonl(map_stats()),
+      format_jsonl(view_selection()), format_jsonl(component_timing("mapping")),
+      format_jsonl(object_stats()),   format_jsonl(run_summary())};
   std::set<std::string> got;
   for (const std::string& line : lines_of(tool.out())) got.insert(line);
   for (const std::string& e : expected) EXPECT_EQ(got.count(e), 1u) << "missing " << e;

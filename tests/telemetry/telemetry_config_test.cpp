@@ -23,6 +23,7 @@ TEST(TelemetryConfig, DefaultsStandWhenKeysAreAbsent) {
   EXPECT_EQ(c.map_stats_rate_hz, 5.0);
   EXPECT_EQ(c.view_selection_rate_hz, 5.0);
   EXPECT_EQ(c.timing_rate_hz, 1.0);
+  EXPECT_EQ(c.object_stats_rate_hz, 5.0);
   EXPECT_TRUE(c.wake_on_report);
   EXPECT_EQ(c.drain_period_s, 0.0005);
   EXPECT_EQ(c.cpu, -1);
@@ -37,6 +38,7 @@ TEST(TelemetryConfig, ReadsEveryKey) {
       "  map_stats_rate_hz: 2.5\n"
       "  view_selection_rate_hz: 1\n"
       "  timing_rate_hz: 0.5\n"
+      "  object_stats_rate_hz: 20\n"
       "  wake_on_report: false\n"
       "  drain_period_s: 0.002\n"
       "  cpu: 0\n");
@@ -46,6 +48,7 @@ TEST(TelemetryConfig, ReadsEveryKey) {
   EXPECT_EQ(c.map_stats_rate_hz, 2.5);
   EXPECT_EQ(c.view_selection_rate_hz, 1.0);
   EXPECT_EQ(c.timing_rate_hz, 0.5);
+  EXPECT_EQ(c.object_stats_rate_hz, 20.0);
   EXPECT_FALSE(c.wake_on_report);
   EXPECT_EQ(c.drain_period_s, 0.002);
   EXPECT_EQ(c.cpu, 0);
@@ -71,6 +74,7 @@ TEST(TelemetryConfig, RejectsUnknownKeysAndOutOfRangeValues) {
   expect_error("telemetry:\n  map_stats_rate_hz: -5\n", "telemetry.map_stats_rate_hz");
   expect_error("telemetry:\n  timing_rate_hz: .nan\n", "telemetry.timing_rate_hz");
   expect_error("telemetry:\n  view_selection_rate_hz: fast\n", "telemetry.view_selection_rate_hz");
+  expect_error("telemetry:\n  object_stats_rate_hz: 1e5\n", "telemetry.object_stats_rate_hz");
   expect_error("telemetry:\n  drain_period_s: 1\n", "telemetry.drain_period_s");
   expect_error("telemetry:\n  enabled: maybe\n", "telemetry.enabled");
   expect_error("telemetry:\n  wake_on_report: sometimes\n", "telemetry.wake_on_report");

@@ -87,6 +87,7 @@ TelemetryConfig fast_config(int domain) {
   c.map_stats_rate_hz = 1000;
   c.view_selection_rate_hz = 1000;
   c.timing_rate_hz = 1000;
+  c.object_stats_rate_hz = 1000;
   return c;
 }
 
@@ -102,6 +103,8 @@ bool is_ours(const AnySample& sample) {
       return tagged(std::get<ViewSelectionStatsSample>(sample).updates);
     case Topic::kComponentTiming:
       return tagged(std::get<ComponentTimingSample>(sample).steps);
+    case Topic::kObjectStats:
+      return tagged(std::get<ObjectStatsSample>(sample).frames);
     case Topic::kRunSummary:
       return std::get<RunSummarySample>(sample).iterations == nonce();
   }
@@ -151,7 +154,7 @@ TEST(TelemetryHub, EveryTopicRoundTripsExactlyInOneProcess) {
     }
     return mapping && view && count_topic(g, Topic::kCameraPose) > 0 &&
            count_topic(g, Topic::kMapStats) > 0 && count_topic(g, Topic::kViewSelectionStats) > 0 &&
-           count_topic(g, Topic::kRunSummary) > 0;
+           count_topic(g, Topic::kObjectStats) > 0 && count_topic(g, Topic::kRunSummary) > 0;
   };
   const bool complete = pump(
       sub, got,
@@ -161,6 +164,7 @@ TEST(TelemetryHub, EveryTopicRoundTripsExactlyInOneProcess) {
         reporter.report(view_selection());
         reporter.report(component_timing("mapping"));
         reporter.report(component_timing("view_selection"));
+        reporter.report(object_stats());
       },
       has_all, 20.0);
   ASSERT_TRUE(complete) << "got " << got.size() << " samples";
@@ -182,6 +186,9 @@ TEST(TelemetryHub, EveryTopicRoundTripsExactlyInOneProcess) {
                   component_timing(t.component.view() == "mapping" ? "mapping" : "view_selection"));
         break;
       }
+      case Topic::kObjectStats:
+        EXPECT_EQ(std::get<ObjectStatsSample>(s), object_stats());
+        break;
       case Topic::kRunSummary:
         EXPECT_EQ(std::get<RunSummarySample>(s), run_summary());
         break;
@@ -190,7 +197,7 @@ TEST(TelemetryHub, EveryTopicRoundTripsExactlyInOneProcess) {
   const HubStats stats = hub.stats();
   EXPECT_EQ(stats.write_errors, 0u);
   EXPECT_EQ(stats.run_summaries, 1u);
-  EXPECT_GT(stats.written[0], 0u);
+  for (std::size_t i = 0; i < kRingTopicCount; ++i) EXPECT_GT(stats.written[i], 0u) << i;
 }
 
 TEST(TelemetryHub, RunSummaryReachesALateJoiningSubscriber) {

@@ -93,6 +93,26 @@ inline ComponentTimingSample component_timing(const char* name, std::uint64_t k 
   return s;
 }
 
+inline ObjectStatsSample object_stats(std::uint64_t k = 0) {
+  ObjectStatsSample s;
+  s.stamp_s = 7.125;
+  s.frames = nonce() + k;
+  s.map_iteration = 311;
+  s.objects = 2;
+  s.objects_complete = 1;
+  s.object_frontier_triangles = 37;
+  s.object_area_m2 = 0.0625;
+  s.likely_changed_triangles = 4242;
+  s.near_changed_frontier = -1;  // signed: -1 means no update yet
+  s.added_pixels = 1234;
+  s.removed_pixels = 56;
+  s.evidence_pixels = 300000;
+  s.detect_s = 4.5e-3;
+  s.fuse_s = 2.25e-3;
+  s.segment_s = 6.75e-3;
+  return s;
+}
+
 inline RunSummarySample run_summary() {
   RunSummarySample s;
   s.config = "simenv1_free_flyer \"quoted\"\\ " + std::to_string(nonce());

@@ -87,6 +87,28 @@ class TelemetrySink {
     m.free_space_completeness = completeness;
     (void)reporter_.report(m);
   }
+  void object_stats(double now_s, const object_modeling::ObjectSnapshot& o,
+                    const view_selection::ViewSelectionReport& rep) {
+    telemetry::ObjectStatsSample s;
+    s.stamp_s = now_s;
+    s.frames = o.frames;
+    s.map_iteration = o.map_integrations;
+    s.objects = o.objects.size();
+    for (const object_modeling::ObjectModel& object : o.objects) {
+      s.objects_complete += object.complete() ? 1 : 0;
+      s.object_frontier_triangles += object.frontier_triangles;
+      s.object_area_m2 += object.region.area_m2;
+    }
+    s.likely_changed_triangles = o.likely_changed_triangles;
+    s.near_changed_frontier = rep.near_changed_frontier;
+    s.added_pixels = o.added_pixels;
+    s.removed_pixels = o.removed_pixels;
+    s.evidence_pixels = o.evidence_pixels;
+    s.detect_s = o.detect_s;
+    s.fuse_s = o.fuse_s;
+    s.segment_s = o.segment_s;
+    (void)reporter_.report(s);
+  }
 
  private:
   telemetry::Reporter reporter_;
@@ -97,6 +119,8 @@ class TelemetrySink {
   void update(const SeriesRow&, const view_selection::ViewSelectionReport&) {}
   void map_stats(double, const mapping::MapSnapshot&, const view_selection::ViewSelectionReport&,
                  double, double) {}
+  void object_stats(double, const object_modeling::ObjectSnapshot&,
+                    const view_selection::ViewSelectionReport&) {}
 #endif
 };
 
@@ -129,6 +153,9 @@ class MonitorComponent final : public runtime::Component {
       have_report_ = true;
       work = true;
     }
+    // Object modeling's snapshots go to telemetry only (the run's results read the component).
+    if (auto v = objects.read(); v.value != nullptr && v.is_new && *v.value && telemetry_)
+      telemetry_.object_stats(context.now_s(), **v.value, report_);
     if (!work || snapshot_ == nullptr) return work;
     const std::uint64_t iteration = snapshot_->integration_count();
     const bool evaluate =
@@ -196,6 +223,8 @@ class MonitorComponent final : public runtime::Component {
       add_latest_input<execution::RobotState>("robot");
   runtime::InputPort<view_selection::ViewSelectionReport>& report =
       add_latest_input<view_selection::ViewSelectionReport>("report");
+  runtime::InputPort<object_modeling::ObjectSnapshotPtr>& objects =
+      add_latest_input<object_modeling::ObjectSnapshotPtr>("objects", runtime::kOptional);
 
   const std::vector<SeriesRow>& series() const { return series_; }
   const std::string& limit_reason() const { return limit_reason_; }
@@ -335,6 +364,7 @@ RunOutcome run_closed_loop(const RunConfig& config, const ProgressCallback& prog
               {.capacity = 2, .policy = runtime::OverflowPolicy::kDropOldest});
     b.connect("mapping.snapshot", "object_modeling.map");
     b.connect("object_modeling.objects", "view_selection.objects");
+    b.connect("object_modeling.objects", "monitor.objects");
   }
   b.connect("execution.state", "camera.robot");
   b.connect("camera.frames", "mapping.frames",

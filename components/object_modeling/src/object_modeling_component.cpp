@@ -52,6 +52,9 @@ bool ObjectModelingComponent::step(runtime::Context& context) {
     snapshot->map_integrations = map_->integration_count();
   }
   stats_.last_segment_s = seconds_since(t2);
+  snapshot->detect_s = stats_.last_detect_s;
+  snapshot->fuse_s = stats_.last_fuse_s;
+  snapshot->segment_s = stats_.last_segment_s;
   ++stats_.frames;
   stats_.total_detect_s += stats_.last_detect_s;
   stats_.total_fuse_s += stats_.last_fuse_s;

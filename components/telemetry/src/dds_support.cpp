@@ -70,6 +70,8 @@ const dds_topic_descriptor_t* descriptor(Topic topic) {
       return &vantage_ViewSelectionStats_desc;
     case Topic::kComponentTiming:
       return &vantage_ComponentTiming_desc;
+    case Topic::kObjectStats:
+      return &vantage_ObjectStats_desc;
     case Topic::kRunSummary:
       return &vantage_RunSummary_desc;
   }
@@ -154,6 +156,24 @@ void to_dds(const ComponentTimingSample& s, vantage_ComponentTiming& d) {
   d.ring_drops = s.ring_drops;
 }
 
+void to_dds(const ObjectStatsSample& s, vantage_ObjectStats& d) {
+  d.stamp_s = s.stamp_s;
+  d.frames = s.frames;
+  d.map_iteration = s.map_iteration;
+  d.objects = s.objects;
+  d.objects_complete = s.objects_complete;
+  d.object_frontier_triangles = s.object_frontier_triangles;
+  d.object_area_m2 = s.object_area_m2;
+  d.likely_changed_triangles = s.likely_changed_triangles;
+  d.near_changed_frontier = s.near_changed_frontier;
+  d.added_pixels = s.added_pixels;
+  d.removed_pixels = s.removed_pixels;
+  d.evidence_pixels = s.evidence_pixels;
+  d.detect_s = s.detect_s;
+  d.fuse_s = s.fuse_s;
+  d.segment_s = s.segment_s;
+}
+
 void to_dds(const RunSummarySample& s, vantage_RunSummary& d) {
   // The idlc type holds char*; dds_write only reads through them.
   d.config = const_cast<char*>(s.config.c_str());
@@ -218,6 +238,26 @@ ComponentTimingSample from_dds(const vantage_ComponentTiming& d) {
   s.max_step_s = d.max_step_s;
   s.overruns = d.overruns;
   s.ring_drops = d.ring_drops;
+  return s;
+}
+
+ObjectStatsSample from_dds(const vantage_ObjectStats& d) {
+  ObjectStatsSample s;
+  s.stamp_s = d.stamp_s;
+  s.frames = d.frames;
+  s.map_iteration = d.map_iteration;
+  s.objects = d.objects;
+  s.objects_complete = d.objects_complete;
+  s.object_frontier_triangles = d.object_frontier_triangles;
+  s.object_area_m2 = d.object_area_m2;
+  s.likely_changed_triangles = d.likely_changed_triangles;
+  s.near_changed_frontier = d.near_changed_frontier;
+  s.added_pixels = d.added_pixels;
+  s.removed_pixels = d.removed_pixels;
+  s.evidence_pixels = d.evidence_pixels;
+  s.detect_s = d.detect_s;
+  s.fuse_s = d.fuse_s;
+  s.segment_s = d.segment_s;
   return s;
 }
 

@@ -52,12 +52,14 @@ void to_dds(const CameraPoseSample& s, vantage_CameraPose& d);
 void to_dds(const MapStatsSample& s, vantage_MapStats& d);
 void to_dds(const ViewSelectionStatsSample& s, vantage_ViewSelectionStats& d);
 void to_dds(const ComponentTimingSample& s, vantage_ComponentTiming& d);
+void to_dds(const ObjectStatsSample& s, vantage_ObjectStats& d);
 void to_dds(const RunSummarySample& s, vantage_RunSummary& d);
 
 CameraPoseSample from_dds(const vantage_CameraPose& d);
 MapStatsSample from_dds(const vantage_MapStats& d);
 ViewSelectionStatsSample from_dds(const vantage_ViewSelectionStats& d);
 ComponentTimingSample from_dds(const vantage_ComponentTiming& d);
+ObjectStatsSample from_dds(const vantage_ObjectStats& d);
 RunSummarySample from_dds(const vantage_RunSummary& d);
 
 // Counts participants created (TelemetryHub::participants_created()).

@@ -14,8 +14,8 @@ namespace vantage::telemetry {
 
 namespace {
 
-// Calls f(key, value) for every field of a sample, in IDL order; value is double, uint64_t, bool
-// or std::string_view.
+// Calls f(key, value) for every field of a sample, in IDL order; value is double, uint64_t,
+// int64_t, bool or std::string_view.
 template <class F>
 void for_each_field(const CameraPoseSample& s, F&& f) {
   f("stamp_s", s.stamp_s);
@@ -69,6 +69,25 @@ void for_each_field(const ComponentTimingSample& s, F&& f) {
   f("max_step_s", s.max_step_s);
   f("overruns", s.overruns);
   f("ring_drops", s.ring_drops);
+}
+
+template <class F>
+void for_each_field(const ObjectStatsSample& s, F&& f) {
+  f("stamp_s", s.stamp_s);
+  f("frames", s.frames);
+  f("map_iteration", s.map_iteration);
+  f("objects", s.objects);
+  f("objects_complete", s.objects_complete);
+  f("object_frontier_triangles", s.object_frontier_triangles);
+  f("object_area_m2", s.object_area_m2);
+  f("likely_changed_triangles", s.likely_changed_triangles);
+  f("near_changed_frontier", s.near_changed_frontier);
+  f("added_pixels", s.added_pixels);
+  f("removed_pixels", s.removed_pixels);
+  f("evidence_pixels", s.evidence_pixels);
+  f("detect_s", s.detect_s);
+  f("fuse_s", s.fuse_s);
+  f("segment_s", s.segment_s);
 }
 
 // JSON text printed as it is (an object in jsonl, after '=' in text), on one line.
@@ -160,6 +179,10 @@ struct JsonField {
     key(k);
     append_number(out, v);
   }
+  void operator()(std::string_view k, std::int64_t v) {
+    key(k);
+    append_number(out, v);
+  }
   void operator()(std::string_view k, bool v) {
     key(k);
     out += v ? "true" : "false";
@@ -193,6 +216,10 @@ struct TextField {
     }
   }
   void operator()(std::string_view k, std::uint64_t v) {
+    key(k);
+    append_number(out, v);
+  }
+  void operator()(std::string_view k, std::int64_t v) {
     key(k);
     append_number(out, v);
   }
@@ -243,7 +270,7 @@ int telemetry_command(const TelemetryCommandOptions& options, std::ostream& out,
     if (!t) {
       err << "telemetry: unknown topic '" << name
           << "' (expected one of camera_pose, map_stats, view_selection_stats, component_timing, "
-             "run_summary, with or without the vantage/ prefix)\n";
+             "object_stats, run_summary, with or without the vantage/ prefix)\n";
       return kTelemetryExitUsage;
     }
     bool seen = false;

@@ -12,6 +12,7 @@ void TelemetryConfig::read(YamlReader& reader) {
   reader.read("map_stats_rate_hz", map_stats_rate_hz, rate);
   reader.read("view_selection_rate_hz", view_selection_rate_hz, rate);
   reader.read("timing_rate_hz", timing_rate_hz, rate);
+  reader.read("object_stats_rate_hz", object_stats_rate_hz, rate);
   reader.read("wake_on_report", wake_on_report);
   reader.read("drain_period_s", drain_period_s, Range{1e-5, 0.1});
   reader.read("cpu", cpu, Range{-1.0, static_cast<double>(runtime::cpu_count() - 1)});

@@ -38,8 +38,9 @@ dds_duration_t seconds_to_dds(double s) {
 }
 
 // The ring topics, indexed like ReportItem's alternatives.
-constexpr Topic kRingTopics[4] = {Topic::kCameraPose, Topic::kMapStats, Topic::kViewSelectionStats,
-                                  Topic::kComponentTiming};
+constexpr Topic kRingTopics[kRingTopicCount] = {Topic::kCameraPose, Topic::kMapStats,
+                                                Topic::kViewSelectionStats, Topic::kComponentTiming,
+                                                Topic::kObjectStats};
 
 }  // namespace
 
@@ -99,9 +100,9 @@ struct TelemetryHub::Dds {
     ReportItem item;
     Clock::time_point next_allowed{};
   };
-  Pending pending[3];                                  // camera, map, view selection
+  Pending pending[kRingTopicCount];  // per ring topic but component timing (its slot unused)
   std::map<std::string, Pending, std::less<>> timing;  // per component name
-  Clock::duration period[4] = {};                      // per ring topic
+  Clock::duration period[kRingTopicCount] = {};        // per ring topic
 };
 
 std::uint64_t TelemetryHub::participants_created() noexcept {
@@ -110,8 +111,9 @@ std::uint64_t TelemetryHub::participants_created() noexcept {
 
 TelemetryHub::TelemetryHub(const TelemetryConfig& config) : config_(config) {
   if (!config_.enabled) return;  // no DDS call at all
-  const double rates[4] = {config_.camera_pose_rate_hz, config_.map_stats_rate_hz,
-                           config_.view_selection_rate_hz, config_.timing_rate_hz};
+  const double rates[kRingTopicCount] = {config_.camera_pose_rate_hz, config_.map_stats_rate_hz,
+                                         config_.view_selection_rate_hz, config_.timing_rate_hz,
+                                         config_.object_stats_rate_hz};
   for (double r : rates) {
     if (!(r > 0.0)) throw std::invalid_argument("telemetry: publish rates must be > 0 Hz");
   }
@@ -120,7 +122,8 @@ TelemetryHub::TelemetryHub(const TelemetryConfig& config) : config_(config) {
   }
 
   auto dds = std::make_unique<Dds>();
-  for (int i = 0; i < 4; ++i) dds->period[i] = seconds_to_duration(1.0 / rates[i]);
+  for (std::size_t i = 0; i < kRingTopicCount; ++i)
+    dds->period[i] = seconds_to_duration(1.0 / rates[i]);
   {
     // The threads DDS starts for the domain inherit this thread's CPU set.
     const runtime::ScopedCpuPin pin(config_.cpu, "telemetry.cpu");
@@ -195,7 +198,8 @@ bool TelemetryHub::publish_run_summary(const RunSummarySample& summary, double t
 
 HubStats TelemetryHub::stats() const {
   HubStats s;
-  for (int i = 0; i < 4; ++i) s.written[i] = written_[i].load(std::memory_order_relaxed);
+  for (std::size_t i = 0; i < kRingTopicCount; ++i)
+    s.written[i] = written_[i].load(std::memory_order_relaxed);
   s.superseded = superseded_.load(std::memory_order_relaxed);
   s.write_errors = write_errors_.load(std::memory_order_relaxed);
   s.run_summaries = run_summaries_.load(std::memory_order_relaxed);
@@ -336,8 +340,13 @@ Clock::time_point TelemetryHub::drain_and_write(bool ignore_rate_limits) {
             vantage_ViewSelectionStats m{};
             detail::to_dds(sample, m);
             rc = dds_write(writer, &m);
-          } else {
+          } else if constexpr (std::is_same_v<S, ComponentTimingSample>) {
             vantage_ComponentTiming m{};
+            detail::to_dds(sample, m);
+            rc = dds_write(writer, &m);
+          } else {
+            static_assert(std::is_same_v<S, ObjectStatsSample>);
+            vantage_ObjectStats m{};
             detail::to_dds(sample, m);
             rc = dds_write(writer, &m);
           }

@@ -31,8 +31,8 @@ void take_all(dds_entity_t reader, std::vector<AnySample>& out, std::size_t& app
 }  // namespace
 
 std::vector<Topic> all_topics() {
-  return {Topic::kCameraPose, Topic::kMapStats, Topic::kViewSelectionStats, Topic::kComponentTiming,
-          Topic::kRunSummary};
+  return {Topic::kCameraPose,      Topic::kMapStats,    Topic::kViewSelectionStats,
+          Topic::kComponentTiming, Topic::kObjectStats, Topic::kRunSummary};
 }
 
 const char* topic_name(Topic topic) {
@@ -45,6 +45,8 @@ const char* topic_name(Topic topic) {
       return kViewSelectionStatsTopic;
     case Topic::kComponentTiming:
       return kComponentTimingTopic;
+    case Topic::kObjectStats:
+      return kObjectStatsTopic;
     case Topic::kRunSummary:
       return kRunSummaryTopic;
   }
@@ -122,6 +124,9 @@ std::size_t TelemetrySubscriber::wait(std::vector<AnySample>& out, double timeou
         break;
       case Topic::kComponentTiming:
         take_all<vantage_ComponentTiming>(r, out, appended);
+        break;
+      case Topic::kObjectStats:
+        take_all<vantage_ObjectStats>(r, out, appended);
         break;
       case Topic::kRunSummary:
         take_all<vantage_RunSummary>(r, out, appended);

@@ -42,6 +42,10 @@ struct ObjectSnapshot {
   std::size_t added_pixels = 0;
   std::size_t removed_pixels = 0;
   std::size_t evidence_pixels = 0;
+  // Wall time of this frame's change detection, fusion, and re-meshing with segmentation, s.
+  double detect_s = 0.0;
+  double fuse_s = 0.0;
+  double segment_s = 0.0;
 };
 using ObjectSnapshotPtr = std::shared_ptr<const ObjectSnapshot>;
 

@@ -26,6 +26,7 @@ inline constexpr const char* kCameraPoseTopic = "vantage/camera_pose";
 inline constexpr const char* kMapStatsTopic = "vantage/map_stats";
 inline constexpr const char* kViewSelectionStatsTopic = "vantage/view_selection_stats";
 inline constexpr const char* kComponentTimingTopic = "vantage/component_timing";
+inline constexpr const char* kObjectStatsTopic = "vantage/object_stats";
 inline constexpr const char* kRunSummaryTopic = "vantage/run_summary";
 
 // The camera pose T_W_C (camera frame -> world frame).
@@ -116,6 +117,29 @@ struct ComponentTimingSample {
   friend bool operator==(const ComponentTimingSample&, const ComponentTimingSample&) = default;
 };
 
+// Object modeling after a frame (runs with change detection on). Durations are wall seconds.
+struct ObjectStatsSample {
+  double stamp_s = 0.0;
+  std::uint64_t frames = 0;                     // frames fused in the change grid
+  std::uint64_t map_iteration = 0;              // mapping iteration of the segmented map
+  std::uint64_t objects = 0;                    // object hypotheses
+  std::uint64_t objects_complete = 0;           // objects no frontier triangle borders
+  std::uint64_t object_frontier_triangles = 0;  // frontier triangles bordering objects, summed
+  double object_area_m2 = 0.0;                  // surface area of the objects, summed
+  std::uint64_t likely_changed_triangles = 0;   // map mesh triangles with p_added > threshold
+  // View selection's frontier triangles within near_changed_distance_m (geodesic) of a
+  // likely-changed triangle (the paper's §7.3 score); -1 before its first update.
+  std::int64_t near_changed_frontier = -1;
+  std::uint64_t added_pixels = 0;     // last frame: pixels with p_added > 0.5
+  std::uint64_t removed_pixels = 0;   // last frame: pixels with p_removed > 0.5
+  std::uint64_t evidence_pixels = 0;  // last frame: pixels the background explains
+  double detect_s = 0.0;              // last frame: change detection
+  double fuse_s = 0.0;                // last frame: fusion in the change grid
+  double segment_s = 0.0;             // last frame: re-meshing and segmentation
+
+  friend bool operator==(const ObjectStatsSample&, const ObjectStatsSample&) = default;
+};
+
 // The fields of metrics.json, published once at the end of a run. Field names are the
 // metrics.json keys; `vantage telemetry --format jsonl` prints them under the same names.
 struct RunSummarySample {
@@ -141,5 +165,6 @@ static_assert(std::is_trivially_copyable_v<CameraPoseSample>);
 static_assert(std::is_trivially_copyable_v<MapStatsSample>);
 static_assert(std::is_trivially_copyable_v<ViewSelectionStatsSample>);
 static_assert(std::is_trivially_copyable_v<ComponentTimingSample>);
+static_assert(std::is_trivially_copyable_v<ObjectStatsSample>);
 
 }  // namespace vantage::telemetry

@@ -17,6 +17,7 @@ struct TelemetryConfig {
   double map_stats_rate_hz = 5.0;
   double view_selection_rate_hz = 5.0;
   double timing_rate_hz = 1.0;
+  double object_stats_rate_hz = 5.0;
   // true: a report wakes the hub thread when it sleeps with nothing pending (one futex wake per
   // burst of reports, paid on the reporting thread), so a sample is written as soon as the hub
   // thread runs, and an idle hub costs no CPU. false: report() never makes a syscall; the hub

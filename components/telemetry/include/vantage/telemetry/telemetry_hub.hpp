@@ -19,8 +19,9 @@
 // polls every drain_period_s until it is due, and reports do not wake it. With
 // config.wake_on_report == false the hub always polls and report() never makes a syscall.
 //
-// QoS: camera_pose, map_stats, view_selection_stats, component_timing are best-effort, volatile,
-// keep-last 1; run_summary is reliable, transient-local, keep-last 1 (late joiners receive it).
+// QoS: camera_pose, map_stats, view_selection_stats, component_timing, object_stats are
+// best-effort, volatile, keep-last 1; run_summary is reliable, transient-local, keep-last 1 (late
+// joiners receive it).
 //
 // With config.enabled == false the hub makes no DDS call at all, starts no thread, and its
 // reporters accept and discard every sample.
@@ -45,8 +46,9 @@
 namespace vantage::telemetry {
 
 // What travels through a report ring (trivially copyable, so a push never allocates).
-using ReportItem =
-    std::variant<CameraPoseSample, MapStatsSample, ViewSelectionStatsSample, ComponentTimingSample>;
+using ReportItem = std::variant<CameraPoseSample, MapStatsSample, ViewSelectionStatsSample,
+                                ComponentTimingSample, ObjectStatsSample>;
+inline constexpr std::size_t kRingTopicCount = std::variant_size_v<ReportItem>;
 
 namespace detail {
 // How reporters wake a sleeping hub thread. Shared (shared_ptr) by the hub and every channel, so
@@ -114,6 +116,7 @@ class Reporter {
   bool report(const MapStatsSample& sample) noexcept { return push(sample); }
   bool report(const ViewSelectionStatsSample& sample) noexcept { return push(sample); }
   bool report(const ComponentTimingSample& sample) noexcept { return push(sample); }
+  bool report(const ObjectStatsSample& sample) noexcept { return push(sample); }
 
   // Samples dropped so far because the ring was full.
   std::uint64_t dropped() const noexcept { return channel_ ? channel_->ring.dropped() : 0; }
@@ -138,9 +141,9 @@ inline constexpr const char* kHubThreadName = "vantage-telem";
 
 // Counters of a hub since construction (any thread, a snapshot).
 struct HubStats {
-  std::uint64_t written[4] = {};  // DDS writes per ring topic, indexed like ReportItem
-  std::uint64_t superseded = 0;   // samples replaced by a newer one before they were written
-  std::uint64_t dropped = 0;      // samples rejected by full rings (all reporters, live ones)
+  std::uint64_t written[kRingTopicCount] = {};  // DDS writes per ring topic, like ReportItem
+  std::uint64_t superseded = 0;  // samples replaced by a newer one before they were written
+  std::uint64_t dropped = 0;     // samples rejected by full rings (all reporters, live ones)
   std::uint64_t write_errors = 0;
   std::uint64_t run_summaries = 0;
   // Times the hub thread woke from its sleep (a report, flush()/stop, a rate-limited sample
@@ -208,7 +211,7 @@ class TelemetryHub {
   std::uint64_t flush_requested_ = 0;
   std::uint64_t flush_done_ = 0;
 
-  std::atomic<std::uint64_t> written_[4] = {};
+  std::atomic<std::uint64_t> written_[kRingTopicCount] = {};
   std::atomic<std::uint64_t> superseded_{0};
   std::atomic<std::uint64_t> write_errors_{0};
   std::atomic<std::uint64_t> run_summaries_{0};

@@ -19,9 +19,10 @@ enum class Topic : std::uint8_t {
   kMapStats = 1,
   kViewSelectionStats = 2,
   kComponentTiming = 3,
-  kRunSummary = 4,
+  kObjectStats = 4,
+  kRunSummary = 5,
 };
-inline constexpr std::size_t kTopicCount = 5;
+inline constexpr std::size_t kTopicCount = 6;
 
 // Every topic, in enum order.
 std::vector<Topic> all_topics();
@@ -32,7 +33,7 @@ std::optional<Topic> parse_topic(std::string_view name);
 
 // A received sample of any topic; the alternative's index is the Topic's value.
 using AnySample = std::variant<CameraPoseSample, MapStatsSample, ViewSelectionStatsSample,
-                               ComponentTimingSample, RunSummarySample>;
+                               ComponentTimingSample, ObjectStatsSample, RunSummarySample>;
 inline Topic topic_of(const AnySample& sample) {
   return static_cast<Topic>(sample.index());
 }
