@@ -11,6 +11,15 @@
 // The same fresh update on the arm's map (config/simenv1_arm.yaml after kIterations):
 // update_arm_distance_to_cam_ms.
 //
+// COMBINED-CHDET-CAMDIST (paper §7.3, eq. 5) on SIMENV2 with object modeling: the closed loop of
+// config/simenv0_free_flyer.yaml mapped to its end is the background (its map file), then
+// config/simenv2_objects.yaml against it after kIterations. update_combined_chdet_camdist_ms is
+// a fresh selection with the objects part as the component runs it after a re-mesh: labeling the
+// mesh's likely-changed triangles from the run's change grid and D_m by the heat method
+// (ChangedDistanceField::update), then ViewSelector::update with the valuation. The field is new
+// for each sample (its factorizations cold: an upper bound; the component reuses the previous
+// mesh's), and update_combined_chdet_camdist_warm_ms reuses them on the same mesh.
+//
 // Measured (wall clock, two TBB threads, medians; the machine is shared and noisy):
 // - the update as ViewSelectionComponent::step does it: the labeled mesh (mesh_whole_map, the
 //   reference mesher, as the paper's whole-map re-mesh; IncrementalMesher's first, full mesh; and
@@ -34,10 +43,12 @@
 #include <ompl/util/Console.h>
 #include <ompl/util/RandomNumbers.h>
 #include <tbb/global_control.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <memory>
 #include <string>
 #include <vector>
@@ -45,14 +56,17 @@
 #include "bench_util.hpp"
 #include "vantage/controller/closed_loop.hpp"
 #include "vantage/controller/run_config.hpp"
+#include "vantage/mapping/map_file.hpp"
 #include "vantage/mapping/mesh.hpp"
 #include "vantage/robot/free_flyer.hpp"
 #include "vantage/runtime/timing.hpp"
 #include "vantage/sim/scene.hpp"
+#include "vantage/view_selection/changed_distance.hpp"
 #include "vantage/view_selection/path_planner.hpp"
 #include "vantage/view_selection/planner.hpp"
 #include "vantage/view_selection/snapshot_queries.hpp"
 #include "vantage/view_selection/valuation.hpp"
+#include "vantage/view_selection/view_selection_component.hpp"
 #include "vantage/view_selection/view_selector.hpp"
 
 namespace {
@@ -84,10 +98,10 @@ struct Fixture {
   std::vector<mapping::BlockIndex> last_frame_blocks;  // blocks the last frame changed
   double d_planmax_me = 0.0;
 
-  explicit Fixture(const char* config_file) {
-    config = controller::load_run_config(perf::source_file(config_file),
-                                         {"limits.max_iterations=" + std::to_string(kIterations),
-                                          "timing.mode=modeled", "telemetry.enabled=false"});
+  explicit Fixture(const char* config_file, std::vector<std::string> overrides = {}) {
+    overrides.insert(overrides.end(), {"limits.max_iterations=" + std::to_string(kIterations),
+                                       "timing.mode=modeled", "telemetry.enabled=false"});
+    config = controller::load_run_config(perf::source_file(config_file), overrides);
     const auto t0 = Clock::now();
     outcome = controller::run_closed_loop(config);
     const mapping::MapSnapshot& map = *outcome.final_map;
@@ -123,8 +137,10 @@ struct Fixture {
   }
 
   // One update, as ViewSelectionComponent::step calls it (the robot not settled).
-  vs::UpdateResult update(vs::ViewSelector& selector) const {
-    return selector.update({*queries, frontier, *model, start(), d_planmax_me, false, &mesh});
+  vs::UpdateResult update(vs::ViewSelector& selector,
+                          const vs::ObjectContext* objects = nullptr) const {
+    return selector.update(
+        {*queries, frontier, *model, start(), d_planmax_me, false, &mesh, &config.camera, objects});
   }
 };
 
@@ -136,6 +152,64 @@ Fixture& fixture() {
 Fixture& arm_fixture() {
   static Fixture f("config/simenv1_arm.yaml");
   return f;
+}
+
+// SIMENV2 with object modeling after kIterations, against a completed SIMENV0 background.
+Fixture& objects_fixture() {
+  static Fixture f = [] {
+    const std::filesystem::path background =
+        std::filesystem::temp_directory_path() /
+        ("vantage_bench_background_" + std::to_string(::getpid()) + ".vmap");
+    {
+      // SIMENV0 mapped to the end, as the objects suite's background.
+      const controller::RunOutcome simenv0 = controller::run_closed_loop(
+          controller::load_run_config(perf::source_file("config/simenv0_free_flyer.yaml"),
+                                      {"timing.mode=modeled", "telemetry.enabled=false"}));
+      mapping::write_map_file(background, *simenv0.final_map);
+    }
+    Fixture f2("config/simenv2_objects.yaml",
+               {"object_modeling.background_map=" + background.string()});
+    std::filesystem::remove(background);
+    return f2;
+  }();
+  return f;
+}
+
+struct CombinedUpdate {
+  std::vector<double> cold_ms, warm_ms, objects_ms;
+  std::int64_t likely_changed = 0, near_changed_frontier = 0;
+};
+
+// Fresh COMBINED-CHDET-CAMDIST selections with the objects part (see the file comment).
+CombinedUpdate combined_updates(const Fixture& f) {
+  CombinedUpdate out;
+  if (!f.outcome.objects) return out;
+  const auto selector = f.make_selector("combined-chdet-camdist");
+  vs::ViewSelectionComponentConfig component;  // the component's geodesic range and threshold
+  const double near_m = f.config.view_selection.near_changed_distance_m;
+  auto one = [&](vs::ChangedDistanceField& field) {
+    selector->reset();
+    const auto t0 = Clock::now();
+    field.update(f.mesh, f.outcome.objects->grid, near_m);
+    const double objects_ms = ms_since(t0);
+    (void)f.update(*selector, &field.context());
+    out.objects_ms.push_back(objects_ms);
+    out.likely_changed = field.likely_changed_triangles();
+    out.near_changed_frontier = field.near_changed_frontier();
+    return ms_since(t0);
+  };
+  {
+    vs::ChangedDistanceField warmup(component.geodesic, component.likely_changed_probability);
+    (void)one(warmup);  // the selector's scratch buffers
+  }
+  for (int i = 0; i < kUpdateRepeats; ++i) {
+    vs::ChangedDistanceField field(component.geodesic, component.likely_changed_probability);
+    out.cold_ms.push_back(one(field));
+  }
+  vs::ChangedDistanceField field(component.geodesic, component.likely_changed_probability);
+  (void)one(field);
+  for (int i = 0; i < kUpdateRepeats; ++i) out.warm_ms.push_back(one(field));
+  return out;
 }
 
 // Median total (ms) of kUpdateRepeats fresh selections on a warm selector.
@@ -595,6 +669,19 @@ void print_summary() {
   std::printf("lattice path planner where interpolation failed: solved %d of %zu\n", lattice_solved,
               lattice_tried.size());
   std::printf("summary: update_distance_to_cam_ms = %.3f\n", median(total));
+  {
+    const Fixture& o = objects_fixture();
+    const CombinedUpdate c = combined_updates(o);
+    std::printf(
+        "COMBINED on SIMENV2 (%zu triangles, %zu frontier): %zu objects, %lld likely-changed "
+        "triangles, %lld frontier triangles near them\n",
+        o.mesh.size(), o.frontier.size(),
+        o.outcome.objects ? o.outcome.objects->objects.size() : std::size_t{0},
+        static_cast<long long>(c.likely_changed), static_cast<long long>(c.near_changed_frontier));
+    std::printf("summary: update_combined_chdet_camdist_ms = %.3f\n", median(c.cold_ms));
+    std::printf("summary: update_combined_chdet_camdist_warm_ms = %.3f\n", median(c.warm_ms));
+    std::printf("summary: update_combined_objects_ms = %.3f\n", median(c.objects_ms));
+  }
   std::printf("summary: update_arm_distance_to_cam_ms = %.3f\n",
               median_fresh_update_ms(arm_fixture()));
   for (ValuationUpdate& v : expensive)

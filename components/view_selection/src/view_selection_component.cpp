@@ -4,7 +4,6 @@
 
 #include <algorithm>
 #include <chrono>
-#include <limits>
 
 namespace vantage::view_selection {
 
@@ -18,7 +17,7 @@ ViewSelectionComponent::ViewSelectionComponent(const ViewSelectionComponentConfi
       selector_(config.selection, std::move(valuation)),
       t_plan_(config.t_plan_prior_s, config.ewma_alpha),
       plan_end_(std::move(start)),
-      geodesics_(config.geodesic) {}
+      changed_(config.geodesic, config.likely_changed_probability) {}
 
 bool ViewSelectionComponent::step(runtime::Context& context) {
   if (const auto view = map.read(); view.value != nullptr && view.is_new) {
@@ -74,7 +73,7 @@ bool ViewSelectionComponent::step(runtime::Context& context) {
   const bool robot_settled = idle_since_plans_ != kNotIdle && snapshot_->stamp_s() >= idle_since_s_;
   const UpdateResult result = selector_.update({queries, frontier_, *robot_, plan_end_, d_planmax,
                                                 robot_settled, &mesher_.mesh(), &config_.camera,
-                                                object_snapshot_ ? &object_context_ : nullptr});
+                                                object_snapshot_ ? &changed_.context() : nullptr});
   map_changed_ = false;
   last_update_planned_ = result.plan.has_value();
   // kWaiting: nothing to do until a new snapshot shows the map from where the robot rests.
@@ -99,8 +98,8 @@ bool ViewSelectionComponent::step(runtime::Context& context) {
   } else if (ends_run) {
     terminated_because_ = std::string(to_string(result.status));
     context.request_stop();
-  } else if (config_.selection.stop_when_objects_complete && likely_changed_ > 0 &&
-             near_changed_frontier_ == 0) {
+  } else if (config_.selection.stop_when_objects_complete &&
+             changed_.likely_changed_triangles() > 0 && changed_.near_changed_frontier() == 0) {
     terminated_because_ = "objects complete";
     context.request_stop();
   }
@@ -123,8 +122,8 @@ bool ViewSelectionComponent::step(runtime::Context& context) {
     rep.target_W = selector_.current_target()->target.position_W;
   }
   rep.plan_length_limit_me = d_planmax;
-  rep.likely_changed_triangles = likely_changed_;
-  rep.near_changed_frontier = near_changed_frontier_;
+  rep.likely_changed_triangles = changed_.likely_changed_triangles();
+  rep.near_changed_frontier = changed_.near_changed_frontier();
   rep.duration_s = duration_s;
   last_report_ = rep;
   (void)report.try_push(std::move(rep));
@@ -134,27 +133,8 @@ bool ViewSelectionComponent::step(runtime::Context& context) {
 void ViewSelectionComponent::update_objects(ViewSelectionReport& rep) {
   const auto t0 = std::chrono::steady_clock::now();
   objects_changed_ = false;
-  const mapping::LabeledMesh& mesh = mesher_.mesh();
-  const std::vector<std::uint8_t> likely = object_modeling::likely_changed_triangles(
-      mesh, object_snapshot_->grid, config_.likely_changed_probability);
-  changed_triangles_.clear();
-  changed_centroids_W_.clear();
-  for (std::uint32_t t = 0; t < likely.size(); ++t) {
-    if (!likely[t]) continue;
-    changed_triangles_.push_back(t);
-    changed_centroids_W_.push_back(mesh.info[t].centroid_m.cast<double>());
-  }
-  if (changed_triangles_.empty()) {
-    changed_distance_m_.assign(mesh.size(), std::numeric_limits<double>::infinity());
-  } else {
-    changed_distance_m_ = geodesics_.compute(mesh, changed_triangles_).triangle_m;
-  }
-  likely_changed_ = static_cast<std::int64_t>(changed_triangles_.size());
-  near_changed_frontier_ = 0;
-  for (std::size_t t = 0; t < mesh.size(); ++t)
-    near_changed_frontier_ += mesh.info[t].label == mapping::TriangleLabel::kFrontier &&
-                              changed_distance_m_[t] <= config_.selection.near_changed_distance_m;
-  object_context_ = {changed_distance_m_, changed_centroids_W_, config_.geodesic.max_distance_m};
+  changed_.update(mesher_.mesh(), object_snapshot_->grid,
+                  config_.selection.near_changed_distance_m);
   rep.objects_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   objects_update_durations_.add(rep.objects_s);
 }

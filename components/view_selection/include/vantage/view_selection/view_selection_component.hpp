@@ -33,6 +33,7 @@
 #include "vantage/runtime/component.hpp"
 #include "vantage/runtime/run_result.hpp"
 #include "vantage/runtime/timing.hpp"
+#include "vantage/view_selection/changed_distance.hpp"
 #include "vantage/view_selection/view_selector.hpp"
 
 namespace vantage::view_selection {
@@ -137,13 +138,7 @@ class ViewSelectionComponent final : public runtime::Component {
   // Object modeling (with an objects input).
   object_modeling::ObjectSnapshotPtr object_snapshot_;
   bool objects_changed_ = false;
-  object_modeling::HeatGeodesics geodesics_;
-  std::vector<double> changed_distance_m_;  // per mesh triangle
-  std::vector<Vec3> changed_centroids_W_;
-  std::vector<std::uint32_t> changed_triangles_;
-  ObjectContext object_context_;
-  std::int64_t likely_changed_ = -1;
-  std::int64_t near_changed_frontier_ = -1;
+  ChangedDistanceField changed_;
   runtime::DurationStats objects_update_durations_;
 };
 
