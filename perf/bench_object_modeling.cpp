@@ -26,8 +26,9 @@
 // within kMaxDistance_m (Dijkstra overestimates, so below 1 is expected), and the §7.3 score
 // (frontier triangles within 3 cm) by each.
 // Change detection: kFrames SIMENV2 frames (640 x 480) against a 2 cm SIMENV0 background map made
-// from the same sweep; ChangeDetector::detect and ChangeGrid::integrate per frame
-// (change_detection_ms: both, the component's cost per frame before segmentation).
+// from the same sweep; ChangeDetector::detect and ChangeGrid::integrate per frame, with a grid
+// snapshot after each as the component takes (change_detection_ms: both, the component's cost per
+// frame before segmentation; medians over the frames with evidence).
 // `--supernodal` runs every heat-method measurement with CHOLMOD's supernodal factorization.
 // Ends with the `summary: <key> = <value>` lines.
 #include <benchmark/benchmark.h>
@@ -427,22 +428,30 @@ void print_summary() {
   grid_config.bounds_m = background_scene.bounds;
   om::ChangeGrid grid(grid_config);
   std::vector<double> detect_ms, fuse_ms, total_ms;
-  std::size_t added = 0, evidence = 0;
+  std::size_t added = 0, evidence = 0, frames_with_evidence = 0;
   for (const DepthFrame& frame : perf::sweep_frames(f.scene, kFrames, 0.6, 0.25)) {
     const auto t0 = Clock::now();
     const om::ChangeImage& image = detector.detect(frame);
-    detect_ms.push_back(ms_since(t0));
+    const double detect = ms_since(t0);
     const auto t1 = Clock::now();
     grid.integrate(frame, image);
-    fuse_ms.push_back(ms_since(t1));
-    total_ms.push_back(ms_since(t0));
+    const double fuse = ms_since(t1), total = ms_since(t0);
+    // As the component does after every frame (untimed): the next frame then copies the blocks
+    // it changes (copy-on-write), as it does in a run.
+    (void)grid.snapshot();
     added += image.added_pixels;
     evidence += image.evidence_pixels;
+    // Frames the background has not seen at all cost a render and nothing else: not counted.
+    if (image.evidence_pixels == 0) continue;
+    ++frames_with_evidence;
+    detect_ms.push_back(detect);
+    fuse_ms.push_back(fuse);
+    total_ms.push_back(total);
   }
   std::printf(
-      "change detection: %d SIMENV2 frames against SIMENV0, %zu pixels with evidence, %zu likely "
-      "added\n",
-      kFrames, evidence, added);
+      "change detection: %d SIMENV2 frames against SIMENV0 (%zu with evidence: the medians'), %zu "
+      "pixels with evidence, %zu likely added\n",
+      kFrames, frames_with_evidence, evidence, added);
   std::printf("summary: change_detect_ms = %.3f\n", median(detect_ms));
   std::printf("summary: change_fusion_ms = %.3f\n", median(fuse_ms));
   std::printf("summary: change_detection_ms = %.3f\n", median(total_ms));

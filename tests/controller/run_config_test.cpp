@@ -80,16 +80,20 @@ TEST(RunConfigTest, ValuationOptionsAreReadAndValidated) {
   EXPECT_DOUBLE_EQ(d.valuation_options.traversal_cost.grid_cell_m, 0.1);
   EXPECT_DOUBLE_EQ(d.valuation_options.traversal_cost.rotation_weight, 0.5);
   EXPECT_DOUBLE_EQ(d.valuation_options.info_traversal_alpha, 0.4);
+  EXPECT_DOUBLE_EQ(d.valuation_options.combined_distance_unit_m, 1.0);
   const RunConfig c = load_run_config(
       kReduced, {"valuation=info-traversal", "valuation_options.info_gain.width_px=80",
                  "valuation_options.info_gain.max_renders=0",
                  "valuation_options.traversal_cost.grid_cell_m=0.2",
-                 "valuation_options.info_traversal.alpha=0.7"});
+                 "valuation_options.info_traversal.alpha=0.7",
+                 "valuation_options.combined_chdet_camdist.distance_unit_m=0.1"});
   EXPECT_EQ(c.valuation_options.info_gain.width_px, 80);
   EXPECT_EQ(c.valuation_options.info_gain.max_renders, 0);
   EXPECT_DOUBLE_EQ(c.valuation_options.traversal_cost.grid_cell_m, 0.2);
   EXPECT_DOUBLE_EQ(c.valuation_options.info_traversal_alpha, 0.7);
-  expect_each_override_rejected({"valuation_options.info_traversal.alpha=1.5",
+  EXPECT_DOUBLE_EQ(c.valuation_options.combined_distance_unit_m, 0.1);
+  expect_each_override_rejected({"valuation_options.combined_chdet_camdist.distance_unit_m=0",
+                                 "valuation_options.info_traversal.alpha=1.5",
                                  "valuation_options.info_gain.width_px=0",
                                  "valuation_options.traversal_cost.grid_cell_m=0.001",
                                  "valuation_options.traversal_cost.rotation_weight=-1",

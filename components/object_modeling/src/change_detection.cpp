@@ -1,9 +1,12 @@
 #include "vantage/object_modeling/change_detection.hpp"
 
+#include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
+#include <tbb/parallel_reduce.h>
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <limits>
 #include <numbers>
 #include <stdexcept>
@@ -62,40 +65,65 @@ ChangePosterior change_posterior(double residual_m, double sigma_m, double range
 
 namespace {
 
-// out[i] = the extreme (min when `take_min`) of in over [i - w, i + w] along rows (step 1) or
-// columns (step = width) of a width x height image: van Herk / Gil-Werman, three comparisons per
-// pixel whatever w. `line` and `prefix`/`suffix` are scratch.
-void window_extreme(const std::vector<float>& in, std::vector<float>& out, int width, int height,
-                    int w, bool along_rows, bool take_min, std::vector<float>& prefix,
-                    std::vector<float>& suffix) {
-  out.resize(in.size());
+// lo_out[i] / hi_out[i] = the minimum of lo_in / the maximum of hi_in over [i - w, i + w] along
+// rows (step 1) or columns (step = width) of a width x height image: van Herk / Gil-Werman, three
+// comparisons per pixel whatever w, both extremes in one traversal. Lines are independent: spread
+// over the caller's TBB arena.
+void window_min_max(const std::vector<float>& lo_in, const std::vector<float>& hi_in,
+                    std::vector<float>& lo_out, std::vector<float>& hi_out, int width, int height,
+                    int w, bool along_rows) {
+  lo_out.resize(lo_in.size());
+  hi_out.resize(hi_in.size());
   const int n_lines = along_rows ? height : width;
   const int length = along_rows ? width : height;
   const std::size_t step = along_rows ? 1 : static_cast<std::size_t>(width);
   const int k = 2 * w + 1;
-  const float pad =
-      take_min ? std::numeric_limits<float>::infinity() : -std::numeric_limits<float>::infinity();
-  auto pick = [take_min](float a, float b) { return take_min ? std::min(a, b) : std::max(a, b); };
+  constexpr float kInf = std::numeric_limits<float>::infinity();
   // The line padded by w on both sides, rounded up to whole blocks of k.
   const int padded = ((length + 2 * w + k - 1) / k) * k;
-  prefix.resize(padded);
-  suffix.resize(padded);
-  for (int line = 0; line < n_lines; ++line) {
-    const std::size_t base = along_rows ? static_cast<std::size_t>(line) * width : line;
-    auto at = [&](int p) {  // padded index p -> value
-      const int i = p - w;
-      return i >= 0 && i < length ? in[base + i * step] : pad;
-    };
-    for (int b = 0; b < padded; b += k) {
-      prefix[b] = at(b);
-      for (int p = b + 1; p < b + k; ++p) prefix[p] = pick(prefix[p - 1], at(p));
-      suffix[b + k - 1] = at(b + k - 1);
-      for (int p = b + k - 2; p >= b; --p) suffix[p] = pick(suffix[p + 1], at(p));
+  tbb::parallel_for(tbb::blocked_range<int>(0, n_lines, 16), [&](const tbb::blocked_range<int>& r) {
+    std::vector<float> lo_prefix(padded), lo_suffix(padded), hi_prefix(padded), hi_suffix(padded);
+    for (int line = r.begin(); line < r.end(); ++line) {
+      const std::size_t base = along_rows ? static_cast<std::size_t>(line) * width : line;
+      auto lo_at = [&](int p) {  // padded index p -> value
+        const int i = p - w;
+        return i >= 0 && i < length ? lo_in[base + i * step] : kInf;
+      };
+      auto hi_at = [&](int p) {
+        const int i = p - w;
+        return i >= 0 && i < length ? hi_in[base + i * step] : -kInf;
+      };
+      for (int b = 0; b < padded; b += k) {
+        lo_prefix[b] = lo_at(b);
+        hi_prefix[b] = hi_at(b);
+        for (int p = b + 1; p < b + k; ++p) {
+          lo_prefix[p] = std::min(lo_prefix[p - 1], lo_at(p));
+          hi_prefix[p] = std::max(hi_prefix[p - 1], hi_at(p));
+        }
+        lo_suffix[b + k - 1] = lo_at(b + k - 1);
+        hi_suffix[b + k - 1] = hi_at(b + k - 1);
+        for (int p = b + k - 2; p >= b; --p) {
+          lo_suffix[p] = std::min(lo_suffix[p + 1], lo_at(p));
+          hi_suffix[p] = std::max(hi_suffix[p + 1], hi_at(p));
+        }
+      }
+      // The window of output i covers padded [i, i + 2w]: suffix from its start, prefix to its
+      // end.
+      for (int i = 0; i < length; ++i) {
+        lo_out[base + i * step] = std::min(lo_suffix[i], lo_prefix[i + 2 * w]);
+        hi_out[base + i * step] = std::max(hi_suffix[i], hi_prefix[i + 2 * w]);
+      }
     }
-    // The window of output i covers padded [i, i + 2w]: suffix from its start, prefix to its end.
-    for (int i = 0; i < length; ++i) out[base + i * step] = pick(suffix[i], prefix[i + 2 * w]);
-  }
+  });
 }
+
+// Evaluated pixels with evidence, and those likely added or removed (a row range's, summed).
+struct EvidenceCounts {
+  std::size_t evidence = 0, added = 0, removed = 0;
+  EvidenceCounts operator+(const EvidenceCounts& o) const {
+    return {evidence + o.evidence, added + o.added, removed + o.removed};
+  }
+};
 
 }  // namespace
 
@@ -144,11 +172,12 @@ const ChangeImage& ChangeDetector::detect(const DepthFrame& frame) {
     return tri != kNoHit && info[tri].label == mapping::TriangleLabel::kSurface;
   };
 
-  // The window of the silhouette test, from the frame's median depth.
+  // The window of the silhouette test, from the frame's median depth (of every fourth evaluated
+  // pixel in both directions: the window is a whole number of pixels, at most 8).
   std::vector<float>& depths = scratch_;
   depths.clear();
-  for (int j = 0; j < out.height; ++j)
-    for (int i = 0; i < out.width; ++i) {
+  for (int j = 0; j < out.height; j += 4)
+    for (int i = 0; i < out.width; i += 4) {
       const float z = frame.depth_at(s * i, s * j);
       if (std::isfinite(z) && z > 0.0f) depths.push_back(z);
     }
@@ -165,65 +194,75 @@ const ChangeImage& ChangeDetector::detect(const DepthFrame& frame) {
   const float inf = std::numeric_limits<float>::infinity();
   std::vector<float>& lo = range_min_;
   std::vector<float>& hi = range_max_;
-  lo.assign(n, inf);
-  hi.assign(n, -inf);
-  for (std::size_t k = 0; k < n; ++k)
-    if (is_surface(k)) lo[k] = hi[k] = hits_.z_m[k];
+  lo.resize(n);
+  hi.resize(n);
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 4096),
+                    [&](const tbb::blocked_range<std::size_t>& r) {
+                      for (std::size_t k = r.begin(); k < r.end(); ++k) {
+                        const bool surface = is_surface(k);
+                        lo[k] = surface ? hits_.z_m[k] : inf;
+                        hi[k] = surface ? hits_.z_m[k] : -inf;
+                      }
+                    });
   if (w > 0) {
-    window_extreme(lo, scratch_, out.width, out.height, w, true, true, prefix_, suffix_);
-    window_extreme(scratch_, lo, out.width, out.height, w, false, true, prefix_, suffix_);
-    window_extreme(hi, scratch_, out.width, out.height, w, true, false, prefix_, suffix_);
-    window_extreme(scratch_, hi, out.width, out.height, w, false, false, prefix_, suffix_);
+    window_min_max(lo, hi, scratch_, scratch_hi_, out.width, out.height, w, true);
+    window_min_max(scratch_, scratch_hi_, lo, hi, out.width, out.height, w, false);
   }
 
   // Rows are independent (each writes its own pixels): spread over the caller's TBB arena.
-  tbb::parallel_for(0, out.height, [&](int j) {
-    for (int i = 0; i < out.width; ++i) {
-      const std::size_t k = out.index(i, j);
-      const int u = s * i, v = s * j;
-      const double z = frame.depth_at(u, v);
-      if (!std::isfinite(z) || z <= 0.0 || z < K.min_range_m || z > K.max_range_m) continue;
-      out.measured_z_m[k] = static_cast<float>(z);
-      out.kind[k] = PixelChange::kUnknown;
-      if (!is_surface(k)) continue;
-      const std::uint32_t tri = hits_.primitive[k];
-      const double z_b = hits_.z_m[k];
-      out.background_z_m[k] = static_cast<float>(z_b);
-      // Ray length per metre of z-depth, and the angle between the ray and the surface normal.
-      const Vec3 d_C((u - K.cx_px) / K.fx_px, (v - K.cy_px) / K.fy_px, 1.0);
-      const double ray_per_z = d_C.norm();
-      const double cos_n = std::abs((R_W_C * d_C).dot(info[tri].normal.cast<double>())) / ray_per_z;
-      const double stretch = 1.0 / std::max(cos_n, config_.min_cos);
-      const double sz = noise.sigma_m(z) * ray_per_z, szb = noise.sigma_m(z_b) * ray_per_z;
-      const double sigma =
-          std::sqrt(sz * sz + szb * szb + surface_sigma * surface_sigma * stretch * stretch);
-      // The residual outside the window's range of background depths (along the ray). Inside
-      // it and off this pixel's own background surface, the ray passes a silhouette that the
-      // background places only to a voxel: no evidence either way.
-      double residual_z = z_b - z;
-      if (z < lo[k]) {
-        residual_z = lo[k] - z;
-      } else if (z > hi[k]) {
-        residual_z = hi[k] - z;
-      } else if (std::abs(residual_z) * ray_per_z > config_.same_sigmas * sigma) {
-        continue;
+  auto evaluate_rows = [&](const tbb::blocked_range<int>& rows, EvidenceCounts counts) {
+    for (int j = rows.begin(); j < rows.end(); ++j)
+      for (int i = 0; i < out.width; ++i) {
+        const std::size_t k = out.index(i, j);
+        const int u = s * i, v = s * j;
+        const double z = frame.depth_at(u, v);
+        if (!std::isfinite(z) || z <= 0.0 || z < K.min_range_m || z > K.max_range_m) continue;
+        out.measured_z_m[k] = static_cast<float>(z);
+        out.kind[k] = PixelChange::kUnknown;
+        if (!is_surface(k)) continue;
+        const std::uint32_t tri = hits_.primitive[k];
+        const double z_b = hits_.z_m[k];
+        out.background_z_m[k] = static_cast<float>(z_b);
+        // Ray length per metre of z-depth, and the angle between the ray and the surface normal.
+        const Vec3 d_C((u - K.cx_px) / K.fx_px, (v - K.cy_px) / K.fy_px, 1.0);
+        const double ray_per_z = d_C.norm();
+        const double cos_n =
+            std::abs((R_W_C * d_C).dot(info[tri].normal.cast<double>())) / ray_per_z;
+        const double stretch = 1.0 / std::max(cos_n, config_.min_cos);
+        const double sz = noise.sigma_m(z) * ray_per_z, szb = noise.sigma_m(z_b) * ray_per_z;
+        const double sigma =
+            std::sqrt(sz * sz + szb * szb + surface_sigma * surface_sigma * stretch * stretch);
+        // The residual outside the window's range of background depths (along the ray). Inside
+        // it and off this pixel's own background surface, the ray passes a silhouette that the
+        // background places only to a voxel: no evidence either way.
+        double residual_z = z_b - z;
+        if (z < lo[k]) {
+          residual_z = lo[k] - z;
+        } else if (z > hi[k]) {
+          residual_z = hi[k] - z;
+        } else if (std::abs(residual_z) * ray_per_z > config_.same_sigmas * sigma) {
+          continue;
+        }
+        const double in_front = std::max((lo[k] - K.min_range_m) * ray_per_z, sigma);
+        const double behind = std::max((K.max_range_m - hi[k]) * ray_per_z, sigma);
+        const ChangePosterior p = change_posterior(residual_z * ray_per_z, sigma, in_front, behind,
+                                                   config_.prior_added, config_.prior_removed);
+        out.kind[k] = PixelChange::kEvidence;
+        out.p_added[k] = static_cast<float>(p.p_added);
+        out.p_removed[k] = static_cast<float>(p.p_removed);
+        out.sigma_m[k] = static_cast<float>(sigma);
+        ++counts.evidence;
+        counts.added += out.p_added[k] > 0.5f;
+        counts.removed += out.p_removed[k] > 0.5f;
       }
-      const double in_front = std::max((lo[k] - K.min_range_m) * ray_per_z, sigma);
-      const double behind = std::max((K.max_range_m - hi[k]) * ray_per_z, sigma);
-      const ChangePosterior p = change_posterior(residual_z * ray_per_z, sigma, in_front, behind,
-                                                 config_.prior_added, config_.prior_removed);
-      out.kind[k] = PixelChange::kEvidence;
-      out.p_added[k] = static_cast<float>(p.p_added);
-      out.p_removed[k] = static_cast<float>(p.p_removed);
-      out.sigma_m[k] = static_cast<float>(sigma);
-    }
-  });
-  for (std::size_t k = 0; k < n; ++k) {
-    if (out.kind[k] != PixelChange::kEvidence) continue;
-    ++out.evidence_pixels;
-    out.added_pixels += out.p_added[k] > 0.5f;
-    out.removed_pixels += out.p_removed[k] > 0.5f;
-  }
+    return counts;
+  };
+  const EvidenceCounts counts =
+      tbb::parallel_reduce(tbb::blocked_range<int>(0, out.height, 8), EvidenceCounts{},
+                           evaluate_rows, std::plus<EvidenceCounts>());
+  out.evidence_pixels = counts.evidence;
+  out.added_pixels = counts.added;
+  out.removed_pixels = counts.removed;
   return out;
 }
 

@@ -1,7 +1,10 @@
 #include "vantage/object_modeling/change_grid.hpp"
 
+#include <tbb/parallel_for.h>
+
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 #include <string>
 
@@ -203,53 +206,89 @@ ChangeIntegrationStats ChangeGrid::integrate(const DepthFrame& frame, const Chan
     return Projection{image.index(static_cast<int>(i), static_cast<int>(j)), c_C.z(), d_C.norm()};
   };
 
-  for (int j = 0; j < image.height; ++j) {
-    for (int i = 0; i < image.width; ++i) {
-      const std::size_t k = image.index(i, j);
-      if (image.kind[k] != PixelChange::kEvidence) continue;
-      // Voxels are found by walking rays; a voxel spans `footprint` evaluated pixels at this
-      // depth, so rays every footprint / 1.5 pixels meet every voxel of the band. (Each voxel
-      // then takes the evidence of the pixel it projects to, whichever ray found it.)
-      const double footprint =
-          K.fx_px * vs / (s * std::min<double>(image.measured_z_m[k], image.background_z_m[k]));
-      const int ray_step = std::clamp(static_cast<int>(footprint / 1.5), 1, 8);
-      if (i % ray_step != 0 || j % ray_step != 0) continue;
-      const Vec3 d_C((s * i - K.cx_px) / K.fx_px, (s * j - K.cy_px) / K.fy_px, 1.0);
-      const double ray_per_z = d_C.norm();
-      const Vec3 d_W = R_W_C * d_C;  // a point at z-depth z lies at origin + z * d_W
-      const double step_z = 0.5 * vs / ray_per_z;
-      // Walks the band around z-depth `centre_z` and offers each voxel met to `visit`.
-      auto walk = [&](double centre_z, auto&& visit) {
+  // Phase 1, in parallel over bands of rows: walk the rays and keep each voxel met whose centre
+  // lies in the band of the pixel it projects to, with that pixel and the channels it updates.
+  // Only the image and the frame are read. Phase 2, in row order (the serial order, so the
+  // result does not depend on the threads): fuse each voxel once per frame and channel.
+  constexpr int kRowsPerChunk = 8;
+  const int chunks = (image.height + kRowsPerChunk - 1) / kRowsPerChunk;
+  offers_.resize(static_cast<std::size_t>(chunks));
+  tbb::parallel_for(0, chunks, [&](int chunk) {
+    std::vector<Offer>& out = offers_[static_cast<std::size_t>(chunk)];
+    out.clear();
+    // Offers voxel v to the channels asked for (see the file comment).
+    auto offer = [&](const VoxelIndex& v, bool added, bool removed) {
+      const auto p = project(v);
+      if (!p || image.kind[p->k] != PixelChange::kEvidence) return;
+      const double band = band_z(p->k, p->ray_per_z);
+      added = added && std::abs(p->z_m - image.measured_z_m[p->k]) <= band;
+      removed = removed && image.p_added[p->k] < 0.5f &&
+                std::abs(p->z_m - image.background_z_m[p->k]) <= band;
+      if (added || removed) out.push_back({v, static_cast<std::uint32_t>(p->k), added, removed});
+    };
+    const int j_end = std::min(image.height, (chunk + 1) * kRowsPerChunk);
+    for (int j = chunk * kRowsPerChunk; j < j_end; ++j) {
+      for (int i = 0; i < image.width; ++i) {
+        const std::size_t k = image.index(i, j);
+        if (image.kind[k] != PixelChange::kEvidence) continue;
+        // A voxel spans `footprint` evaluated pixels at this depth, so rays every footprint /
+        // 1.5 pixels meet every voxel of the band.
+        const double footprint =
+            K.fx_px * vs / (s * std::min<double>(image.measured_z_m[k], image.background_z_m[k]));
+        const int ray_step = std::clamp(static_cast<int>(footprint / 1.5), 1, 8);
+        if (i % ray_step != 0 || j % ray_step != 0) continue;
+        const Vec3 d_C((s * i - K.cx_px) / K.fx_px, (s * j - K.cy_px) / K.fy_px, 1.0);
+        const double ray_per_z = d_C.norm();
+        const Vec3 d_W = R_W_C * d_C;  // a point at z-depth z lies at origin + z * d_W
+        const double step_z = 0.5 * vs / ray_per_z;
         const double h = band_z(k, ray_per_z);
-        for (double z = centre_z - h; z <= centre_z + h + 1e-12; z += step_z) {
-          const VoxelIndex v = voxel_of(origin_W + z * d_W);
-          if (in_grid(v)) visit(v);
+        // Walks z-depths [z0 - h, z1 + h] of the ray; steps are half a voxel, so consecutive
+        // steps often meet the same voxel: offered once.
+        auto walk = [&](double z0, double z1, bool added, bool removed) {
+          VoxelIndex previous{std::numeric_limits<std::int32_t>::min(), 0, 0};
+          for (double z = z0 - h; z <= z1 + h + 1e-12; z += step_z) {
+            const VoxelIndex v = voxel_of(origin_W + z * d_W);
+            if (v == previous || !in_grid(v)) continue;
+            previous = v;
+            offer(v, added, removed);
+          }
+        };
+        const double z_measured = image.measured_z_m[k], z_background = image.background_z_m[k];
+        if (image.p_added[k] >= 0.5f) {
+          // The background is hidden behind something new: only the measured surface's band.
+          walk(z_measured, z_measured, true, false);
+        } else if (std::abs(z_measured - z_background) <= 2.0 * h) {
+          // The two bands overlap (nothing changed here, the usual case): one walk over both.
+          walk(std::min(z_measured, z_background), std::max(z_measured, z_background), true, true);
+        } else {
+          walk(z_measured, z_measured, true, false);
+          walk(z_background, z_background, false, true);
         }
-      };
-      walk(image.measured_z_m[k], [&](const VoxelIndex& v) {
-        if (const ChangeVoxel* seen = find_voxel(v); seen && seen->added_frame == frame_) return;
-        const auto p = project(v);
-        if (!p || image.kind[p->k] != PixelChange::kEvidence ||
-            std::abs(p->z_m - image.measured_z_m[p->k]) > band_z(p->k, p->ray_per_z))
-          return;
-        ChangeVoxel* vox = writable_voxel(v);
-        fuse(vox->added_logodds, vox->added_frame, image.p_added[p->k]);
-        if (vox->added_logodds > 0.0f) warm_added_.add(mapping::block_of_voxel(v));
+      }
+    }
+  });
+
+  for (const std::vector<Offer>& chunk : offers_) {
+    for (const Offer& o : chunk) {
+      bool added = o.added, removed = o.removed;
+      if (const ChangeVoxel* seen = find_voxel(o.v)) {
+        added = added && seen->added_frame != frame_;
+        removed = removed && seen->removed_frame != frame_;
+      }
+      if (!added && !removed) continue;
+      ChangeVoxel* vox = writable_voxel(o.v);
+      const mapping::BlockIndex block = mapping::block_of_voxel(o.v);
+      if (added) {
+        fuse(vox->added_logodds, vox->added_frame, image.p_added[o.k]);
+        if (vox->added_logodds > 0.0f) warm_added_.add(block);
         ++stats.added_updates;
-      });
-      if (image.p_added[k] >= 0.5f) continue;  // the background is hidden behind something new
-      walk(image.background_z_m[k], [&](const VoxelIndex& v) {
-        if (const ChangeVoxel* seen = find_voxel(v); seen && seen->removed_frame == frame_) return;
-        const auto p = project(v);
-        if (!p || image.kind[p->k] != PixelChange::kEvidence || image.p_added[p->k] >= 0.5f ||
-            std::abs(p->z_m - image.background_z_m[p->k]) > band_z(p->k, p->ray_per_z))
-          return;
-        ChangeVoxel* vox = writable_voxel(v);
+      }
+      if (removed) {
         fuse(vox->removed_logodds, vox->removed_frame,
-             image.p_removed[p->k] / std::max(1e-9, 1.0 - image.p_added[p->k]));
-        if (vox->removed_logodds > 0.0f) warm_removed_.add(mapping::block_of_voxel(v));
+             image.p_removed[o.k] / std::max(1e-9, 1.0 - image.p_added[o.k]));
+        if (vox->removed_logodds > 0.0f) warm_removed_.add(block);
         ++stats.removed_updates;
-      });
+      }
     }
   }
   stats.blocks = layer_->size();

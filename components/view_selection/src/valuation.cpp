@@ -56,6 +56,10 @@ void ValuationOptions::read(YamlReader& r) {
     it->read("alpha", info_traversal_alpha, Range::unit());
     it->finish();
   }
+  if (auto cc = r.optional_child("combined_chdet_camdist")) {
+    cc->read("distance_unit_m", combined_distance_unit_m, Range{1e-3, 10.0});
+    cc->finish();
+  }
   r.finish();
 }
 
@@ -77,6 +81,8 @@ void ValuationOptions::validate() const {
         "traversal_cost.rotation_weight", "a weight >= 0 m per rad");
   check(info_traversal_alpha >= 0 && info_traversal_alpha <= 1, "info_traversal.alpha",
         "a weight in [0, 1]");
+  check(combined_distance_unit_m >= 1e-3 && combined_distance_unit_m <= 10.0,
+        "combined_chdet_camdist.distance_unit_m", "a length in [0.001, 10] m");
 }
 
 bool candidate_feasible(const ValuationInput& input, std::uint32_t c,
@@ -123,8 +129,8 @@ double ObjectContext::distance_m(std::uint32_t t, const Vec3& p_W) const {
 
 void CombinedChdetCamdistValuation::evaluate(const ValuationInput& input,
                                              std::span<double> values) {
-  // Eq. 5's constants: D_m capped at 10 m, D_p weighted by 0.4.
-  constexpr double kMaxChangedDistanceM = 10.0;
+  // Eq. 5's constants: D_m capped at 10 units, D_p weighted by 0.4.
+  constexpr double kMaxChangedDistance = 10.0;
   constexpr double kPoseWeight = 0.4;
   for (std::size_t i = 0; i < input.targets.size(); ++i) {
     double best = std::numeric_limits<double>::infinity();
@@ -132,10 +138,11 @@ void CombinedChdetCamdistValuation::evaluate(const ValuationInput& input,
       best = std::min(best, pose_distance_me(input.T_W_C_start, input.candidates[c].T_W_C));
     }
     const ViewTarget& target = input.targets[i];
-    const double d_m = input.objects
-                           ? std::min(input.objects->distance_m(target.triangle, target.position_W),
-                                      kMaxChangedDistanceM)
-                           : kMaxChangedDistanceM;
+    const double d_m =
+        input.objects ? std::min(input.objects->distance_m(target.triangle, target.position_W) /
+                                     distance_unit_m_,
+                                 kMaxChangedDistance)
+                      : kMaxChangedDistance;
     values[i] = std::isfinite(best) ? std::exp(-d_m - kPoseWeight * best) : 0.0;
   }
   count_evaluation(input.candidates.size(), input.candidates.size());
@@ -157,8 +164,9 @@ void RandomFrontierValuation::evaluate(const ValuationInput& input, std::span<do
 ValuationRegistry::ValuationRegistry() {
   add("distance-to-cam",
       [](const ValuationSetup&) { return std::make_unique<DistanceToCamValuation>(); });
-  add("combined-chdet-camdist",
-      [](const ValuationSetup&) { return std::make_unique<CombinedChdetCamdistValuation>(); });
+  add("combined-chdet-camdist", [](const ValuationSetup& setup) {
+    return std::make_unique<CombinedChdetCamdistValuation>(setup.options.combined_distance_unit_m);
+  });
   add("random-frontier", [](const ValuationSetup& setup) {
     return std::make_unique<RandomFrontierValuation>(setup.seed);
   });

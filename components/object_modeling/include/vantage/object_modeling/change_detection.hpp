@@ -130,8 +130,8 @@ class ChangeDetector {
   ChangeDetectionConfig config_;
   ImageHits hits_;
   ChangeImage image_;
-  std::vector<float> range_min_, range_max_, scratch_;  // window extremes of the background
-  std::vector<float> prefix_, suffix_;
+  // Window extremes of the background, and scratch.
+  std::vector<float> range_min_, range_max_, scratch_, scratch_hi_;
 };
 
 }  // namespace vantage::object_modeling

@@ -15,7 +15,8 @@
 // +-max_logodds, so one frame cannot overturn an established belief. Voxels are found by walking
 // the band along rays spaced 2/3 of a voxel apart at their depth (not every evaluated pixel's:
 // many see the same voxel). Work per frame is proportional to the pixels evaluated, not to the
-// video's length.
+// video's length. The rays are walked in parallel (bands of image rows, in the caller's TBB
+// arena) and the voxels fused in row order: the result does not depend on the threads.
 //
 // Frames: world W (metres), the grid of voxel size voxel_size_m with voxel (i, j, k) centred at
 // ((i, j, k) + 0.5) * voxel_size_m, like the map. Thread safety: integrate() and the queries
@@ -128,7 +129,15 @@ class ChangeGrid {
     std::shared_ptr<const std::vector<mapping::BlockIndex>> list =
         std::make_shared<const std::vector<mapping::BlockIndex>>();
     bool changed = false;
-    void add(const mapping::BlockIndex& b) { changed |= set.insert(b).second; }
+    // Consecutive voxels mostly share a block: the last one added is not looked up again.
+    void add(const mapping::BlockIndex& b) {
+      if (has_last && last == b) return;
+      changed |= set.insert(b).second;
+      last = b;
+      has_last = true;
+    }
+    mapping::BlockIndex last;
+    bool has_last = false;
     const std::shared_ptr<const std::vector<mapping::BlockIndex>>& shared();
   };
   WarmBlocks warm_added_, warm_removed_;
@@ -136,6 +145,13 @@ class ChangeGrid {
   std::uint64_t epoch_ = 1;
   std::uint64_t shared_epoch_ = 0;
   mapping::VoxelIndex min_voxel_, max_voxel_;
+  // integrate()'s voxels to fuse, per band of image rows (kept: no allocation per frame).
+  struct Offer {
+    mapping::VoxelIndex v;
+    std::uint32_t k;  // the evaluated pixel the voxel's centre projects to
+    bool added, removed;
+  };
+  std::vector<std::vector<Offer>> offers_;
   // The block of the last writable_voxel() call (consecutive samples mostly share a block).
   mapping::BlockIndex cached_index_;
   ChangeBlock* cached_block_ = nullptr;

@@ -122,9 +122,12 @@ struct ValuationOptions {
   InfoGainOptions info_gain;
   TraversalCostOptions traversal_cost;
   double info_traversal_alpha = 0.4;  // eq. 4: alpha * U_ig + (1 - alpha) * U_tr
+  // Eq. 5's unit of D_m, m (the paper does not state it): D_m / unit enters the exponent.
+  double combined_distance_unit_m = 1.0;
   // Reads the `valuation_options.*` keys (info_gain.{width_px, height_px, feasible_only,
   // max_renders},
-  // traversal_cost.{grid_cell_m, rotation_weight}, info_traversal.alpha); throws ConfigError.
+  // traversal_cost.{grid_cell_m, rotation_weight}, info_traversal.alpha,
+  // combined_chdet_camdist.distance_unit_m); throws ConfigError.
   void read(YamlReader& reader);
   // Throws std::invalid_argument naming the field when a value is out of range.
   void validate() const;
@@ -183,10 +186,16 @@ class DistanceToCamValuation final : public Valuation {
 // triangle (ObjectContext::distance_m), D_p the pose distance (eq. 1) from the planning start
 // to the best candidate. Without object modeling (or with nothing likely changed) D_m counts as
 // 10 everywhere: the valuation then orders targets as distance-to-cam does.
+// D_m is in units of distance_unit_m (ValuationOptions::combined_distance_unit_m).
 class CombinedChdetCamdistValuation final : public Valuation {
  public:
+  explicit CombinedChdetCamdistValuation(double distance_unit_m = 1.0)
+      : distance_unit_m_(distance_unit_m) {}
   std::string_view name() const override { return "combined-chdet-camdist"; }
   void evaluate(const ValuationInput& input, std::span<double> values) override;
+
+ private:
+  double distance_unit_m_;
 };
 
 // A seeded uniform value in [0, 1] per target: a function of (seed, update, target position),
