@@ -13,12 +13,12 @@
 //
 // COMBINED-CHDET-CAMDIST (paper §7.3, eq. 5) on SIMENV2 with object modeling: the closed loop of
 // config/simenv0_free_flyer.yaml mapped to its end is the background (its map file), then
-// config/simenv2_objects.yaml against it after kIterations. update_combined_chdet_camdist_ms is
-// a fresh selection with the objects part as the component runs it after a re-mesh: labeling the
-// mesh's likely-changed triangles from the run's change grid and D_m by the heat method
-// (ChangedDistanceField::update), then ViewSelector::update with the valuation. The field is new
-// for each sample (its factorizations cold: an upper bound; the component reuses the previous
-// mesh's), and update_combined_chdet_camdist_warm_ms reuses them on the same mesh.
+// config/simenv2_objects.yaml against it after kIterations - 1 and kIterations.
+// update_combined_chdet_camdist_ms is a fresh selection with the objects part as the component
+// runs it after a re-mesh: labeling the mesh's likely-changed triangles from the run's change grid
+// and D_m by the heat method (ChangedDistanceField::update, its caches from the previous
+// iteration's mesh), then ViewSelector::update with the valuation; _cold_ms with a new field
+// (nothing cached), _same_mesh_ms on the same mesh again.
 //
 // Measured (wall clock, two TBB threads, medians; the machine is shared and noisy):
 // - the update as ViewSelectionComponent::step does it: the labeled mesh (mesh_whole_map, the
@@ -98,8 +98,9 @@ struct Fixture {
   std::vector<mapping::BlockIndex> last_frame_blocks;  // blocks the last frame changed
   double d_planmax_me = 0.0;
 
-  explicit Fixture(const char* config_file, std::vector<std::string> overrides = {}) {
-    overrides.insert(overrides.end(), {"limits.max_iterations=" + std::to_string(kIterations),
+  explicit Fixture(const char* config_file, std::vector<std::string> overrides = {},
+                   std::uint64_t iterations = kIterations) {
+    overrides.insert(overrides.end(), {"limits.max_iterations=" + std::to_string(iterations),
                                        "timing.mode=modeled", "telemetry.enabled=false"});
     config = controller::load_run_config(perf::source_file(config_file), overrides);
     const auto t0 = Clock::now();
@@ -154,9 +155,13 @@ Fixture& arm_fixture() {
   return f;
 }
 
-// SIMENV2 with object modeling after kIterations, against a completed SIMENV0 background.
-Fixture& objects_fixture() {
-  static Fixture f = [] {
+// SIMENV2 with object modeling after kIterations - 1 and kIterations (the same run: modeled
+// timing is deterministic), against a completed SIMENV0 background.
+struct ObjectsCase {
+  std::unique_ptr<Fixture> before, now;
+};
+const ObjectsCase& objects_case() {
+  static const ObjectsCase c = [] {
     const std::filesystem::path background =
         std::filesystem::temp_directory_path() /
         ("vantage_bench_background_" + std::to_string(::getpid()) + ".vmap");
@@ -167,48 +172,64 @@ Fixture& objects_fixture() {
                                       {"timing.mode=modeled", "telemetry.enabled=false"}));
       mapping::write_map_file(background, *simenv0.final_map);
     }
-    Fixture f2("config/simenv2_objects.yaml",
-               {"object_modeling.background_map=" + background.string()});
+    const std::vector<std::string> with_background = {"object_modeling.background_map=" +
+                                                      background.string()};
+    ObjectsCase out;
+    out.before =
+        std::make_unique<Fixture>("config/simenv2_objects.yaml", with_background, kIterations - 1);
+    out.now = std::make_unique<Fixture>("config/simenv2_objects.yaml", with_background);
     std::filesystem::remove(background);
-    return f2;
+    return out;
   }();
-  return f;
+  return c;
 }
 
 struct CombinedUpdate {
-  std::vector<double> cold_ms, warm_ms, objects_ms;
+  std::vector<double> after_frame_ms, cold_ms, warm_ms, objects_ms;
   std::int64_t likely_changed = 0, near_changed_frontier = 0;
 };
 
 // Fresh COMBINED-CHDET-CAMDIST selections with the objects part (see the file comment).
-CombinedUpdate combined_updates(const Fixture& f) {
+CombinedUpdate combined_updates(const ObjectsCase& c) {
   CombinedUpdate out;
-  if (!f.outcome.objects) return out;
+  const Fixture& f = *c.now;
+  if (!f.outcome.objects || !c.before->outcome.objects) return out;
   const auto selector = f.make_selector("combined-chdet-camdist");
   vs::ViewSelectionComponentConfig component;  // the component's geodesic range and threshold
   const double near_m = f.config.view_selection.near_changed_distance_m;
+  auto make_field = [&] {
+    return vs::ChangedDistanceField(component.geodesic, component.likely_changed_probability);
+  };
+  // One update on kIterations' map; returns (total, objects part) in ms.
   auto one = [&](vs::ChangedDistanceField& field) {
     selector->reset();
     const auto t0 = Clock::now();
     field.update(f.mesh, f.outcome.objects->grid, near_m);
     const double objects_ms = ms_since(t0);
     (void)f.update(*selector, &field.context());
-    out.objects_ms.push_back(objects_ms);
     out.likely_changed = field.likely_changed_triangles();
     out.near_changed_frontier = field.near_changed_frontier();
-    return ms_since(t0);
+    return std::pair(ms_since(t0), objects_ms);
   };
   {
-    vs::ChangedDistanceField warmup(component.geodesic, component.likely_changed_probability);
+    vs::ChangedDistanceField warmup = make_field();
     (void)one(warmup);  // the selector's scratch buffers
   }
   for (int i = 0; i < kUpdateRepeats; ++i) {
-    vs::ChangedDistanceField field(component.geodesic, component.likely_changed_probability);
-    out.cold_ms.push_back(one(field));
+    // As the component runs it: the field last updated on the previous iteration's mesh.
+    vs::ChangedDistanceField field = make_field();
+    field.update(c.before->mesh, c.before->outcome.objects->grid, near_m);
+    const auto [total_ms, objects_ms] = one(field);
+    out.after_frame_ms.push_back(total_ms);
+    out.objects_ms.push_back(objects_ms);
   }
-  vs::ChangedDistanceField field(component.geodesic, component.likely_changed_probability);
+  for (int i = 0; i < kUpdateRepeats; ++i) {
+    vs::ChangedDistanceField field = make_field();
+    out.cold_ms.push_back(one(field).first);
+  }
+  vs::ChangedDistanceField field = make_field();
   (void)one(field);
-  for (int i = 0; i < kUpdateRepeats; ++i) out.warm_ms.push_back(one(field));
+  for (int i = 0; i < kUpdateRepeats; ++i) out.warm_ms.push_back(one(field).first);
   return out;
 }
 
@@ -670,16 +691,17 @@ void print_summary() {
               lattice_tried.size());
   std::printf("summary: update_distance_to_cam_ms = %.3f\n", median(total));
   {
-    const Fixture& o = objects_fixture();
-    const CombinedUpdate c = combined_updates(o);
+    const Fixture& o = *objects_case().now;
+    const CombinedUpdate c = combined_updates(objects_case());
     std::printf(
         "COMBINED on SIMENV2 (%zu triangles, %zu frontier): %zu objects, %lld likely-changed "
         "triangles, %lld frontier triangles near them\n",
         o.mesh.size(), o.frontier.size(),
         o.outcome.objects ? o.outcome.objects->objects.size() : std::size_t{0},
         static_cast<long long>(c.likely_changed), static_cast<long long>(c.near_changed_frontier));
-    std::printf("summary: update_combined_chdet_camdist_ms = %.3f\n", median(c.cold_ms));
-    std::printf("summary: update_combined_chdet_camdist_warm_ms = %.3f\n", median(c.warm_ms));
+    std::printf("summary: update_combined_chdet_camdist_ms = %.3f\n", median(c.after_frame_ms));
+    std::printf("summary: update_combined_chdet_camdist_cold_ms = %.3f\n", median(c.cold_ms));
+    std::printf("summary: update_combined_chdet_camdist_same_mesh_ms = %.3f\n", median(c.warm_ms));
     std::printf("summary: update_combined_objects_ms = %.3f\n", median(c.objects_ms));
   }
   std::printf("summary: update_arm_distance_to_cam_ms = %.3f\n",
