@@ -1,0 +1,1 @@
+vantage_add_test(ros2_messages_test SOURCES ros2_messages_test.cpp DEPS vantage::robot_io)
