@@ -7,8 +7,8 @@ endif()
 
 idlc_generate(TARGET vantage_ros2_msgs_idl FILES ros2_msgs.idl WARNINGS no-implicit-extensibility)
 
-vantage_add_library(robot_io SOURCES src/ros2_messages.cpp
-  PUBLIC_DEPS vantage::common CycloneDDS::ddsc
+vantage_add_library(robot_io SOURCES src/ros2_messages.cpp src/state_buffer.cpp
+  PUBLIC_DEPS vantage::common vantage::robot CycloneDDS::ddsc
   PRIVATE_DEPS $<BUILD_INTERFACE:vantage_ros2_msgs_idl>)
 # The public header includes the generated ros2_msgs.h.
 target_include_directories(vantage_robot_io PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}>)
