@@ -4,9 +4,11 @@ vantage_add_library(controller
           src/robot_setup.cpp src/object_evaluation.cpp
   PUBLIC_DEPS vantage::runtime vantage::sim vantage::sim_plant vantage::robot vantage::mapping
               vantage::object_modeling vantage::view_selection
-              vantage::execution vantage::telemetry_config)
+              vantage::execution vantage::telemetry_config vantage::robot_io_config)
 if(VANTAGE_WITH_DDS)
-  target_link_libraries(vantage_controller PUBLIC vantage::telemetry)
+  target_link_libraries(vantage_controller PUBLIC vantage::telemetry vantage::robot_io)
+  # `vantage sim_robot`: the simulated robot behind robot_io's DDS topics.
+  target_sources(vantage_controller PRIVATE src/sim_robot.cpp)
   target_compile_definitions(vantage_controller PRIVATE VANTAGE_WITH_DDS=1)
 endif()
 

@@ -5,3 +5,10 @@ if(VANTAGE_WITH_DDS)
     VANTAGE_BINARY="$<TARGET_FILE:vantage>" VANTAGE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   add_dependencies(telemetry_run_test vantage)
 endif()
+if(VANTAGE_WITH_DDS)
+  vantage_add_test(sim_robot_test SOURCES sim_robot_test.cpp
+                   DEPS vantage::common vantage::controller vantage::robot_io)
+  target_compile_definitions(sim_robot_test PRIVATE
+    VANTAGE_BINARY="$<TARGET_FILE:vantage>" VANTAGE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  add_dependencies(sim_robot_test vantage)
+endif()

@@ -4,15 +4,13 @@
 
 #include <string>
 
+#include "config_block.hpp"
+
 namespace vantage::telemetry {
 namespace {
 
 TelemetryConfig read_config(const std::string& yaml) {
-  YamlReader root = YamlReader::from_string(yaml, "run.yaml");
-  YamlReader block = root.child("telemetry");
-  TelemetryConfig config;
-  config.read(block);
-  return config;
+  return vantage::testing::read_block<TelemetryConfig>(yaml, "telemetry");
 }
 
 TEST(TelemetryConfig, DefaultsStandWhenKeysAreAbsent) {
@@ -55,15 +53,7 @@ TEST(TelemetryConfig, ReadsEveryKey) {
 }
 
 void expect_error(const std::string& yaml, const std::string& key) {
-  try {
-    read_config(yaml);
-    ADD_FAILURE() << "no error for " << yaml;
-  } catch (const ConfigError& e) {
-    const std::string what = e.what();
-    EXPECT_NE(what.find("run.yaml:"), std::string::npos) << what;
-    EXPECT_NE(what.find(key), std::string::npos) << what;
-    EXPECT_EQ(what.find('\n'), std::string::npos) << what;
-  }
+  vantage::testing::expect_block_error<TelemetryConfig>(yaml, "telemetry", key);
 }
 
 TEST(TelemetryConfig, RejectsUnknownKeysAndOutOfRangeValues) {

@@ -3,6 +3,7 @@
 //   vantage experiment SUITE.yaml [--out DIR] [--jobs N]
 //   vantage render --scene FILE --pose x,y,z,roll,pitch,yaw --out DIR
 //   vantage telemetry [--topic T]... [--format text|jsonl] [--count N] [--timeout S]
+//   vantage sim_robot CONFIG.yaml [--set key=value]... [--speed X] [--duration S]
 #include <CLI/CLI.hpp>
 
 #include <iostream>
@@ -11,6 +12,7 @@
 #include "vantage/controller/run_command.hpp"
 #include "vantage/sim/render_tool.hpp"
 #ifdef VANTAGE_WITH_DDS
+#include "vantage/controller/sim_robot.hpp"
 #include "vantage/telemetry/telemetry_command.hpp"
 #endif
 
@@ -55,6 +57,18 @@ int main(int argc, char** argv) {
   tele_cmd->add_option("--timeout", tele.timeout_s, "seconds; non-zero exit on time-out");
   tele_cmd->add_option("--domain", tele.domain_id, "DDS domain id")->check(CLI::Range(0, 232));
   tele_cmd->add_option("--cpu", tele.cpu, "CPU for the subscriber and DDS's threads; -1: any");
+
+  std::string sim_config;
+  std::vector<std::string> sim_overrides;
+  vantage::controller::SimRobotOptions sim;
+  auto* sim_cmd = app.add_subcommand(
+      "sim_robot", "serve a simulated robot over DDS (depth, camera info, pose, clock)");
+  sim_cmd->add_option("config", sim_config, "run configuration (YAML)")->required();
+  sim_cmd->add_option("--set", sim_overrides, "override a config key: key=value (repeatable)");
+  sim_cmd->add_option("--speed", sim.speed, "sim seconds per wall second")
+      ->check(CLI::PositiveNumber);
+  sim_cmd->add_option("--duration", sim.duration_s, "sim seconds to run; 0: until SIGINT")
+      ->check(CLI::NonNegativeNumber);
 #endif
 
   try {
@@ -76,6 +90,9 @@ int main(int argc, char** argv) {
   if (*render_cmd) return vantage::sim::render_command(scene, pose, render_out, std::cerr);
 #ifdef VANTAGE_WITH_DDS
   if (*tele_cmd) return vantage::telemetry::telemetry_command(tele, std::cout, std::cerr);
+  if (*sim_cmd)
+    return vantage::controller::sim_robot_command(sim_config, sim_overrides, sim, std::cout,
+                                                  std::cerr);
 #endif
   return 2;
 }

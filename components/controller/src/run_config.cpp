@@ -163,6 +163,7 @@ RunConfig load_run_config(const std::filesystem::path& file,
     if (c.telemetry.enabled) t->fail("enabled", "false (this build has no Cyclone DDS)");
 #endif
   }
+  if (auto io = r.optional_child("robot_io")) c.robot_io.read(*io);
   r.finish();
   for (double s : c.view_selection.standoffs_m) {
     if (s < c.camera.min_range_m || s > c.camera.max_range_m) {

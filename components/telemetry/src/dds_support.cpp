@@ -26,6 +26,10 @@ std::uint64_t participants_created_count() {
   return g_participants_created.load(std::memory_order_relaxed);
 }
 
+}  // namespace vantage::telemetry::detail
+
+namespace vantage::telemetry {
+
 DdsEntity& DdsEntity::operator=(DdsEntity&& o) noexcept {
   if (this != &o) {
     reset();
@@ -40,7 +44,8 @@ void DdsEntity::reset() noexcept {
   e_ = 0;
 }
 
-void throw_start_error(int domain_id, const std::string& what, dds_return_t rc) {
+void throw_start_error(std::string_view who, int domain_id, const std::string& what,
+                       dds_return_t rc) {
   const char* uri = std::getenv("CYCLONEDDS_URI");
   std::string reason = what + " failed: " + dds_strretcode(rc);
   reason += uri != nullptr ? std::string(" (CYCLONEDDS_URI=") + uri + ")"
@@ -48,16 +53,25 @@ void throw_start_error(int domain_id, const std::string& what, dds_return_t rc) 
   for (char& c : reason) {
     if (c == '\n' || c == '\r') c = ' ';  // one line, whatever the URI holds
   }
-  throw std::runtime_error("telemetry: cannot start DDS (domain " + std::to_string(domain_id) +
-                           "): " + reason);
+  throw std::runtime_error(std::string(who) + ": cannot start DDS (domain " +
+                           std::to_string(domain_id) + "): " + reason);
 }
 
-DdsEntity create_participant(int domain_id) {
+DdsEntity create_participant(int domain_id, std::string_view who) {
   const dds_entity_t p =
       dds_create_participant(static_cast<dds_domainid_t>(domain_id), nullptr, nullptr);
-  if (p < 0) throw_start_error(domain_id, "dds_create_participant", p);
-  count_participant();
+  if (p < 0) throw_start_error(who, domain_id, "dds_create_participant", p);
   return DdsEntity(p);
+}
+
+}  // namespace vantage::telemetry
+
+namespace vantage::telemetry::detail {
+
+DdsEntity create_participant(int domain_id) {
+  DdsEntity p = telemetry::create_participant(domain_id, "telemetry");
+  count_participant();
+  return p;
 }
 
 const dds_topic_descriptor_t* descriptor(Topic topic) {

@@ -9,34 +9,21 @@
 #include <string>
 
 #include "vantage.h"
+#include "vantage/telemetry/dds_participant.hpp"
 #include "vantage/telemetry/samples.hpp"
 #include "vantage/telemetry/telemetry_subscriber.hpp"
 
 namespace vantage::telemetry::detail {
 
-// Owns one DDS entity; dds_delete on destruction (which deletes its children too).
-class DdsEntity {
- public:
-  DdsEntity() = default;
-  explicit DdsEntity(dds_entity_t e) : e_(e) {}
-  DdsEntity(DdsEntity&& o) noexcept : e_(o.e_) { o.e_ = 0; }
-  DdsEntity& operator=(DdsEntity&& o) noexcept;
-  DdsEntity(const DdsEntity&) = delete;
-  DdsEntity& operator=(const DdsEntity&) = delete;
-  ~DdsEntity() { reset(); }
-  void reset() noexcept;
-  dds_entity_t get() const { return e_; }
+using telemetry::DdsEntity;
 
- private:
-  dds_entity_t e_ = 0;
-};
-
-// Creates a participant on `domain_id` (configured by CYCLONEDDS_URI). Throws std::runtime_error
-// "telemetry: cannot start DDS (domain N): <reason>".
+// Telemetry's start errors ("telemetry: cannot start DDS ...").
+[[noreturn]] inline void throw_start_error(int domain_id, const std::string& what,
+                                           dds_return_t rc) {
+  telemetry::throw_start_error("telemetry", domain_id, what, rc);
+}
+// Creates a participant on `domain_id`, counted (TelemetryHub::participants_created()).
 DdsEntity create_participant(int domain_id);
-
-// Throws the one-line start error for a failed DDS call `what` with return code `rc`.
-[[noreturn]] void throw_start_error(int domain_id, const std::string& what, dds_return_t rc);
 
 // The idlc descriptor of a topic.
 const dds_topic_descriptor_t* descriptor(Topic topic);

@@ -12,6 +12,7 @@
 #include "vantage/common/camera.hpp"
 #include "vantage/mapping/map_config.hpp"
 #include "vantage/object_modeling/object_modeling_component.hpp"
+#include "vantage/robot_io/robot_io_config.hpp"
 #include "vantage/sim/arm_plant.hpp"
 #include "vantage/sim/depth_camera.hpp"
 #include "vantage/telemetry/telemetry_config.hpp"
@@ -96,6 +97,8 @@ struct RunConfig {
   OutputConfig output;
   // telemetry.*: Cyclone DDS topics (docs/telemetry.md); off unless the config turns it on.
   telemetry::TelemetryConfig telemetry{.enabled = false};
+  // robot_io.*: the DDS topics of vantage_controller and `vantage sim_robot` (docs/robot_io.md).
+  robot_io::RobotIoConfig robot_io;
 };
 
 // Loads a run config, applying `overrides` ("key=value", like --set) first. Throws ConfigError
