@@ -32,6 +32,9 @@ using robot_io::PoseWaypoint;
 const std::string kBinary = VANTAGE_BINARY;
 const std::string kConfig =
     std::string(VANTAGE_SOURCE_DIR) + "/tests/controller/data/reduced_simenv1.yaml";
+const std::string kArmConfigPath =
+    std::string(VANTAGE_SOURCE_DIR) + "/tests/controller/data/reduced_simenv1_arm.yaml";
+const char* const kArmConfig = kArmConfigPath.c_str();
 constexpr double kSpeed = 5.0;            // sim seconds per wall second
 constexpr double kCommandTimeoutS = 1.0;  // sim seconds
 
@@ -44,6 +47,7 @@ extern "C" char** environ;
 // `vantage sim_robot` in a process of its own, its output to a log file.
 class SimRobotTest : public ::testing::Test {
  protected:
+  virtual const char* config_file() const { return kConfig.c_str(); }
   void SetUp() override {
     setenv("CYCLONEDDS_URI",
            ("file://" + std::string(VANTAGE_SOURCE_DIR) + "/config/dds/loopback.xml").c_str(), 1);
@@ -53,7 +57,7 @@ class SimRobotTest : public ::testing::Test {
     std::vector<std::string> args = {
         kBinary,
         "sim_robot",
-        kConfig,
+        config_file(),
         "--speed",
         std::to_string(kSpeed),
         "--duration",
@@ -85,6 +89,16 @@ class SimRobotTest : public ::testing::Test {
     return status_;
   }
   bool running() const { return pid_ > 0 && ::waitpid(pid_, nullptr, WNOHANG) == 0; }
+  // Calls poll() every 20 ms until done(), timeout_s or the process ended; returns done().
+  template <class Poll, class Done>
+  bool poll_until(Poll&& poll, Done&& done, double timeout_s) const {
+    const auto start = Clock::now();
+    while (!done() && seconds_since(start) < timeout_s && running()) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+      poll();
+    }
+    return done();
+  }
   std::string log() const { return read_file(log_); }
 
   int domain_ = 0;
@@ -126,12 +140,7 @@ TEST_F(SimRobotTest, ServesTheCameraAndFollowsTrajectoriesUntilTheyStop) {
     });
   };
   auto wait_until = [&](auto&& done, double timeout_s) {
-    const auto start = Clock::now();
-    while (!done() && seconds_since(start) < timeout_s && running()) {
-      std::this_thread::sleep_for(std::chrono::milliseconds(20));
-      poll();
-    }
-    return done();
+    return poll_until(poll, done, timeout_s);
   };
   ASSERT_TRUE(wait_until([&] { return pose_stamp_s >= 0.0 && sim_time_s >= 0.0; }, 15.0)) << log();
 
@@ -211,18 +220,54 @@ TEST_F(SimRobotTest, ServesTheCameraAndFollowsTrajectoriesUntilTheyStop) {
   EXPECT_NE(out.find("1 refused, 1 command time-outs"), std::string::npos) << out;
 }
 
-TEST(SimRobotCommand, AnArmConfigIsAOneLineError) {
-  const std::string cmd = kBinary + " sim_robot " + std::string(VANTAGE_SOURCE_DIR) +
-                          "/config/simenv1_arm.yaml --duration 1 2>&1";
-  FILE* pipe = ::popen(cmd.c_str(), "r");
-  ASSERT_NE(pipe, nullptr);
-  std::string out;
-  char buf[512];
-  while (std::fgets(buf, sizeof(buf), pipe) != nullptr) out += buf;
-  EXPECT_NE(::pclose(pipe), 0);
-  EXPECT_EQ(out,
-            "vantage sim_robot: sim_robot: robot: arm is not served over DDS yet (expected "
-            "robot: free_flyer)\n");
+// The WAM of the reduced arm config: its joint states come out under the URDF's joint names, and
+// a joint trajectory moves it through its Simbody plant.
+class SimRobotArmTest : public SimRobotTest {
+ protected:
+  const char* config_file() const override { return kArmConfig; }
+};
+
+TEST_F(SimRobotArmTest, PublishesJointStatesAndFollowsJointTrajectories) {
+  const controller::RunConfig config = controller::load_run_config(kArmConfig);
+  const robot_io::RobotIoConfig& io = config.robot_io;
+  robot_io::RobotIoParticipant dds(domain_);
+  const dds_entity_t state = dds.make_reader(
+      io.joint_state_topic, sensor_msgs_msg_dds__JointState__desc, Delivery::kBestEffort, 1);
+  const dds_entity_t trajectory = dds.make_writer(
+      io.trajectory_topic, trajectory_msgs_msg_dds__JointTrajectory__desc, Delivery::kReliable);
+  const std::vector<std::string> names = {"wam_j1", "wam_j2", "wam_j3", "wam_j4",
+                                          "wam_j5", "wam_j6", "wam_j7"};
+  std::vector<double> q;
+  double stamp_s = -1.0;
+  auto poll = [&] {
+    robot_io::take_newest<robot_io::RosJointState>(state, [&](const robot_io::RosJointState& m) {
+      ASSERT_EQ(robot_io::decode_joint_state(m, names, stamp_s, q), "");
+    });
+  };
+  auto wait_until = [&](auto&& done, double timeout_s) {
+    return poll_until(poll, done, timeout_s);
+  };
+  ASSERT_TRUE(wait_until([&] { return stamp_s >= 0.0; }, 20.0)) << log();
+  const std::vector<double> start = {1.5708, -0.3, 0.0, 1.8, 0.0, 0.8, 0.0};
+  for (std::size_t j = 0; j < start.size(); ++j) EXPECT_NEAR(q[j], start[j], 1e-3) << j;
+
+  // Joint 1 by 0.2 rad over 2 s of sim time, resent: the plant follows it there.
+  std::vector<double> goal = start;
+  goal[0] += 0.2;
+  const double sent_s = stamp_s;
+  robot_io::JointTrajectoryWriter writer;
+  robot_io::RosJointTrajectory msg;
+  const std::vector<robot_io::JointWaypoint> path = {{0.0, start}, {2.0, goal}};
+  EXPECT_TRUE(wait_until(
+      [&] {
+        writer.fill(sent_s, names, path, msg);
+        (void)dds_write(trajectory, &msg);
+        return stamp_s > sent_s + 3.0 && std::abs(q[0] - goal[0]) < 0.01;
+      },
+      15.0))
+      << "joint 1 at " << (q.empty() ? 0.0 : q[0]) << "\n"
+      << log();
+  for (std::size_t j = 1; j < start.size(); ++j) EXPECT_NEAR(q[j], start[j], 0.01) << j;
 }
 
 }  // namespace

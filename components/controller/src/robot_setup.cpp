@@ -197,42 +197,51 @@ SimCameraComponent::SimCameraComponent(std::shared_ptr<const sim::DepthCamera> c
 bool SimCameraComponent::step(runtime::Context& context) {
   execution::RobotState state;
   if (!robot_state.try_pop(state)) return false;
+  (void)frames.try_push(render_at(state.configuration, context.now_s(), state.stamp_s, true));
+  return true;
+}
+
+DepthFramePtr SimCameraComponent::render_at(const robot::Configuration& commanded, double stamp_s,
+                                            double command_stamp_s, bool self_filter) {
   auto frame = std::make_shared<DepthFrame>();
+  realized_ = commanded;
   if (!robot_.arm) {
-    camera_->render(robot_.model->camera_pose(state.configuration), *frame, seed_ + sequence_);
+    camera_->render(robot_.model->camera_pose(commanded), *frame, seed_ + sequence_);
   } else {
     const robot::SerialArm& arm = *robot_.arm;
-    robot::Configuration q = state.configuration;
+    robot::Configuration q = commanded;
     Isometry3 T_W_B = arm.camera_body_pose(q);
     if (plant_) {
-      const double dt = started_ ? state.stamp_s - last_stamp_s_ : 0.0;
-      if (dt > 0.0) plant_->advance(last_command_, state.configuration, dt);
+      const double dt = started_ ? command_stamp_s - last_stamp_s_ : 0.0;
+      if (dt > 0.0) plant_->advance(last_command_, commanded, dt);
       q = plant_->positions();
       T_W_B = plant_->camera_body_pose();
       plant_->link_poses(link_poses_);
-      max_tracking_error_m_ = std::max(
-          max_tracking_error_m_,
-          (T_W_B.translation() - arm.camera_body_pose(state.configuration).translation()).norm());
+      max_tracking_error_m_ =
+          std::max(max_tracking_error_m_,
+                   (T_W_B.translation() - arm.camera_body_pose(commanded).translation()).norm());
     } else {
       arm.link_poses(q, link_poses_);
     }
-    last_command_ = state.configuration;
-    last_stamp_s_ = state.stamp_s;
+    last_command_ = commanded;
+    last_stamp_s_ = command_stamp_s;
     started_ = true;
+    realized_ = q;
     link_meshes_->vertices_at(link_poses_, robot_vertices_);
     robot_caster_.update_vertices(robot_vertices_);
     camera_->render(optical_from_body(T_W_B), robot_caster_, robot_hits_, *frame,
                     seed_ + sequence_);
-    // The robot side knows its joint positions (encoders): the realized ones.
     arm.collision_spheres(q, spheres_);
-    self_filtered_pixels_ +=
-        robot::filter_robot_pixels(spheres_, self_filter_margin_m_, *frame).pixels_dropped;
+    // The robot side knows its joint positions (encoders): the realized ones.
+    if (self_filter) {
+      self_filtered_pixels_ +=
+          robot::filter_robot_pixels(spheres_, self_filter_margin_m_, *frame).pixels_dropped;
+    }
     collisions_ += touches_scene(camera_->ray_caster(), arm, spheres_, padding_m_) ? 1 : 0;
   }
-  frame->stamp_s = context.now_s();
+  frame->stamp_s = stamp_s;
   frame->sequence = sequence_++;
-  (void)frames.try_push(DepthFramePtr(std::move(frame)));
-  return true;
+  return frame;
 }
 
 }  // namespace vantage::controller::detail

@@ -53,6 +53,15 @@ class SimCameraComponent final : public runtime::Component {
 
   bool step(runtime::Context& context) override;
 
+  // What step() does for one commanded configuration, outside a graph (`vantage sim_robot`): the
+  // frame stamped stamp_s; an arm's plant advances by the command stamps' difference. Without
+  // self_filter the arm's own pixels stay in the frame (a real camera's image).
+  DepthFramePtr render_at(const robot::Configuration& commanded, double stamp_s,
+                          double command_stamp_s, bool self_filter);
+  // The configuration of the last frame: the plant's realized one for an arm with dynamics,
+  // else the commanded one.
+  const robot::Configuration& realized() const { return realized_; }
+
   runtime::InputPort<execution::RobotState>& robot_state =
       add_latest_input<execution::RobotState>("robot");
   runtime::OutputPort<DepthFramePtr>& frames = add_output<DepthFramePtr>("frames");
@@ -81,6 +90,7 @@ class SimCameraComponent final : public runtime::Component {
   std::vector<Vec3> robot_vertices_;
   std::vector<robot::CollisionSphere> spheres_;
   robot::Configuration last_command_;
+  robot::Configuration realized_;
   double last_stamp_s_ = 0.0;
   bool started_ = false;
   double max_tracking_error_m_ = 0.0;

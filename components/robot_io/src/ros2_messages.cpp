@@ -288,9 +288,28 @@ void JointTrajectoryWriter::fill(double stamp_s, const std::vector<std::string>&
   }
   out = {};
   out.header.stamp = to_ros_time(stamp_s);
-  out.header.frame_id = nullptr;
+  out.header.frame_id = chars(frame_id_);  // "": joint positions have no frame
   point_at(out.joint_names, name_ptrs_.data(), name_ptrs_.size());
   point_at(out.points, points_.data(), points_.size());
+}
+
+void JointStateWriter::fill(double stamp_s, const std::vector<std::string>& joint_names,
+                            const std::vector<double>& positions, RosJointState& out) {
+  if (positions.size() != joint_names.size())
+    throw std::invalid_argument(
+        line("joint state: ", positions.size(), " positions for ", joint_names.size(), " joints"));
+  if (names_ != joint_names) {
+    names_ = joint_names;
+    name_ptrs_.resize(names_.size());
+    for (std::size_t j = 0; j < names_.size(); ++j) name_ptrs_[j] = chars(names_[j]);
+  }
+  positions_ = positions;
+  out = {};
+  out.header.stamp = to_ros_time(stamp_s);
+  out.header.frame_id = chars(frame_id_);  // "": joint positions have no frame (a null string
+                                           // is not written)
+  point_at(out.name, name_ptrs_.data(), name_ptrs_.size());
+  point_at(out.position, positions_.data(), positions_.size());
 }
 
 namespace {

@@ -7,7 +7,10 @@
 // (waypoints at its header stamp + time_from_start, sim time) replaces the one being followed;
 // it is refused when the configuration it gives for now (its first point, if it starts later)
 // lies farther than robot_io.start_tolerance_me from where the robot is.
-// Free-flyer only for now: an arm config is a one-line error.
+// A free-flyer publishes its camera body's pose and follows MultiDOFJointTrajectory; an arm
+// publishes its joint states (the Simbody plant's realized positions; the camera pose too, for
+// viewers) and follows JointTrajectory, its joints by their URDF names. The depth images keep
+// the arm's own pixels, as a real camera's do.
 #pragma once
 
 #include <atomic>

@@ -107,6 +107,7 @@ class JointTrajectoryWriter {
             const std::vector<JointWaypoint>& waypoints, RosJointTrajectory& out);
 
  private:
+  std::string frame_id_;
   std::vector<std::string> names_;
   std::vector<char*> name_ptrs_;
   std::vector<trajectory_msgs_msg_dds__JointTrajectoryPoint_> points_;
@@ -117,6 +118,20 @@ class JointTrajectoryWriter {
 std::string decode_joint_trajectory(const RosJointTrajectory& msg,
                                     const std::vector<std::string>& joint_names,
                                     std::vector<JointWaypoint>& out);
+
+// An arm's state: positions of `joint_names` (no velocity or effort). The message points into the
+// writer until its next fill.
+class JointStateWriter {
+ public:
+  void fill(double stamp_s, const std::vector<std::string>& joint_names,
+            const std::vector<double>& positions, RosJointState& out);
+
+ private:
+  std::string frame_id_;
+  std::vector<std::string> names_;
+  std::vector<char*> name_ptrs_;
+  std::vector<double> positions_;
+};
 
 // Joint positions in the order of `joint_names` from a JointState (names in any order, extra
 // joints ignored); rejects a missing joint, a length mismatch, a non-finite position.
