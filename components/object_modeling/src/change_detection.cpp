@@ -82,7 +82,10 @@ void window_min_max(const std::vector<float>& lo_in, const std::vector<float>& h
   // The line padded by w on both sides, rounded up to whole blocks of k.
   const int padded = ((length + 2 * w + k - 1) / k) * k;
   tbb::parallel_for(tbb::blocked_range<int>(0, n_lines, 16), [&](const tbb::blocked_range<int>& r) {
-    std::vector<float> lo_prefix(padded), lo_suffix(padded), hi_prefix(padded), hi_suffix(padded);
+    // Per worker thread, kept between frames: no allocation per frame once warm.
+    thread_local std::vector<float> lo_prefix, lo_suffix, hi_prefix, hi_suffix;
+    for (std::vector<float>* v : {&lo_prefix, &lo_suffix, &hi_prefix, &hi_suffix})
+      v->resize(static_cast<std::size_t>(padded));
     for (int line = r.begin(); line < r.end(); ++line) {
       const std::size_t base = along_rows ? static_cast<std::size_t>(line) * width : line;
       auto lo_at = [&](int p) {  // padded index p -> value
