@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <cstring>
 #include <exception>
+#include <limits>
 #include <memory>
 #include <stdexcept>
 
@@ -16,6 +17,10 @@
 namespace vantage::runtime {
 
 using Clock = std::chrono::steady_clock;
+
+// An external clock's ticks are sums of periods (rounded to its message's ns): an activation
+// counts as reached this close before it.
+constexpr double kClockTolerance_s = 1e-6;
 
 struct ThreadedExecutor::Worker {
   Worker(Component& c, const ScheduleConfig& s, std::size_t samples)
@@ -66,7 +71,13 @@ void ThreadedExecutor::stop(RunStatus status, int signal) {
     stopping_.store(true, std::memory_order_release);
   }
   wake_cv_.notify_all();
+  if (config_.clock) config_.clock->wake_all();
   for (auto& w : workers_) w->component.wake_signal().notify();
+}
+
+double ThreadedExecutor::now_s(Clock::time_point now) const {
+  if (config_.clock) return config_.clock->now_s();
+  return std::chrono::duration<double>(now - start_).count();
 }
 
 void ThreadedExecutor::fail(const std::string& component, const std::string& what,
@@ -97,14 +108,25 @@ void ThreadedExecutor::worker_main(Worker& w) {
       std::chrono::duration<double>(w.schedule.period_s));
   std::uint64_t activation = 0;  // index k of the next periodic activation
   WakeSignal& wake = w.component.wake_signal();
+  const ExternalClock* clock = config_.clock.get();
+  double clock_start_s = 0.0;  // the external clock's time at the first periodic step
 
   while (!stopping_.load(std::memory_order_acquire)) {
-    if (periodic) {
+    if (periodic && clock != nullptr) {
+      if (activation == 0) {
+        if (!clock->wait_until(-std::numeric_limits<double>::infinity(), stopping_)) break;
+        clock_start_s = clock->now_s();
+      } else if (!clock->wait_until(
+                     clock_start_s + w.schedule.period_s * activation - kClockTolerance_s,
+                     stopping_)) {
+        break;
+      }
+    } else if (periodic) {
       if (wait_until_or_stopped(start_ + period * activation)) break;
     }
     const std::uint32_t seen = wake.value();
     const Clock::time_point begin = Clock::now();
-    ctx.now_s_ = std::chrono::duration<double>(begin - start_).count();
+    ctx.now_s_ = now_s(begin);
     ctx.wall_start_ = begin;
     ctx.reported_duration_s_ = -1.0;
     ctx.step_index_ = w.steps;
@@ -126,7 +148,14 @@ void ThreadedExecutor::worker_main(Worker& w) {
       stop(RunStatus::kStopped);
       break;
     }
-    if (periodic) {
+    if (periodic && clock != nullptr) {
+      ++activation;
+      const double since_start_s = clock->now_s() - clock_start_s;
+      if (since_start_s > w.schedule.period_s * activation + kClockTolerance_s) {
+        ++w.overruns;
+        activation = static_cast<std::uint64_t>(since_start_s / w.schedule.period_s) + 1;
+      }
+    } else if (periodic) {
       ++activation;
       if (end > start_ + period * activation) {
         ++w.overruns;
@@ -172,6 +201,7 @@ RunResult ThreadedExecutor::run(const StopPredicate& stop_when) {
   if (ran_) throw std::logic_error("ThreadedExecutor::run() may be called only once");
   ran_ = true;
   start_ = Clock::now();
+  double elapsed_clock_s = 0.0;
   if (!stop_requested_before_run_.load(std::memory_order_relaxed)) {
     for (auto& w : workers_)
       w->thread = std::thread([this, worker = w.get()] { worker_main(*worker); });
@@ -181,14 +211,26 @@ RunResult ThreadedExecutor::run(const StopPredicate& stop_when) {
         std::chrono::duration<double>(config_.poll_period_s));
     const auto deadline = start_ + std::chrono::duration_cast<Clock::duration>(
                                        std::chrono::duration<double>(config_.max_duration_s));
+    const ExternalClock* clock = config_.clock.get();
+    double clock_start_s = 0.0;
+    bool clock_started = false;
     while (!stopping_.load(std::memory_order_acquire)) {
       const Clock::time_point now = Clock::now();
-      const double elapsed_s = std::chrono::duration<double>(now - start_).count();
+      double elapsed_s = std::chrono::duration<double>(now - start_).count();
+      bool past_deadline = config_.max_duration_s > 0.0 && now >= deadline;
+      if (clock != nullptr) {
+        if (!clock_started && clock->started()) {
+          clock_started = true;
+          clock_start_s = clock->now_s();
+        }
+        elapsed_s = clock_started ? clock->now_s() - clock_start_s : 0.0;
+        past_deadline = config_.max_duration_s > 0.0 && elapsed_s >= config_.max_duration_s;
+      }
       if (const int sig = stop_signal_received(); sig != 0) {
         stop(RunStatus::kInterrupted, sig);
         break;
       }
-      if (config_.max_duration_s > 0.0 && now >= deadline) {
+      if (past_deadline) {
         stop(RunStatus::kDeadline);
         break;
       }
@@ -206,12 +248,15 @@ RunResult ThreadedExecutor::run(const StopPredicate& stop_when) {
         }
       }
       Clock::time_point next = now + poll;
-      if (config_.max_duration_s > 0.0 && deadline < next) next = deadline;
+      if (clock == nullptr && config_.max_duration_s > 0.0 && deadline < next) next = deadline;
       wait_until_or_stopped(next);
     }
+    if (clock != nullptr) elapsed_clock_s = clock_started ? clock->now_s() - clock_start_s : 0.0;
     for (auto& w : workers_) w->thread.join();
   }
-  const double elapsed_s = std::chrono::duration<double>(Clock::now() - start_).count();
+  const double elapsed_s = config_.clock
+                               ? elapsed_clock_s
+                               : std::chrono::duration<double>(Clock::now() - start_).count();
 
   for (auto& w : workers_) {
     try {

@@ -6,8 +6,10 @@
 #include <atomic>
 #include <csignal>
 #include <cstdio>
+#include <limits>
 #include <stdexcept>
 #include <thread>
+#include <vector>
 
 #include "vantage/runtime/stop_signal.hpp"
 
@@ -281,6 +283,85 @@ TEST(ThreadedExecutor, QueueDropsAreReported) {
   EXPECT_EQ(r.status, RunStatus::kStopped);
   EXPECT_EQ(r.stats[1].queue_drops, 6u);
   EXPECT_LT(r.elapsed_s, 5.0) << "a long period must not delay the stop";
+}
+
+// A simulator's clock drives the run: a periodic component is stepped once per tick of its
+// period, sees the clock's time, and the deadline counts clock seconds.
+TEST(ThreadedExecutor, PeriodicComponentsFollowAnExternalClock) {
+  struct Recorder final : Component {
+    bool step(Context& ctx) override {
+      times.push_back(ctx.now_s());
+      return true;
+    }
+    std::vector<double> times;
+  };
+  auto clock = std::make_shared<ExternalClock>();
+  GraphBuilder b;
+  Recorder& rec = b.add<Recorder>("tick", ScheduleConfig{.period_s = 0.2});
+  ThreadedExecutorConfig config;
+  config.max_duration_s = 4.0;  // clock seconds
+  config.clock = clock;
+  ThreadedExecutor ex(b.build(), config);
+  std::atomic<bool> done{false};
+  std::thread sim([&] {
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));  // not started yet
+    double t = 10.0;
+    for (int i = 0; i < 400 && !done.load(); ++i) {
+      // Ticks 0.1 clock seconds apart, every 2 ms of wall time: the 0.2 s component is
+      // stepped on every other one.
+      clock->advance_to(t);
+      t += 0.1;
+      std::this_thread::sleep_for(std::chrono::milliseconds(2));
+    }
+  });
+  const RunResult r = ex.run();
+  done = true;
+  sim.join();
+  EXPECT_EQ(r.status, RunStatus::kDeadline);
+  EXPECT_NEAR(r.elapsed_s, 4.0, 0.1 + 1e-9) << "clock seconds, not wall seconds";
+  ASSERT_GE(rec.times.size(), 15u);
+  EXPECT_DOUBLE_EQ(rec.times.front(), 10.0) << "the first step waits for the clock's start";
+  for (std::size_t i = 1; i < rec.times.size(); ++i) {
+    EXPECT_NEAR(rec.times[i] - rec.times[i - 1], 0.2, 0.1 + 1e-9) << "step " << i;
+  }
+  EXPECT_LE(rec.times.size(), 21u);
+}
+
+TEST(ThreadedExecutor, AClockThatNeverStartsHoldsPeriodicComponentsUntilStop) {
+  auto clock = std::make_shared<ExternalClock>();
+  GraphBuilder b;
+  Periodic& p = b.add<Periodic>("tick", ScheduleConfig{.period_s = 0.01});
+  ThreadedExecutorConfig config;
+  config.max_duration_s = 0.05;  // clock seconds: never reached either
+  config.clock = clock;
+  ThreadedExecutor ex(b.build(), config);
+  std::thread stopper([&] {
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    ex.request_stop();
+  });
+  const RunResult r = ex.run();
+  stopper.join();
+  EXPECT_EQ(r.status, RunStatus::kStopped);
+  EXPECT_EQ(p.steps, 0);
+}
+
+TEST(ExternalClock, MovesOnlyForward) {
+  ExternalClock clock;
+  EXPECT_FALSE(clock.started());
+  EXPECT_EQ(clock.now_s(), 0.0);
+  clock.advance_to(2.0);
+  clock.advance_to(1.0);
+  clock.advance_to(std::numeric_limits<double>::quiet_NaN());
+  clock.advance_to(std::numeric_limits<double>::infinity());
+  EXPECT_TRUE(clock.started());
+  EXPECT_EQ(clock.now_s(), 2.0);
+  std::atomic<bool> cancel{false};
+  EXPECT_TRUE(clock.wait_until(2.0, cancel));
+  std::thread waiter([&] { EXPECT_FALSE(clock.wait_until(5.0, cancel)); });
+  clock.advance_to(3.0);
+  cancel = true;
+  clock.wake_all();
+  waiter.join();
 }
 
 }  // namespace

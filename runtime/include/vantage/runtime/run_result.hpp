@@ -35,7 +35,7 @@ struct RunResult {
   std::string failed_component;  // empty unless kFailed
   std::string error;             // "component 'x' failed in step(): message", empty unless kFailed
   int signal = 0;                // the signal number when kInterrupted
-  double elapsed_s = 0.0;        // wall seconds (threaded) or virtual seconds (stepped)
+  double elapsed_s = 0.0;  // wall seconds (threaded; external-clock seconds on one), virtual (stepped)
   std::vector<ComponentStats> stats;  // in graph order
 
   bool ok() const noexcept {

@@ -12,6 +12,11 @@
 // when configured; when the OS refuses, the run continues with default scheduling and prints one
 // warning line to stderr.
 //
+// With an ExternalClock (config.clock), time is the clock's instead of the steady clock's:
+// Context::now_s() reads it (absolute clock seconds, 0 until it starts), periodic components wait
+// for its first value and are then stepped at k * period_s after it, overruns are judged by it,
+// and max_duration_s counts its seconds from its first value.
+//
 // The run ends when the stop predicate holds, request_stop() is called, a component calls
 // Context::request_stop(), the deadline passes, SIGINT/SIGTERM arrives (see stop_signal.hpp), or
 // a component throws. Then every thread finishes its current step, all threads are joined and
@@ -26,6 +31,7 @@
 #include <thread>
 #include <vector>
 
+#include "vantage/runtime/external_clock.hpp"
 #include "vantage/runtime/graph.hpp"
 #include "vantage/runtime/run_result.hpp"
 
@@ -36,6 +42,8 @@ struct ThreadedExecutorConfig {
   double poll_period_s = 0.002;  // how often the supervisor checks predicate/signal/deadline
   std::size_t duration_samples = 65536;  // step durations kept per component for p99
   bool apply_realtime = true;            // false: ignore fifo_priority and cpu
+  // The time the run follows (e.g. a simulator's clock topic); null: the steady clock.
+  std::shared_ptr<const ExternalClock> clock = nullptr;
 };
 
 class ThreadedExecutor {
@@ -66,6 +74,8 @@ class ThreadedExecutor {
   void stop(RunStatus status, int signal = 0);
   void fail(const std::string& component, const std::string& what, const char* where);
   bool wait_until_or_stopped(std::chrono::steady_clock::time_point deadline);
+  // Executor time (s): the external clock's, else steady-clock seconds since the start.
+  double now_s(std::chrono::steady_clock::time_point now) const;
   void apply_thread_settings();
 
   Graph graph_;
