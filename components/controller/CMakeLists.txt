@@ -1,8 +1,20 @@
+# The run config (config/*.yaml, docs/config.md), read by `vantage` and by vantage_controller.
+# The controller links no sim/ code: the sim structs a run config holds (the camera's noise model,
+# the arm plant's gains) are plain values, so only sim's headers are needed.
+vantage_add_library(run_config
+  SOURCES src/run_config.cpp src/robot_from_config.cpp src/component_configs.cpp
+  PUBLIC_DEPS vantage::common vantage::robot vantage::mapping vantage::object_modeling vantage::view_selection
+              vantage::telemetry_config vantage::robot_io_config)
+target_include_directories(vantage_run_config PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/sim/include>)
+if(VANTAGE_WITH_DDS)
+  target_compile_definitions(vantage_run_config PRIVATE VANTAGE_WITH_DDS=1)  # telemetry.enabled
+endif()
+
 vantage_add_library(controller
-  SOURCES src/run_config.cpp src/closed_loop.cpp src/results.cpp src/run_command.cpp
+  SOURCES src/closed_loop.cpp src/results.cpp src/run_command.cpp
           src/experiment_suite.cpp src/experiment_report.cpp src/experiment_command.cpp
           src/robot_setup.cpp src/object_evaluation.cpp
-  PUBLIC_DEPS vantage::runtime vantage::sim vantage::sim_plant vantage::robot vantage::mapping
+  PUBLIC_DEPS vantage::run_config vantage::runtime vantage::sim vantage::sim_plant vantage::robot vantage::mapping
               vantage::object_modeling vantage::view_selection
               vantage::execution vantage::telemetry_config vantage::robot_io_config)
 if(VANTAGE_WITH_DDS)

@@ -9,8 +9,10 @@ endif()
 
 idlc_generate(TARGET vantage_ros2_msgs_idl FILES ros2_msgs.idl WARNINGS no-implicit-extensibility)
 
-vantage_add_library(robot_io SOURCES src/ros2_messages.cpp src/state_buffer.cpp src/dds_io.cpp
+vantage_add_library(robot_io
+  SOURCES src/ros2_messages.cpp src/state_buffer.cpp src/dds_io.cpp src/robot_link.cpp
   PUBLIC_DEPS vantage::robot_io_config vantage::common vantage::robot vantage::telemetry
+              vantage::runtime vantage::execution
               CycloneDDS::ddsc
   PRIVATE_DEPS $<BUILD_INTERFACE:vantage_ros2_msgs_idl>)
 # The public header includes the generated ros2_msgs.h.

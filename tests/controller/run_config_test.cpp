@@ -73,6 +73,32 @@ TEST(RunConfigTest, MissingSceneIsOneLine) {
   EXPECT_EQ(std::count(msg.begin(), msg.end(), '\n'), 1) << msg;
 }
 
+// vantage_controller's configs may leave the scene out; vantage run then says it needs one.
+TEST(RunConfigTest, ASceneIsNeededOnlyByWhatSimulates) {
+  const auto f =
+      write_config("robot.yaml", "map: {bounds_min_m: [-1, -1, 0], bounds_max_m: [1, 1, 2]}\n");
+  const RunConfig c = load_run_config(f);
+  EXPECT_TRUE(c.scene.empty());
+  EXPECT_TRUE(c.map_bounds_given);
+  EXPECT_EQ(c.map.bounds_m.max_m, Vec3(1, 1, 2));
+  EXPECT_THROW(
+      {
+        try {
+          (void)c.require_scene();
+        } catch (const ConfigError& e) {
+          EXPECT_NE(std::string(e.what()).find("robot.yaml: scene: expected a scene file"),
+                    std::string::npos)
+              << e.what();
+          throw;
+        }
+      },
+      ConfigError);
+  std::ostringstream out, err;
+  EXPECT_EQ(run_command({f, {}, {}, ProgressStyle::kQuiet}, out, err), 2);
+  EXPECT_NE(err.str().find("scene: expected a scene file"), std::string::npos) << err.str();
+  EXPECT_FALSE(load_run_config(kReduced).map_bounds_given);
+}
+
 TEST(RunConfigTest, ValuationOptionsAreReadAndValidated) {
   const RunConfig d = load_run_config(kReduced);
   EXPECT_EQ(d.valuation_options.info_gain.width_px, 160);

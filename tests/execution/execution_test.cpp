@@ -3,6 +3,9 @@
 #include <gtest/gtest.h>
 
 #include <deque>
+#include <string>
+
+#include "vantage/runtime/graph.hpp"
 
 #include "vantage/robot/free_flyer.hpp"
 
@@ -58,6 +61,74 @@ TEST(ExecutionTest, RejectsBadSetup) {
   EXPECT_THROW(PlanFollower(robot, at(0.0), 0.0), std::invalid_argument);
   EXPECT_THROW(PlanFollower(robot, robot::Configuration::Zero(7), 0.02), std::invalid_argument);
   EXPECT_THROW(PlanFollower(nullptr, at(0.0), 0.02), std::invalid_argument);
+}
+
+// A restart (the robot found elsewhere after a hold) drops the plan in progress; a plan planned
+// before it, starting where the robot no longer is, is dropped too; both count as consumed.
+TEST(ExecutionTest, RestartDropsPlansThatNoLongerStartAtTheRobot) {
+  auto robot = std::make_shared<const robot::FreeFlyer>(
+      robot::FreeFlyerConfig{Aabb{Vec3(-2, -2, 0), Vec3(2, 2, 2)}, 0.1});
+  PlanFollower follower(robot, at(0.0), 0.02);
+  std::deque<view_selection::Plan> queue = {straight(*robot, at(0.0), at(0.1))};
+  auto next = [&](view_selection::Plan& p) {
+    if (queue.empty()) return false;
+    p = queue.front();
+    queue.pop_front();
+    return true;
+  };
+  EXPECT_NEAR(follower.advance(next), 0.02, 1e-12);
+  follower.restart(at(0.5));
+  EXPECT_TRUE(follower.idle());
+  EXPECT_EQ(follower.plans_consumed(), 1u);
+  queue = {straight(*robot, at(0.1), at(0.2)), straight(*robot, at(0.5), at(0.6))};
+  EXPECT_NEAR(follower.advance(next), 0.02, 1e-12);
+  EXPECT_EQ(follower.plans_dropped(), 2u);
+  EXPECT_NEAR(follower.configuration()[0], 0.52, 1e-12);
+  EXPECT_THROW(follower.restart(robot::Configuration::Zero(7)), std::invalid_argument);
+}
+
+// The component under an override: held, the command stays; a restart moves it to the given
+// configuration and tells view selection (PlanFeedback::restarts).
+TEST(ExecutionTest, ComponentHoldsAndRestartsOnItsOverride) {
+  struct Source final : runtime::Component {
+    bool step(runtime::Context&) override { return false; }
+    runtime::OutputPort<view_selection::Plan>& plans = add_output<view_selection::Plan>("plans");
+    runtime::OutputPort<ExecutionOverride>& o = add_output<ExecutionOverride>("o");
+  };
+  struct Sink final : runtime::Component {
+    bool step(runtime::Context&) override { return false; }
+    runtime::InputPort<RobotState>& state = add_latest_input<RobotState>("state");
+    runtime::InputPort<view_selection::PlanFeedback>& feedback =
+        add_latest_input<view_selection::PlanFeedback>("feedback");
+  };
+  auto robot = std::make_shared<const robot::FreeFlyer>(
+      robot::FreeFlyerConfig{Aabb{Vec3(-2, -2, 0), Vec3(2, 2, 2)}, 0.1});
+  runtime::GraphBuilder b;
+  auto& src = b.add<Source>("src", {});
+  auto& exec = b.add<ExecutionComponent>("execution", {}, ExecutionConfig{0.02}, robot, at(0.0));
+  auto& sink = b.add<Sink>("sink", {});
+  b.connect("src.plans", "execution.plans", {.capacity = 2});
+  b.connect("src.o", "execution.override");
+  b.connect("execution.state", "sink.state");
+  b.connect("execution.feedback", "sink.feedback");
+  runtime::Graph graph = b.build();
+  const std::string name = "execution";
+  runtime::Context ctx = runtime::ContextAccess::make(name, 0.0);
+  ASSERT_TRUE(src.plans.try_push(straight(*robot, at(0.0), at(0.1))));
+  ASSERT_TRUE(src.o.try_push(ExecutionOverride{.hold = true, .restart = 0, .configuration = {}}));
+  exec.step(ctx);
+  EXPECT_TRUE(sink.state.read().value->held);
+  EXPECT_EQ(sink.state.read().value->configuration[0], 0.0);
+  ASSERT_TRUE(
+      src.o.try_push(ExecutionOverride{.hold = false, .restart = 1, .configuration = at(0.5)}));
+  exec.step(ctx);
+  const RobotState& s = *sink.state.read().value;
+  EXPECT_FALSE(s.held);
+  EXPECT_NEAR(s.configuration[0], 0.5, 1e-12) << "the queued plan starts elsewhere: dropped";
+  const view_selection::PlanFeedback& f = *sink.feedback.read().value;
+  EXPECT_EQ(f.restarts, 1u);
+  EXPECT_EQ(f.plans_finished, 1u);
+  EXPECT_NEAR(f.configuration[0], 0.5, 1e-12);
 }
 
 }  // namespace

@@ -12,3 +12,12 @@ if(VANTAGE_WITH_DDS)
     VANTAGE_BINARY="$<TARGET_FILE:vantage>" VANTAGE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   add_dependencies(sim_robot_test vantage)
 endif()
+if(VANTAGE_WITH_DDS)
+  vantage_add_test(controller_test SOURCES controller_test.cpp
+                   DEPS vantage::common vantage::controller vantage::robot_io)
+  target_compile_definitions(controller_test PRIVATE
+    VANTAGE_BINARY="$<TARGET_FILE:vantage>"
+    VANTAGE_CONTROLLER_BINARY="$<TARGET_FILE:vantage_controller_bin>"
+    VANTAGE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  add_dependencies(controller_test vantage vantage_controller_bin)
+endif()

@@ -2,10 +2,7 @@
 // vantage_controller or a ROS 2 node would: its depth images decode with the config's camera,
 // its pose follows the trajectories sent, it stops by itself when they stop coming, and it
 // refuses a trajectory that starts away from the robot.
-#include <fcntl.h>
 #include <gtest/gtest.h>
-#include <spawn.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <csignal>
@@ -17,6 +14,7 @@
 #include <thread>
 #include <vector>
 
+#include "child_process.hpp"
 #include "vantage/common/file_io.hpp"
 #include "vantage/controller/run_config.hpp"
 #include "vantage/robot_io/dds_io.hpp"
@@ -42,8 +40,6 @@ double seconds_since(Clock::time_point t) {
   return std::chrono::duration<double>(Clock::now() - t).count();
 }
 
-extern "C" char** environ;
-
 // `vantage sim_robot` in a process of its own, its output to a log file.
 class SimRobotTest : public ::testing::Test {
  protected:
@@ -66,32 +62,21 @@ class SimRobotTest : public ::testing::Test {
         "robot_io.domain_id=" + std::to_string(domain_),
         "--set",
         "robot_io.command_timeout_s=" + std::to_string(kCommandTimeoutS)};
-    std::vector<char*> argv;
-    for (std::string& a : args) argv.push_back(a.data());
-    argv.push_back(nullptr);
-    posix_spawn_file_actions_t actions;
-    posix_spawn_file_actions_init(&actions);
-    posix_spawn_file_actions_addopen(&actions, 1, log_.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    posix_spawn_file_actions_adddup2(&actions, 1, 2);
-    ASSERT_EQ(posix_spawn(&pid_, kBinary.c_str(), &actions, nullptr, argv.data(), environ), 0);
-    posix_spawn_file_actions_destroy(&actions);
+    ASSERT_TRUE(process_.start(args, log_));
   }
   void TearDown() override {
     stop();
     std::filesystem::remove(log_);
   }
-  // SIGTERM: the robot stops and prints its summary. Returns its exit status.
+  // SIGTERM: the robot stops and prints its summary. Returns its exit code.
   int stop() {
-    if (pid_ <= 0) return status_;
-    ::kill(pid_, SIGTERM);
-    ::waitpid(pid_, &status_, 0);
-    pid_ = -1;
-    return status_;
+    process_.signal(SIGTERM);
+    return process_.wait(60.0).value_or(-1);
   }
-  bool running() const { return pid_ > 0 && ::waitpid(pid_, nullptr, WNOHANG) == 0; }
+  bool running() { return process_.running(); }
   // Calls poll() every 20 ms until done(), timeout_s or the process ended; returns done().
   template <class Poll, class Done>
-  bool poll_until(Poll&& poll, Done&& done, double timeout_s) const {
+  bool poll_until(Poll&& poll, Done&& done, double timeout_s) {
     const auto start = Clock::now();
     while (!done() && seconds_since(start) < timeout_s && running()) {
       std::this_thread::sleep_for(std::chrono::milliseconds(20));
@@ -99,12 +84,11 @@ class SimRobotTest : public ::testing::Test {
     }
     return done();
   }
-  std::string log() const { return read_file(log_); }
+  std::string log() const { return process_.log(); }
 
   int domain_ = 0;
   std::filesystem::path log_;
-  pid_t pid_ = -1;
-  int status_ = -1;
+  testing::ChildProcess process_;
 };
 
 TEST_F(SimRobotTest, ServesTheCameraAndFollowsTrajectoriesUntilTheyStop) {
@@ -211,8 +195,7 @@ TEST_F(SimRobotTest, ServesTheCameraAndFollowsTrajectoriesUntilTheyStop) {
   ASSERT_TRUE(wait_until([&] { return sim_time_s > refused_at_s + 1.0; }, 10.0));
   EXPECT_TRUE(T_W_B.translation().isApprox(stopped, 1e-12));
 
-  const int status = stop();
-  EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << status;
+  EXPECT_EQ(stop(), 0);
   const std::string out = log();
   EXPECT_NE(out.find("no command for"), std::string::npos) << out;
   EXPECT_NE(out.find("refused at t = "), std::string::npos) << out;

@@ -37,7 +37,12 @@ TEST(RobotIoConfig, ReadsEveryKey) {
       "  camera_frame: wrist_depth_optical\n"
       "  body_joint: wrist\n"
       "  command_timeout_s: 0.25\n"
-      "  start_tolerance_me: 0.1\n");
+      "  start_tolerance_me: 0.1\n"
+      "  use_sim_time: true\n"
+      "  stale_timeout_s: 0.3\n"
+      "  stall_timeout_s: 4\n"
+      "  connect_timeout_s: 20\n"
+      "  max_state_gap_s: 0.2\n");
   EXPECT_EQ(c.domain_id, 42);
   EXPECT_EQ(c.depth_topic, "wrist/depth/image_rect_raw");
   EXPECT_EQ(c.camera_info_topic, "wrist/depth/camera_info");
@@ -50,6 +55,11 @@ TEST(RobotIoConfig, ReadsEveryKey) {
   EXPECT_EQ(c.body_joint, "wrist");
   EXPECT_EQ(c.command_timeout_s, 0.25);
   EXPECT_EQ(c.start_tolerance_me, 0.1);
+  EXPECT_TRUE(c.use_sim_time);
+  EXPECT_EQ(c.stale_timeout_s, 0.3);
+  EXPECT_EQ(c.stall_timeout_s, 4.0);
+  EXPECT_EQ(c.connect_timeout_s, 20.0);
+  EXPECT_EQ(c.max_state_gap_s, 0.2);
 }
 
 void expect_error(const std::string& yaml, const std::string& key) {
@@ -66,6 +76,11 @@ TEST(RobotIoConfig, RejectsUnknownKeysBadTopicsAndOutOfRangeValues) {
   expect_error("robot_io:\n  world_frame: ''\n", "robot_io.world_frame");
   expect_error("robot_io:\n  command_timeout_s: 0\n", "robot_io.command_timeout_s");
   expect_error("robot_io:\n  start_tolerance_me: -1\n", "robot_io.start_tolerance_me");
+  expect_error("robot_io:\n  use_sim_time: maybe\n", "robot_io.use_sim_time");
+  expect_error("robot_io:\n  stale_timeout_s: 0\n", "robot_io.stale_timeout_s");
+  expect_error("robot_io:\n  stall_timeout_s: 1000\n", "robot_io.stall_timeout_s");
+  expect_error("robot_io:\n  connect_timeout_s: 0\n", "robot_io.connect_timeout_s");
+  expect_error("robot_io:\n  max_state_gap_s: -1\n", "robot_io.max_state_gap_s");
 }
 
 }  // namespace

@@ -1,11 +1,13 @@
 #include "vantage/controller/closed_loop.hpp"
 
+#include "vantage/controller/component_configs.hpp"
 #include "vantage/controller/object_evaluation.hpp"
 #include "vantage/controller/results.hpp"
 
 #include "robot_setup.hpp"
 
 #include <chrono>
+#include <iomanip>
 #include <stdexcept>
 
 #include "vantage/execution/execution.hpp"
@@ -261,7 +263,65 @@ mapping::MapConfig checked_map_config(const RunConfig& config, const sim::Scene&
   return map_config;
 }
 
+// The ground truth of a run: the scene's observable surface and free space (an arm's: what its
+// camera can see).
+std::shared_ptr<const sim::GroundTruth> make_ground_truth(const RunConfig& config,
+                                                          const sim::Scene& scene,
+                                                          const mapping::MapConfig& map_config,
+                                                          const sim::DepthCamera& camera,
+                                                          const detail::RobotSetup& setup,
+                                                          double& robot_observable_fraction) {
+  sim::GroundTruthParams gt;
+  gt.voxel_size_m = config.output.ground_truth_free_voxel_m > 0
+                        ? config.output.ground_truth_free_voxel_m
+                        : map_config.voxel_size_m;
+  gt.robot_radius_m = config.robot_radius_m;
+  gt.min_range_m = config.camera.min_range_m;
+  gt.max_range_m = config.camera.max_range_m;
+  auto truth = std::make_shared<sim::GroundTruth>(scene, gt);
+  robot_observable_fraction = 1.0;
+  if (setup.arm) {
+    robot_observable_fraction =
+        detail::restrict_to_arm_observable(*truth, camera, *setup.arm, config, scene);
+  }
+  return truth;
+}
+
 }  // namespace
+
+MapEvaluation evaluate_map(const RunConfig& config, const mapping::MapSnapshot& map,
+                           const std::filesystem::path& map_file) {
+  const sim::Scene scene = sim::load_scene(config.require_scene());
+  const mapping::MapConfig map_config = checked_map_config(config, scene);
+  mapping::check_map_matches(map_file, map, map_config);
+  const detail::RobotSetup setup = detail::make_robot(config, scene);
+  const sim::DepthCamera camera(scene, config.camera, config.noise);
+  double fraction = 1.0;
+  const auto truth = make_ground_truth(config, scene, map_config, camera, setup, fraction);
+  MapEvaluation e;
+  e.iterations = map.integration_count();
+  e.surface_coverage = truth->surface_coverage(mapping::make_observed_predicate(map));
+  e.free_space_completeness =
+      truth->free_space_completeness(mapping::make_known_free_predicate(map));
+  return e;
+}
+
+int evaluate_command(const std::string& config_file, const std::vector<std::string>& overrides,
+                     const std::string& map_file, std::ostream& out, std::ostream& err) {
+  try {
+    const RunConfig config = load_run_config(config_file, overrides);
+    const mapping::MapSnapshot map = mapping::read_map_file(map_file);
+    const MapEvaluation e = evaluate_map(config, map, map_file);
+    out << std::setprecision(10) << "{\"map\": \"" << map_file
+        << "\", \"iterations\": " << e.iterations
+        << ", \"surface_coverage\": " << e.surface_coverage
+        << ", \"free_space_completeness\": " << e.free_space_completeness << "}\n";
+    return 0;
+  } catch (const std::exception& e) {
+    err << "vantage evaluate: " << e.what() << "\n";
+    return 2;
+  }
+}
 
 robot::RobotModelPtr make_robot_model(const RunConfig& config, const sim::Scene& scene) {
   return detail::make_robot(config, scene).model;
@@ -274,7 +334,7 @@ void check_run_config(const RunConfig& config, const sim::Scene& scene) {
 
 RunOutcome run_closed_loop(const RunConfig& config, const ProgressCallback& progress) {
   const auto wall_start = Clock::now();
-  const sim::Scene scene = sim::load_scene(config.scene);
+  const sim::Scene scene = sim::load_scene(config.require_scene());
 
   const mapping::MapConfig map_config = checked_map_config(config, scene);
 
@@ -283,53 +343,21 @@ RunOutcome run_closed_loop(const RunConfig& config, const ProgressCallback& prog
   const robot::Configuration start = setup.start;
 
   auto camera = std::make_shared<const sim::DepthCamera>(scene, config.camera, config.noise);
-  sim::GroundTruthParams gt;
-  gt.voxel_size_m = config.output.ground_truth_free_voxel_m > 0
-                        ? config.output.ground_truth_free_voxel_m
-                        : map_config.voxel_size_m;
-  gt.robot_radius_m = config.robot_radius_m;
-  gt.min_range_m = config.camera.min_range_m;
-  gt.max_range_m = config.camera.max_range_m;
-  auto mutable_truth = std::make_shared<sim::GroundTruth>(scene, gt);
   double robot_observable_fraction = 1.0;
-  if (setup.arm) {
-    robot_observable_fraction =
-        detail::restrict_to_arm_observable(*mutable_truth, *camera, *setup.arm, config, scene);
-  }
-  std::shared_ptr<const sim::GroundTruth> truth = std::move(mutable_truth);
+  std::shared_ptr<const sim::GroundTruth> truth =
+      make_ground_truth(config, scene, map_config, *camera, setup, robot_observable_fraction);
 
-  view_selection::ViewSelectionComponentConfig vs;
-  vs.selection = config.view_selection;
-  vs.t_map_s = config.timing.t_map_s;
-  vs.t_plan_prior_s = config.timing.t_plan_prior_s;
-  vs.ewma_alpha = config.timing.ewma_alpha;
-  vs.d_map_me = config.timing.d_map_me;
-  vs.plan_queue_k = config.timing.plan_queue_k;
-  vs.modeled_timing = config.timing.mode == TimingMode::kModeled;
-  vs.modeled_update_s = config.timing.modeled_update_s;
-  vs.camera = config.camera;
-  vs.geodesic.max_distance_m = config.object_modeling.geodesic_max_distance_m;
-  vs.likely_changed_probability =
-      config.object_modeling.component.segmentation.likely_changed_probability;
-  auto valuation = view_selection::ValuationRegistry::instance().create(
-      config.valuation, {config.seed, config.camera, config.valuation_options});
+  const view_selection::ViewSelectionComponentConfig vs = make_view_selection_config(config);
+  auto valuation = make_valuation(config);
 
   mapping::MappingComponentConfig mc;
   mc.map = map_config;
   mc.initial_free = setup.initial_free;
 
   // Object modeling: the background map, checked against this run's map, made renderable.
-  std::shared_ptr<const object_modeling::BackgroundModel> background;
-  object_modeling::ObjectModelingComponentConfig omc = config.object_modeling.component;
-  if (config.object_modeling.enabled()) {
-    const auto& path = config.object_modeling.background_map;
-    mapping::MapSnapshot loaded = mapping::read_map_file(path);
-    mapping::check_map_matches(path, loaded, map_config);
-    background = std::make_shared<const object_modeling::BackgroundModel>(std::move(loaded));
-    omc.detection.noise = config.noise;  // the camera's model (on or off in the simulation)
-    omc.grid.voxel_size_m = map_config.voxel_size_m;
-    omc.grid.bounds_m = scene.bounds;
-  }
+  const ObjectModelingSetup om = make_object_modeling(config, map_config);
+  const std::shared_ptr<const object_modeling::BackgroundModel>& background = om.background;
+  const object_modeling::ObjectModelingComponentConfig& omc = om.config;
 
 #ifdef VANTAGE_WITH_DDS
   // DDS starts before anything runs, so a profile that cannot start is an error up front.

@@ -155,7 +155,7 @@ std::vector<RunConfig> validate_suite(const Suite& suite) {
     }
     try {
       RunConfig config = load_run_config(run.config_file, run.overrides);
-      auto scene = scenes.find(config.scene);
+      auto scene = scenes.find(config.require_scene());
       if (scene == scenes.end()) {
         scene = scenes.emplace(config.scene, sim::load_scene(config.scene)).first;
       }

@@ -1,13 +1,16 @@
 // The `vantage` binary: the embedded robot controller's entry point.
 //   vantage run CONFIG.yaml [--set key=value]... [--out DIR] [--quiet | --jsonl]
 //   vantage experiment SUITE.yaml [--out DIR] [--jobs N]
+//   vantage evaluate CONFIG.yaml MAP.vmap [--set key=value]...
 //   vantage render --scene FILE --pose x,y,z,roll,pitch,yaw --out DIR
 //   vantage telemetry [--topic T]... [--format text|jsonl] [--count N] [--timeout S]
 //   vantage sim_robot CONFIG.yaml [--set key=value]... [--speed X] [--duration S]
+//                     [--start-time S] [--start Q,...]
 #include <CLI/CLI.hpp>
 
 #include <iostream>
 
+#include "vantage/controller/closed_loop.hpp"
 #include "vantage/controller/experiment_command.hpp"
 #include "vantage/controller/run_command.hpp"
 #include "vantage/sim/render_tool.hpp"
@@ -40,6 +43,14 @@ int main(int argc, char** argv) {
   experiment_cmd->add_option("--jobs", experiment.jobs, "runs at the same time (default 1)")
       ->check(CLI::PositiveNumber);
 
+  std::string eval_config, eval_map;
+  std::vector<std::string> eval_overrides;
+  auto* eval_cmd = app.add_subcommand(
+      "evaluate", "measure a map (e.g. vantage_controller's map.vmap) against the config's scene");
+  eval_cmd->add_option("config", eval_config, "run configuration (YAML)")->required();
+  eval_cmd->add_option("map", eval_map, "map file (map.vmap)")->required();
+  eval_cmd->add_option("--set", eval_overrides, "override a config key: key=value (repeatable)");
+
   std::string scene, pose, render_out;
   auto* render_cmd = app.add_subcommand("render", "render a scene from a pose: depth, color, PNGs");
   render_cmd->add_option("--scene", scene, "scene file (YAML)")->required();
@@ -69,6 +80,12 @@ int main(int argc, char** argv) {
       ->check(CLI::PositiveNumber);
   sim_cmd->add_option("--duration", sim.duration_s, "sim seconds to run; 0: until SIGINT")
       ->check(CLI::NonNegativeNumber);
+  sim_cmd->add_option("--start-time", sim.start_time_s, "sim time of the first frame (s)")
+      ->check(CLI::NonNegativeNumber);
+  sim_cmd
+      ->add_option("--start", sim.start,
+                   "start configuration: x,y,z,qw,qx,qy,qz (free-flyer) or joint positions")
+      ->delimiter(',');
 #endif
 
   try {
@@ -87,6 +104,9 @@ int main(int argc, char** argv) {
     experiment.out_dir = experiment_out;
     return vantage::controller::experiment_command(experiment, std::cout, std::cerr);
   }
+  if (*eval_cmd)
+    return vantage::controller::evaluate_command(eval_config, eval_overrides, eval_map, std::cout,
+                                                 std::cerr);
   if (*render_cmd) return vantage::sim::render_command(scene, pose, render_out, std::cerr);
 #ifdef VANTAGE_WITH_DDS
   if (*tele_cmd) return vantage::telemetry::telemetry_command(tele, std::cout, std::cerr);

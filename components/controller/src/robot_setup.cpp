@@ -26,70 +26,14 @@ bool touches_scene(const RayCaster& scene, const robot::SerialArm& arm,
   return false;
 }
 
-[[noreturn]] void fail(const RunConfig& config, const std::string& key, const std::string& what) {
-  throw ConfigError(config.file.string() + ": " + key + ": expected " + what);
-}
-
 }  // namespace
 
 RobotSetup make_robot(const RunConfig& config, const sim::Scene& scene) {
-  RobotSetup setup;
-  if (config.robot != "arm") {
-    robot::FreeFlyerConfig ff;
-    ff.bounds = scene.bounds;
-    ff.radius_m = config.robot_radius_m;
-    setup.model = std::make_shared<const robot::FreeFlyer>(ff);
-    setup.start = robot::FreeFlyer::configuration_from_pose(scene.start_pose);
-    setup.initial_free =
-        mapping::FreeRegion::cube(scene.start_pose.translation(), config.initial_free_cube_m);
-    return setup;
-  }
-  const ArmRunConfig& a = config.arm;
-  robot::SerialArmConfig arm_config;
-  arm_config.T_W_base = a.T_W_base;
-  arm_config.sphere_padding_m = a.sphere_padding_m;
-  arm_config.self_collision_margin_m = 2.0 * a.sphere_padding_m;
-  arm_config.ik_avoids_self_collision = true;
-  arm_config.ik_restarts = a.ik_restarts;
-  arm_config.ik_keeps_seed_roll = a.ik_keeps_seed_roll;
-  auto arm = robot::SerialArm::from_urdf(a.description, a.camera_link, arm_config);
-  const int n = arm->dof();
-  if (static_cast<int>(a.start_configuration.size()) != n) {
-    fail(config, "robot_start_configuration",
-         std::to_string(n) + " joint positions for " + a.description.filename().string() +
-             " (got " + std::to_string(a.start_configuration.size()) + ")");
-  }
-  const robot::Configuration q0 =
-      Eigen::Map<const Eigen::VectorXd>(a.start_configuration.data(), n);
-  for (int i = 0; i < n; ++i) {
-    const double lo = arm->lower_limits()[i], hi = arm->upper_limits()[i];
-    if (!(q0[i] >= lo && q0[i] <= hi)) {
-      std::ostringstream what;
-      what << "joint '" << arm->chain().joints[i].name << "' within [" << lo << ", " << hi
-           << "] (got " << q0[i] << ")";
-      fail(config, "robot_start_configuration", what.str());
-    }
-  }
-  if (arm->in_self_collision(q0)) {
-    fail(config, "robot_start_configuration", "a configuration free of self-collision");
-  }
-  if (!scene.bounds.contains(arm->camera_body_pose(q0).translation())) {
-    fail(config, "robot_start_configuration", "a camera position inside the scene's bounds_m");
-  }
-  // The whole robot and room for the elbow's first moves (paper §7), and the free-flyer's cube
-  // around the camera so that it can start turning.
-  std::vector<robot::CollisionSphere> spheres;
-  arm->collision_spheres(q0, spheres);
-  for (const robot::CollisionSphere& s : spheres) {
-    setup.initial_free.spheres.push_back({s.center_W, s.radius_m + a.initial_free_margin_m});
-  }
-  const Vec3 camera_W = arm->camera_body_pose(q0).translation();
-  setup.initial_free.boxes.push_back({camera_W.array() - 0.5 * config.initial_free_cube_m,
-                                      camera_W.array() + 0.5 * config.initial_free_cube_m});
-  setup.model = arm;
-  setup.arm = std::move(arm);
-  setup.start = q0;
-  return setup;
+  return controller::make_robot(
+      config, scene.bounds,
+      config.robot == "arm" ? std::nullopt
+                            : std::optional<robot::Configuration>(
+                                  robot::FreeFlyer::configuration_from_pose(scene.start_pose)));
 }
 
 namespace {

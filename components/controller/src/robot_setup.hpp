@@ -6,6 +6,7 @@
 #include <memory>
 #include <vector>
 
+#include "vantage/controller/robot_from_config.hpp"
 #include "vantage/controller/run_config.hpp"
 #include "vantage/execution/execution.hpp"
 #include "vantage/mapping/map_config.hpp"
@@ -20,12 +21,7 @@
 
 namespace vantage::controller::detail {
 
-struct RobotSetup {
-  robot::RobotModelPtr model;
-  std::shared_ptr<const robot::SerialArm> arm;  // robot: arm only
-  robot::Configuration start;
-  mapping::FreeRegion initial_free;  // carved before mapping starts
-};
+using controller::RobotSetup;
 
 // Builds the run's robot, its start configuration and initial free space. Throws ConfigError
 // (naming the config file and key) or RobotDescriptionError for bad input.

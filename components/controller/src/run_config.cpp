@@ -102,6 +102,11 @@ void read_object_modeling(YamlReader& r, ObjectModelingRunConfig& o) {
 
 }  // namespace
 
+const std::filesystem::path& RunConfig::require_scene() const {
+  if (scene.empty()) throw ConfigError(file.string() + ": scene: expected a scene file");
+  return scene;
+}
+
 RunConfig load_run_config(const std::filesystem::path& file,
                           const std::vector<std::string>& overrides) {
   YamlReader parsed = YamlReader::from_file(file);
@@ -113,8 +118,8 @@ RunConfig load_run_config(const std::filesystem::path& file,
   c.file = file;
   c.name = file.stem().string();
   std::string scene;
-  r.require("scene", scene);
-  c.scene = r.resolve_path(scene);
+  r.read("scene", scene);  // vantage_controller has none: the real world is its scene
+  if (!scene.empty()) c.scene = r.resolve_path(scene);
   r.read_choice("robot", c.robot, {"free_flyer", "arm"});
   r.read("robot_radius_m", c.robot_radius_m, Range::positive());
   if (c.robot == "arm") {
@@ -149,7 +154,10 @@ RunConfig load_run_config(const std::filesystem::path& file,
   c.executor = executor == "threaded" ? ExecutorKind::kThreaded : ExecutorKind::kStepped;
   r.read("seed", c.seed);
   r.read("initial_free_cube_m", c.initial_free_cube_m, Range::positive());
-  if (auto m = r.optional_child("map")) c.map = mapping::read_map_config(*m);
+  if (auto m = r.optional_child("map")) {
+    c.map_bounds_given = m->has("bounds_min_m") && m->has("bounds_max_m");
+    c.map = mapping::read_map_config(*m);
+  }
   if (auto cam = r.optional_child("camera")) read_camera(*cam, c.camera, c.noise);
   if (auto vs = r.optional_child("view_selection")) c.view_selection.read(*vs);
   if (auto vo = r.optional_child("valuation_options")) c.valuation_options.read(*vo);

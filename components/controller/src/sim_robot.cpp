@@ -1,6 +1,7 @@
 #include "vantage/controller/sim_robot.hpp"
 
 #include <chrono>
+#include <cmath>
 #include <csignal>
 #include <stdexcept>
 #include <thread>
@@ -50,8 +51,22 @@ SimRobotStats run_sim_robot(const RunConfig& config, const SimRobotOptions& opti
   if (!(options.speed > 0.0)) throw std::invalid_argument("sim_robot: --speed: expected > 0");
   if (!(options.duration_s >= 0.0))
     throw std::invalid_argument("sim_robot: --duration: expected seconds >= 0");
-  const sim::Scene scene = sim::load_scene(config.scene);
+  const sim::Scene scene = sim::load_scene(config.require_scene());
+  if (!(std::isfinite(options.start_time_s) && options.start_time_s >= 0.0))
+    throw std::invalid_argument("sim_robot: --start-time: expected seconds >= 0");
   detail::RobotSetup setup = detail::make_robot(config, scene);
+  if (!options.start.empty()) {
+    robot::Configuration q0 = Eigen::Map<const robot::Configuration>(
+        options.start.data(), static_cast<Eigen::Index>(options.start.size()));
+    if (!setup.model->is_valid(q0) || !setup.model->within_bounds(q0))
+      throw std::invalid_argument("sim_robot: --start: expected a configuration of " +
+                                  setup.model->name() + " within its limits and the scene (" +
+                                  std::to_string(setup.model->configuration_size()) + " values)");
+    if (!setup.arm)
+      q0 = robot::FreeFlyer::configuration_from_pose(
+          robot::FreeFlyer::pose_from_configuration(q0));  // normalized
+    setup.start = q0;
+  }
   const robot::RobotModelPtr model_ptr = setup.model;
   const robot::RobotModel& model = *model_ptr;
   const bool arm = setup.arm != nullptr;
@@ -138,7 +153,10 @@ SimRobotStats run_sim_robot(const RunConfig& config, const SimRobotOptions& opti
     ++stats.trajectories_accepted;
   };
 
-  for (double t = 0.0; options.duration_s == 0.0 || t <= options.duration_s + 1e-9; t += period_s) {
+  const double t0 = options.start_time_s;
+  last_command_s = t0;
+  for (double t = t0; options.duration_s == 0.0 || t <= t0 + options.duration_s + 1e-9;
+       t += period_s) {
     if (stop != nullptr && stop->load(std::memory_order_relaxed)) break;
     stats.sim_time_s = t;
 
@@ -216,7 +234,7 @@ SimRobotStats run_sim_robot(const RunConfig& config, const SimRobotOptions& opti
 
     std::this_thread::sleep_until(
         wall_start + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-                         std::chrono::duration<double>((t + period_s) / options.speed)));
+                         std::chrono::duration<double>((t + period_s - t0) / options.speed)));
   }
   return stats;
 }

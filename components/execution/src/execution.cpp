@@ -17,6 +17,22 @@ PlanFollower::PlanFollower(robot::RobotModelPtr robot, robot::Configuration star
   }
 }
 
+bool PlanFollower::starts_here(const view_selection::Plan& plan) const {
+  return plan.start.size() == q_.size() && robot_->distance(plan.start, q_) <= 1e-6;
+}
+
+void PlanFollower::restart(const robot::Configuration& q) {
+  if (!robot_->is_valid(q))
+    throw std::invalid_argument("execution: a restart configuration is not valid for " +
+                                robot_->name());
+  if (current_) {
+    current_.reset();
+    ++consumed_;
+    ++dropped_;
+  }
+  q_ = q;
+}
+
 double PlanFollower::advance_current(double& budget) {
   const view_selection::Plan& plan = *current_;
   const double remaining = plan.length_me - progress_me_;
@@ -44,14 +60,29 @@ double PlanFollower::advance_current(double& budget) {
 
 ExecutionComponent::ExecutionComponent(const ExecutionConfig& config, robot::RobotModelPtr robot,
                                        robot::Configuration start)
-    : follower_(std::move(robot), std::move(start), config.d_map_me) {}
+    : follower_(std::move(robot), std::move(start), config.d_map_me),
+      command_lead_s_(config.command_lead_s) {
+  if (!(command_lead_s_ >= 0.0))
+    throw std::invalid_argument("execution: command_lead_s must be >= 0 seconds");
+}
 
 bool ExecutionComponent::step(runtime::Context& context) {
-  follower_.advance([this](view_selection::Plan& plan) { return plans.try_pop(plan); });
+  bool hold = false;
+  if (const auto o = override_input.read(); o.value != nullptr) {
+    hold = o.value->hold;
+    if (o.value->restart != restarts_) {
+      restarts_ = o.value->restart;
+      follower_.restart(o.value->configuration);
+    }
+  }
+  if (!hold) {
+    follower_.advance([this](view_selection::Plan& plan) { return plans.try_pop(plan); });
+  }
   ++iterations_;
   RobotState s;
+  s.held = hold;
   s.configuration = follower_.configuration();
-  s.stamp_s = context.now_s();
+  s.stamp_s = context.now_s() + command_lead_s_;
   s.plans_consumed = follower_.plans_consumed();
   s.idle = follower_.idle();
   s.distance_traveled_m = follower_.distance_traveled_m();
@@ -62,6 +93,7 @@ bool ExecutionComponent::step(runtime::Context& context) {
   f.idle = follower_.idle();
   f.stamp_s = s.stamp_s;
   f.configuration = s.configuration;
+  f.restarts = restarts_;
   (void)feedback.try_push(std::move(f));
   (void)state.try_push(std::move(s));
   return true;

@@ -36,6 +36,11 @@ void RobotIoConfig::read(YamlReader& reader) {
   }
   reader.read("command_timeout_s", command_timeout_s, Range{0.01, 60.0});
   reader.read("start_tolerance_me", start_tolerance_me, Range{0.0, 10.0});
+  reader.read("use_sim_time", use_sim_time);
+  reader.read("stale_timeout_s", stale_timeout_s, Range{0.01, 60.0});
+  reader.read("stall_timeout_s", stall_timeout_s, Range{0.01, 600.0});
+  reader.read("connect_timeout_s", connect_timeout_s, Range{0.1, 3600.0});
+  reader.read("max_state_gap_s", max_state_gap_s, Range{0.001, 10.0});
   reader.finish();
 }
 

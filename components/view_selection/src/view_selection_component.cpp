@@ -35,6 +35,12 @@ bool ViewSelectionComponent::step(runtime::Context& context) {
   }
   PlanFeedback fb;
   if (const auto view = feedback.read(); view.value != nullptr) fb = *view.value;
+  // Execution restarted from where the robot was measured to be: plan from there.
+  if (fb.restarts != restarts_seen_) {
+    restarts_seen_ = fb.restarts;
+    plan_end_ = fb.configuration;
+    last_update_planned_ = true;
+  }
   const std::uint64_t pending = plans_pushed_ - fb.plans_finished;
   if (pending >= static_cast<std::uint64_t>(config_.plan_queue_k)) return false;
   // Without new map information, a failed update would fail again: wait for the next snapshot.

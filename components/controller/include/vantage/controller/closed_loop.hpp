@@ -167,4 +167,20 @@ robot::RobotModelPtr make_robot_model(const RunConfig& config, const sim::Scene&
 // "camera.<key>: expected ..."), ConfigError or robot::RobotDescriptionError.
 void check_run_config(const RunConfig& config, const sim::Scene& scene);
 
+// A map made elsewhere (vantage_controller's map.vmap) measured against the config's scene with
+// the ground truth a `vantage run` of that config uses (an arm's: what it can observe).
+struct MapEvaluation {
+  std::uint64_t iterations = 0;
+  double surface_coverage = 0.0;
+  double free_space_completeness = 0.0;
+};
+// Throws ConfigError / std::runtime_error (one line) for a bad config, or a map whose voxel
+// size or bounds differ from the run's.
+MapEvaluation evaluate_map(const RunConfig& config, const mapping::MapSnapshot& map,
+                           const std::filesystem::path& map_file);
+// `vantage evaluate CONFIG MAP.vmap`: prints the evaluation as one JSON object. Exit 0, or 2
+// with a one-line error.
+int evaluate_command(const std::string& config_file, const std::vector<std::string>& overrides,
+                     const std::string& map_file, std::ostream& out, std::ostream& err);
+
 }  // namespace vantage::controller

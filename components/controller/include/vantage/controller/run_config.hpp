@@ -78,7 +78,7 @@ struct ObjectModelingRunConfig {
 struct RunConfig {
   std::filesystem::path file;        // the config file it came from
   std::string name;                  // file stem, e.g. simenv1_free_flyer
-  std::filesystem::path scene;       // resolved relative to the config file
+  std::filesystem::path scene;       // resolved relative to the config file; empty: none given
   std::string robot = "free_flyer";  // free_flyer | arm
   double robot_radius_m = 0.1;       // free-flyer collision sphere
   ArmRunConfig arm;                  // robot: arm
@@ -87,7 +87,8 @@ struct RunConfig {
   ExecutorKind executor = ExecutorKind::kStepped;
   std::uint64_t seed = 1;
   double initial_free_cube_m = 0.4;  // side of the cube carved around the start pose
-  mapping::MapConfig map;            // bounds come from the scene
+  mapping::MapConfig map;            // bounds come from the scene (vantage run, sim_robot)
+  bool map_bounds_given = false;  // map.bounds_min_m and bounds_max_m were set (the controller's)
   CameraIntrinsics camera;
   sim::NoiseConfig noise;
   view_selection::ViewSelectionConfig view_selection;
@@ -99,6 +100,10 @@ struct RunConfig {
   telemetry::TelemetryConfig telemetry{.enabled = false};
   // robot_io.*: the DDS topics of vantage_controller and `vantage sim_robot` (docs/robot_io.md).
   robot_io::RobotIoConfig robot_io;
+
+  // The scene file; throws ConfigError "<file>: scene: expected a scene file" when none was
+  // given (vantage run and sim_robot need one; vantage_controller reads none).
+  const std::filesystem::path& require_scene() const;
 };
 
 // Loads a run config, applying `overrides` ("key=value", like --set) first. Throws ConfigError

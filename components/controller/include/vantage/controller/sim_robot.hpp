@@ -24,8 +24,13 @@
 namespace vantage::controller {
 
 struct SimRobotOptions {
-  double speed = 1.0;       // sim seconds per wall second (> 0; the clock topic tells which)
-  double duration_s = 0.0;  // sim time to run; 0: until stop
+  double speed = 1.0;         // sim seconds per wall second (> 0; the clock topic tells which)
+  double duration_s = 0.0;    // sim time to run; 0: until stop
+  double start_time_s = 0.0;  // sim time of the first frame (a restart continues the clock)
+  // Where the robot starts instead of the config's start (a restart from the last state): the
+  // robot's configuration vector (free-flyer: x y z qw qx qy qz of the camera body; arm: joint
+  // positions, rad or m). Empty: the config's.
+  std::vector<double> start;
 };
 
 struct SimRobotStats {
@@ -36,13 +41,14 @@ struct SimRobotStats {
   double sim_time_s = 0.0;
 };
 
-// Runs until options.duration_s of sim time has passed or *stop becomes true. Logs one line per
-// event (refused trajectory, command timeout) to `log`. Throws ConfigError / std::runtime_error
-// (one line) for a config it cannot serve or DDS that cannot start.
+// Runs until options.duration_s of sim time after options.start_time_s has passed or *stop becomes
+// true. Logs one line per event (refused trajectory, command timeout) to `log`. Throws ConfigError
+// / std::runtime_error (one line) for a config it cannot serve or DDS that cannot start.
 SimRobotStats run_sim_robot(const RunConfig& config, const SimRobotOptions& options,
                             std::ostream& log, const std::atomic<bool>* stop = nullptr);
 
-// `vantage sim_robot CONFIG [--set key=value]... [--speed X] [--duration S]`: runs until the
+// `vantage sim_robot CONFIG [--set key=value]... [--speed X] [--duration S] [--start-time S]
+// [--start Q,...]`: runs until the
 // duration or SIGINT/SIGTERM, then prints one summary line. Errors: one line on `err`, exit 1.
 int sim_robot_command(const std::string& config_file, const std::vector<std::string>& overrides,
                       const SimRobotOptions& options, std::ostream& out, std::ostream& err);

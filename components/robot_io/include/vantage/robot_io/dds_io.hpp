@@ -62,4 +62,26 @@ bool take_newest(dds_entity_t reader, F&& f) {
   return any;
 }
 
+// Takes every sample waiting on `reader` and calls f(const T&) for each valid one, oldest first.
+// Returns how many there were.
+template <class T, class F>
+int take_each(dds_entity_t reader, F&& f) {
+  constexpr int kBatch = 16;
+  void* samples[kBatch] = {};
+  dds_sample_info_t infos[kBatch];
+  int count = 0;
+  while (true) {
+    const dds_return_t n = dds_take(reader, samples, infos, kBatch, kBatch);
+    if (n <= 0) break;
+    for (int i = 0; i < n; ++i) {
+      if (!infos[i].valid_data) continue;
+      f(*static_cast<const T*>(samples[i]));
+      ++count;
+    }
+    dds_return_loan(reader, samples, n);
+    if (n < kBatch) break;
+  }
+  return count;
+}
+
 }  // namespace vantage::robot_io

@@ -26,6 +26,20 @@ struct RobotIoConfig {
   // state is refused.
   double start_tolerance_me = 0.05;
 
+  // vantage_controller only.
+  // Time is the clock topic's (a simulator's, ROS's use_sim_time); false: the system clock, and
+  // stamps are ROS time (seconds since the epoch).
+  bool use_sim_time = false;
+  // The watchdog holds the robot when no depth frame or no robot state arrived for this long
+  // (wall-clock s: a simulator's clock stops with it) ...
+  double stale_timeout_s = 0.5;
+  // ... or when execution sent no command for this long (wall-clock s: a stalled component).
+  double stall_timeout_s = 2.0;
+  // How long to wait for the robot's first state at the start (wall-clock s).
+  double connect_timeout_s = 10.0;
+  // Depth frames between two robot states farther apart than this (s) are not paired.
+  double max_state_gap_s = 0.5;
+
   // Reads the keys of a `robot_io:` mapping (absent keys keep their defaults) and rejects
   // unknown keys. Throws ConfigError (one line, naming file, line and key) on a bad value.
   void read(YamlReader& reader);

@@ -24,10 +24,13 @@ struct Plan {
 // What execution reports back to view selection after each of its steps: how many plans it has
 // finished (so the planner knows how many of the k queue slots are taken) and where the robot is.
 struct PlanFeedback {
-  std::uint64_t plans_finished = 0;
-  bool idle = true;  // no plan in progress
+  std::uint64_t plans_finished = 0;  // finished or dropped
+  bool idle = true;                  // no plan in progress
   double stamp_s = 0.0;
   robot::Configuration configuration;
+  // Times execution dropped its plans and restarted from where the robot was measured to be (a
+  // robot that moved while held, or restarted elsewhere): plans then start at `configuration`.
+  std::uint64_t restarts = 0;
 };
 
 enum class PlanStatus {

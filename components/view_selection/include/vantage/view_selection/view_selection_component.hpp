@@ -118,7 +118,8 @@ class ViewSelectionComponent final : public runtime::Component {
   ViewSelector selector_;
   mapping::IncrementalMesher mesher_;
   runtime::DurationEstimator t_plan_;
-  robot::Configuration plan_end_;  // where the robot will be when every pushed plan is done
+  robot::Configuration plan_end_;    // where the robot will be when every pushed plan is done
+  std::uint64_t restarts_seen_ = 0;  // PlanFeedback::restarts
   std::uint64_t plans_pushed_ = 0;
   static constexpr std::uint64_t kNotIdle = ~std::uint64_t{0};
   std::uint64_t idle_since_plans_ = kNotIdle;  // plans_finished when the robot came to rest

@@ -1,0 +1,28 @@
+// The components' configs of a run config, as `vantage run` and vantage_controller both build
+// them: view selection (with the run's timing), its valuation, and object modeling (the
+// background map loaded and checked against the run's map).
+#pragma once
+
+#include <memory>
+
+#include "vantage/controller/run_config.hpp"
+#include "vantage/object_modeling/change_detection.hpp"
+#include "vantage/object_modeling/object_modeling_component.hpp"
+#include "vantage/view_selection/view_selection_component.hpp"
+
+namespace vantage::controller {
+
+view_selection::ViewSelectionComponentConfig make_view_selection_config(const RunConfig& config);
+// The registered valuation config.valuation, seeded with config.seed.
+std::unique_ptr<view_selection::Valuation> make_valuation(const RunConfig& config);
+
+struct ObjectModelingSetup {
+  std::shared_ptr<const object_modeling::BackgroundModel> background;  // null: object modeling off
+  object_modeling::ObjectModelingComponentConfig config;
+};
+// With object_modeling.background_map: the map loaded and checked against `map` (throws
+// std::runtime_error naming the file when it does not match), the detector's noise model the
+// camera's, the change grid over `map`'s voxels and bounds.
+ObjectModelingSetup make_object_modeling(const RunConfig& config, const mapping::MapConfig& map);
+
+}  // namespace vantage::controller
