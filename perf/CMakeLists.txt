@@ -57,3 +57,14 @@ if(NOT VANTAGE_CONCURRENCY_TESTS_ONLY)
                          DEPS vantage::object_modeling vantage::sim benchmark::benchmark)
   target_compile_definitions(bench_object_modeling PRIVATE VANTAGE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endif()
+
+# The controller's latencies in one closed-loop run against `vantage sim_robot` in another process
+# (loopback DDS): frame -> snapshot -> plan, execution jitter, the runtime's wake-up under load.
+if(NOT VANTAGE_CONCURRENCY_TESTS_ONLY AND VANTAGE_WITH_DDS)
+  vantage_add_executable(bench_controller SOURCES bench_controller.cpp
+                         DEPS vantage::robot_controller)
+  target_include_directories(bench_controller PRIVATE ${PROJECT_SOURCE_DIR}/tests/testing)
+  target_compile_definitions(bench_controller PRIVATE VANTAGE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                             VANTAGE_BINARY="$<TARGET_FILE:vantage>")
+  add_dependencies(bench_controller vantage)
+endif()

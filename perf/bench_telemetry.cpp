@@ -34,6 +34,7 @@
 #include <thread>
 #include <vector>
 
+#include "bench_util.hpp"
 #include "vantage/runtime/cpu_affinity.hpp"
 #include "vantage/telemetry/telemetry_hub.hpp"
 #include "vantage/telemetry/telemetry_subscriber.hpp"
@@ -41,19 +42,12 @@
 namespace {
 
 using namespace vantage::telemetry;
+using vantage::perf::percentile;
 
 double monotonic_s() {
   timespec ts{};
   clock_gettime(CLOCK_MONOTONIC, &ts);
   return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
-}
-
-double percentile(std::vector<double> v, double q) {
-  if (v.empty()) return 0.0;
-  std::sort(v.begin(), v.end());
-  const std::size_t i =
-      std::min(v.size() - 1, static_cast<std::size_t>(q * static_cast<double>(v.size() - 1) + 0.5));
-  return v[i];
 }
 
 // The hub thread's id, found by its name (0 if not found).

@@ -23,6 +23,15 @@ inline double median(std::vector<double> v) {
   return n % 2 == 1 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
 }
 
+// The q-quantile of v, q in [0, 1], nearest rank (0 when empty).
+inline double percentile(std::vector<double> v, double q) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  const std::size_t i =
+      std::min(v.size() - 1, static_cast<std::size_t>(q * static_cast<double>(v.size() - 1) + 0.5));
+  return v[i];
+}
+
 // A file of the repository, e.g. "config/scenes/simenv1.yaml": relative to the working directory
 // or up to two levels above it (build/release), else in the source tree the binary was built from.
 inline std::filesystem::path source_file(const std::filesystem::path& relative) {

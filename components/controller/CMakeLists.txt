@@ -3,7 +3,7 @@
 # the arm plant's gains) are plain values, so only sim's headers are needed.
 vantage_add_library(run_config
   SOURCES src/run_config.cpp src/robot_from_config.cpp src/component_configs.cpp
-  PUBLIC_DEPS vantage::common vantage::robot vantage::mapping vantage::object_modeling vantage::view_selection
+  PUBLIC_DEPS vantage::common vantage::runtime vantage::robot vantage::mapping vantage::object_modeling vantage::view_selection
               vantage::telemetry_config vantage::robot_io_config)
 target_include_directories(vantage_run_config PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/sim/include>)
 if(VANTAGE_WITH_DDS)

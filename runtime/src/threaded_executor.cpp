@@ -24,14 +24,16 @@ constexpr double kClockTolerance_s = 1e-6;
 
 struct ThreadedExecutor::Worker {
   Worker(Component& c, const ScheduleConfig& s, std::size_t samples)
-      : component(c), schedule(s), durations(samples) {}
+      : component(c), schedule(s), durations(samples), wakeups(samples) {}
   Component& component;
   ScheduleConfig schedule;
   Context context;
   DurationStats durations;  // written by the worker thread, read after join
+  DurationStats wakeups;    // periodic: step begin - activation
   std::uint64_t steps = 0;
   std::uint64_t busy_steps = 0;
   std::uint64_t overruns = 0;
+  std::uint64_t deadline_misses = 0;
   std::thread thread;
 };
 
@@ -126,6 +128,13 @@ void ThreadedExecutor::worker_main(Worker& w) {
     }
     const std::uint32_t seen = wake.value();
     const Clock::time_point begin = Clock::now();
+    if (periodic) {
+      const Clock::time_point due =
+          clock != nullptr
+              ? clock->advanced_at()
+              : start_ + std::chrono::duration_cast<Clock::duration>(period * activation);
+      w.wakeups.add(std::max(0.0, std::chrono::duration<double>(begin - due).count()));
+    }
     ctx.now_s_ = now_s(begin);
     ctx.wall_start_ = begin;
     ctx.reported_duration_s_ = -1.0;
@@ -143,7 +152,9 @@ void ThreadedExecutor::worker_main(Worker& w) {
     const Clock::time_point end = Clock::now();
     ++w.steps;
     if (did_work) ++w.busy_steps;
-    w.durations.add(std::chrono::duration<double>(end - begin).count());
+    const double step_s = std::chrono::duration<double>(end - begin).count();
+    w.durations.add(step_s);
+    if (w.schedule.deadline_s > 0.0 && step_s > w.schedule.deadline_s) ++w.deadline_misses;
     if (ctx.stop_requested_) {
       stop(RunStatus::kStopped);
       break;
@@ -286,6 +297,9 @@ RunResult ThreadedExecutor::run(const StopPredicate& stop_when) {
     s.p99_step_s = w->durations.percentile_s(0.99);
     s.max_step_s = w->durations.max_s();
     s.overruns = w->overruns;
+    s.deadline_misses = w->deadline_misses;
+    s.p99_wakeup_latency_s = w->wakeups.percentile_s(0.99);
+    s.max_wakeup_latency_s = w->wakeups.max_s();
     s.queue_drops = w->component.input_drops();
     result.stats.push_back(std::move(s));
   }

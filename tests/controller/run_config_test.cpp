@@ -99,6 +99,30 @@ TEST(RunConfigTest, ASceneIsNeededOnlyByWhatSimulates) {
   EXPECT_FALSE(load_run_config(kReduced).map_bounds_given);
 }
 
+TEST(RunConfigTest, RealtimeSettingsApplyToTheNamedComponents) {
+  const auto f = write_config("rt.yaml",
+                              "realtime:\n"
+                              "  lock_memory: true\n"
+                              "  threads:\n"
+                              "    execution: {fifo_priority: 80, cpu: 1, deadline_s: 0.01}\n"
+                              "    robot_input: {fifo_priority: 70}\n");
+  const RunConfig c = load_run_config(f);
+  EXPECT_TRUE(c.realtime.lock_memory);
+  const runtime::ScheduleConfig e = c.realtime.schedule("execution", {.period_s = 0.2});
+  EXPECT_EQ(e.period_s, 0.2);
+  EXPECT_EQ(e.fifo_priority, 80);
+  EXPECT_EQ(e.cpu, 1);
+  EXPECT_EQ(e.deadline_s, 0.01);
+  EXPECT_EQ(c.realtime.schedule("robot_input", {}).cpu, -1);
+  EXPECT_EQ(c.realtime.schedule("mapping", {}).fifo_priority, 0);
+  for (const char* bad :
+       {"realtime: {threads: {planner: {cpu: 0}}}\n",
+        "realtime: {threads: {execution: {fifo_priority: 100}}}\n",
+        "realtime: {threads: {execution: {cpu: -2}}}\n", "realtime: {lock: true}\n"}) {
+    EXPECT_THROW(load_run_config(write_config("bad_rt.yaml", bad)), ConfigError) << bad;
+  }
+}
+
 TEST(RunConfigTest, ValuationOptionsAreReadAndValidated) {
   const RunConfig d = load_run_config(kReduced);
   EXPECT_EQ(d.valuation_options.info_gain.width_px, 160);

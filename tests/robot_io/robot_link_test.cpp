@@ -326,5 +326,36 @@ TEST_F(RobotLinkTest, TheWatchdogHoldsWhenTheStreamsGoStaleAndResumesWhenTheyRet
   EXPECT_EQ(link_->stats().holds, 1u);
 }
 
+// A robot that does not follow (it refuses the trajectories, or is stuck): three states in a row
+// off the command due at their stamp restart execution from where the robot is.
+TEST_F(RobotLinkTest, ARobotOffItsCommandRestartsExecutionFromTheMeasuredState) {
+  RosImage image;
+  RosCameraInfo info;
+  make_image(1.0, image, info);
+  ASSERT_TRUE(publish_until(1.0, image, info, [&] { return pop_frame() != nullptr; }));
+  robot::Configuration commanded = robot::FreeFlyer::configuration_from_pose(T_W_B_);
+  commanded[0] += 0.2;  // where execution wants the robot from t = 1.0 on; it stays put
+  execution::RobotState s;
+  s.configuration = commanded;
+  s.stamp_s = 1.0;
+  ASSERT_TRUE(commander_->out.try_push(std::move(s)));
+  for (int k = 1; k <= 3; ++k) {
+    const double t = 1.0 + 0.2 * k;
+    make_image(t, image, info);
+    ASSERT_TRUE(publish_until(t, image, info, [&] { return pop_frame() != nullptr; }));
+    const auto o = sink_->override_input.read();
+    if (k < 3) {
+      EXPECT_TRUE(o.value == nullptr || o.value->restart == 0) << "state " << k;
+    }
+  }
+  const auto o = sink_->override_input.read();
+  ASSERT_NE(o.value, nullptr);
+  EXPECT_EQ(o.value->restart, 1u);
+  EXPECT_FALSE(o.value->hold);
+  EXPECT_TRUE(o.value->configuration.isApprox(robot::FreeFlyer::configuration_from_pose(T_W_B_)));
+  EXPECT_EQ(link_->stats().restarts, 1u);
+  EXPECT_NE(log_.str().find("me off its command"), std::string::npos) << log_.str();
+}
+
 }  // namespace
 }  // namespace vantage::robot_io

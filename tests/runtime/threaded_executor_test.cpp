@@ -216,6 +216,12 @@ TEST(ThreadedExecutor, PeriodicActivationIsMeasured) {
   EXPECT_GE(p.steps, 10);
   EXPECT_LE(p.steps, 102);
   EXPECT_GE(measured_period_s, 0.004);
+  // Each step's lateness after its activation: the wake-up latency.
+  std::printf("wake-up latency p99 %.1f us, max %.1f us\n", 1e6 * r.stats[0].p99_wakeup_latency_s,
+              1e6 * r.stats[0].max_wakeup_latency_s);
+  EXPECT_GT(r.stats[0].max_wakeup_latency_s, 0.0);
+  EXPECT_LE(r.stats[0].p99_wakeup_latency_s, r.stats[0].max_wakeup_latency_s);
+  EXPECT_LT(r.stats[0].p99_wakeup_latency_s, 0.5);
 }
 
 TEST(ThreadedExecutor, RequestStopFromAnotherThread) {
@@ -343,6 +349,24 @@ TEST(ThreadedExecutor, AClockThatNeverStartsHoldsPeriodicComponentsUntilStop) {
   stopper.join();
   EXPECT_EQ(r.status, RunStatus::kStopped);
   EXPECT_EQ(p.steps, 0);
+}
+
+TEST(ThreadedExecutor, StepsLongerThanTheDeadlineAreCounted) {
+  struct Sleeper final : Component {
+    bool step(Context& ctx) override {
+      // Every other step sleeps past the 5 ms deadline.
+      if (ctx.step_index() % 2 == 1) std::this_thread::sleep_for(std::chrono::milliseconds(8));
+      if (ctx.step_index() == 9) ctx.request_stop();
+      return true;
+    }
+  };
+  GraphBuilder b;
+  b.add<Sleeper>("sleeper", ScheduleConfig{.period_s = 0.02, .deadline_s = 0.005});
+  ThreadedExecutor ex(b.build());
+  const RunResult r = ex.run();
+  EXPECT_EQ(r.stats[0].steps, 10u);
+  EXPECT_GE(r.stats[0].deadline_misses, 5u);
+  EXPECT_LE(r.stats[0].deadline_misses, 7u) << "a 8 ms sleep misses, a no-op rarely";
 }
 
 TEST(ExternalClock, MovesOnlyForward) {

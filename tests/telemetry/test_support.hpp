@@ -90,6 +90,7 @@ inline ComponentTimingSample component_timing(const char* name, std::uint64_t k 
   s.max_step_s = 9.875e-3;
   s.overruns = 3;
   s.ring_drops = 11;
+  s.deadline_misses = 13;
   return s;
 }
 

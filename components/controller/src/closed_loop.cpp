@@ -371,23 +371,28 @@ RunOutcome run_closed_loop(const RunConfig& config, const ProgressCallback& prog
   TelemetrySink sink;
 #endif
   const double t_map = config.timing.t_map_s;
+  // realtime.threads: the threaded executor's thread settings (the stepped one ignores them).
+  auto schedule = [&](const std::string& name, runtime::ScheduleConfig base = {}) {
+    return config.realtime.schedule(name, base);
+  };
   runtime::GraphBuilder b;
   auto& exec = b.add<execution::ExecutionComponent>(
-      "execution", runtime::ScheduleConfig{.period_s = t_map, .modeled_duration_s = 0.0},
+      "execution", schedule("execution", {.period_s = t_map, .modeled_duration_s = 0.0}),
       execution::ExecutionConfig{config.timing.d_map_me}, robot, start);
   auto& cam = b.add<detail::SimCameraComponent>(
-      "camera", runtime::ScheduleConfig{.modeled_duration_s = 0.0}, camera, setup, config, scene);
-  b.add<mapping::MappingComponent>("mapping", runtime::ScheduleConfig{.modeled_duration_s = t_map},
+      "camera", schedule("camera", {.modeled_duration_s = 0.0}), camera, setup, config, scene);
+  b.add<mapping::MappingComponent>("mapping", schedule("mapping", {.modeled_duration_s = t_map}),
                                    mc);
   auto& vsel = b.add<view_selection::ViewSelectionComponent>(
-      "view_selection", runtime::ScheduleConfig{}, vs, robot, std::move(valuation), start);
+      "view_selection", schedule("view_selection"), vs, robot, std::move(valuation), start);
   auto& monitor =
-      b.add<MonitorComponent>("monitor", runtime::ScheduleConfig{.modeled_duration_s = 0.0}, config,
+      b.add<MonitorComponent>("monitor", schedule("monitor", {.modeled_duration_s = 0.0}), config,
                               truth, robot, progress, wall_start, std::move(sink));
   object_modeling::ObjectModelingComponent* objects = nullptr;
   if (background) {
     objects = &b.add<object_modeling::ObjectModelingComponent>(
-        "object_modeling", runtime::ScheduleConfig{.modeled_duration_s = 0.0}, background, omc);
+        "object_modeling", schedule("object_modeling", {.modeled_duration_s = 0.0}), background,
+        omc);
     b.connect("camera.frames", "object_modeling.frames",
               {.capacity = 2, .policy = runtime::OverflowPolicy::kDropOldest});
     b.connect("mapping.snapshot", "object_modeling.map");
@@ -563,18 +568,7 @@ RunOutcome run_closed_loop(const RunConfig& config, const ProgressCallback& prog
 #ifdef VANTAGE_WITH_DDS
   if (hub) {
     telemetry::Reporter timing = hub->make_reporter("controller");
-    for (const runtime::ComponentStats& st : out.run.stats) {
-      telemetry::ComponentTimingSample t;
-      t.component.assign(st.name);
-      t.stamp_s = out.metrics.runtime_virtual_s;
-      t.steps = st.steps;
-      t.mean_step_s = st.mean_step_s;
-      t.p99_step_s = st.p99_step_s;
-      t.max_step_s = st.max_step_s;
-      t.overruns = st.overruns;
-      t.ring_drops = st.queue_drops;
-      (void)timing.report(t);
-    }
+    (void)telemetry::report_component_timing(timing, out.run.stats, out.metrics.runtime_virtual_s);
     hub->flush();
     const Metrics& m = out.metrics;
     telemetry::RunSummarySample summary{m.config,

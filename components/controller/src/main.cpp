@@ -80,8 +80,11 @@ int main(int argc, char** argv) {
       ->check(CLI::PositiveNumber);
   sim_cmd->add_option("--duration", sim.duration_s, "sim seconds to run; 0: until SIGINT")
       ->check(CLI::NonNegativeNumber);
-  sim_cmd->add_option("--start-time", sim.start_time_s, "sim time of the first frame (s)")
-      ->check(CLI::NonNegativeNumber);
+  auto* start_time =
+      sim_cmd->add_option("--start-time", sim.start_time_s, "sim time of the first frame (s)")
+          ->check(CLI::NonNegativeNumber);
+  sim_cmd->add_flag("--realtime", sim.realtime, "stamps on the system clock (ROS time), speed 1")
+      ->excludes(start_time);
   sim_cmd
       ->add_option("--start", sim.start,
                    "start configuration: x,y,z,qw,qx,qy,qz (free-flyer) or joint positions")

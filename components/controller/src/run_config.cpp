@@ -100,7 +100,42 @@ void read_object_modeling(YamlReader& r, ObjectModelingRunConfig& o) {
   r.finish();
 }
 
+void read_realtime(YamlReader& r, RealtimeConfig& rt) {
+  r.read("lock_memory", rt.lock_memory);
+  if (auto threads = r.optional_child("threads")) {
+    for (const std::string& name : realtime_component_names()) {
+      auto t = threads->optional_child(name);
+      if (!t) continue;
+      ThreadSettings s;
+      t->read("fifo_priority", s.fifo_priority, Range{0, 99});
+      t->read("cpu", s.cpu, Range{-1, 1023});
+      t->read("deadline_s", s.deadline_s, Range::non_negative());
+      t->finish();
+      rt.threads[name] = s;
+    }
+    threads->finish();
+  }
+  r.finish();
+}
+
 }  // namespace
+
+const std::vector<std::string>& realtime_component_names() {
+  static const std::vector<std::string> names = {"robot_input",    "mapping",   "object_modeling",
+                                                 "view_selection", "execution", "robot_command",
+                                                 "monitor",        "viewer",    "camera"};
+  return names;
+}
+
+runtime::ScheduleConfig RealtimeConfig::schedule(const std::string& component,
+                                                 runtime::ScheduleConfig base) const {
+  if (const auto it = threads.find(component); it != threads.end()) {
+    base.fifo_priority = it->second.fifo_priority;
+    base.cpu = it->second.cpu;
+    base.deadline_s = it->second.deadline_s;
+  }
+  return base;
+}
 
 const std::filesystem::path& RunConfig::require_scene() const {
   if (scene.empty()) throw ConfigError(file.string() + ": scene: expected a scene file");
@@ -172,6 +207,7 @@ RunConfig load_run_config(const std::filesystem::path& file,
 #endif
   }
   if (auto io = r.optional_child("robot_io")) c.robot_io.read(*io);
+  if (auto rt = r.optional_child("realtime")) read_realtime(*rt, c.realtime);
   r.finish();
   for (double s : c.view_selection.standoffs_m) {
     if (s < c.camera.min_range_m || s > c.camera.max_range_m) {

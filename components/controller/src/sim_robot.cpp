@@ -153,7 +153,12 @@ SimRobotStats run_sim_robot(const RunConfig& config, const SimRobotOptions& opti
     ++stats.trajectories_accepted;
   };
 
-  const double t0 = options.start_time_s;
+  const double t0 =
+      options.realtime
+          ? std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch())
+                .count()
+          : options.start_time_s;
+  const double speed = options.realtime ? 1.0 : options.speed;
   last_command_s = t0;
   for (double t = t0; options.duration_s == 0.0 || t <= t0 + options.duration_s + 1e-9;
        t += period_s) {
@@ -232,9 +237,9 @@ SimRobotStats run_sim_robot(const RunConfig& config, const SimRobotOptions& opti
     (void)dds_write(clock_writer, &clock);
     ++stats.frames;
 
-    std::this_thread::sleep_until(
-        wall_start + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-                         std::chrono::duration<double>((t + period_s - t0) / options.speed)));
+    std::this_thread::sleep_until(wall_start +
+                                  std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                                      std::chrono::duration<double>((t + period_s - t0) / speed)));
   }
   return stats;
 }

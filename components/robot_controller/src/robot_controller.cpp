@@ -1,6 +1,10 @@
 #include "vantage/robot_controller/robot_controller.hpp"
 
+#include <sys/mman.h>
+
+#include <cerrno>
 #include <chrono>
+#include <cstring>
 #include <ctime>
 #include <iomanip>
 #include <sstream>
@@ -13,9 +17,11 @@
 #include "vantage/mapping/map_file.hpp"
 #include "vantage/mapping/mapping_component.hpp"
 #include "vantage/object_modeling/object_modeling_component.hpp"
+#include "vantage/robot_io/viewer_messages.hpp"
 #include "vantage/runtime/graph.hpp"
 #include "vantage/runtime/stop_signal.hpp"
 #include "vantage/runtime/threaded_executor.hpp"
+#include "vantage/telemetry/telemetry_hub.hpp"
 #include "vantage/view_selection/view_selection_component.hpp"
 
 namespace vantage::robot_controller {
@@ -99,7 +105,7 @@ class ControllerMonitor final : public runtime::Component {
 }  // namespace
 
 ControllerOutcome run_controller(const RunConfig& config, std::ostream& log,
-                                 const ControllerProgress& progress) {
+                                 const ControllerProgress& progress, const GraphExtension& extend) {
   const auto wall_start = Clock::now();
   if (!config.map_bounds_given) {
     fail(config, "map.bounds_min_m",
@@ -146,21 +152,25 @@ ControllerOutcome run_controller(const RunConfig& config, std::ostream& log,
   const std::shared_ptr<const object_modeling::BackgroundModel>& background = om.background;
   const object_modeling::ObjectModelingComponentConfig& omc = om.config;
 
+  // Each component's thread as realtime.threads has it (SCHED_FIFO, CPU, deadline).
+  auto schedule = [&](const std::string& name, runtime::ScheduleConfig base = {}) {
+    return config.realtime.schedule(name, base);
+  };
   runtime::GraphBuilder b;
-  b.add<robot_io::RobotInputComponent>("robot_input", runtime::ScheduleConfig{}, link);
-  b.add<mapping::MappingComponent>("mapping", runtime::ScheduleConfig{}, mc);
+  b.add<robot_io::RobotInputComponent>("robot_input", schedule("robot_input"), link);
+  b.add<mapping::MappingComponent>("mapping", schedule("mapping"), mc);
   auto& vsel = b.add<view_selection::ViewSelectionComponent>(
-      "view_selection", runtime::ScheduleConfig{}, vs, robot, std::move(valuation), start);
+      "view_selection", schedule("view_selection"), vs, robot, std::move(valuation), start);
   auto& exec = b.add<execution::ExecutionComponent>(
-      "execution", runtime::ScheduleConfig{.period_s = config.timing.t_map_s},
+      "execution", schedule("execution", {.period_s = config.timing.t_map_s}),
       execution::ExecutionConfig{.d_map_me = config.timing.d_map_me,
                                  .command_lead_s = config.timing.t_map_s},
       robot, start);
-  b.add<robot_io::RobotCommandComponent>("robot_command", runtime::ScheduleConfig{}, link);
+  b.add<robot_io::RobotCommandComponent>("robot_command", schedule("robot_command"), link);
   auto& monitor =
-      b.add<ControllerMonitor>("monitor", runtime::ScheduleConfig{}, config, progress, wall_start);
+      b.add<ControllerMonitor>("monitor", schedule("monitor"), config, progress, wall_start);
   if (background) {
-    b.add<object_modeling::ObjectModelingComponent>("object_modeling", runtime::ScheduleConfig{},
+    b.add<object_modeling::ObjectModelingComponent>("object_modeling", schedule("object_modeling"),
                                                     background, omc);
     b.connect("robot_input.frames", "object_modeling.frames",
               {.capacity = 2, .policy = runtime::OverflowPolicy::kDropOldest});
@@ -181,12 +191,30 @@ ControllerOutcome run_controller(const RunConfig& config, std::ostream& log,
             {.capacity = static_cast<std::size_t>(config.timing.plan_queue_k),
              .policy = runtime::OverflowPolicy::kReject});
 
+  if (config.robot_io.viewer_rate_hz > 0.0) {
+    b.add<robot_io::ViewerComponent>("viewer", schedule("viewer"), link);
+    b.connect("mapping.snapshot", "viewer.map");
+    b.connect("robot_input.state", "viewer.robot");
+  }
+  if (extend) extend(b);
+
   runtime::ThreadedExecutorConfig tc;
   tc.max_duration_s = config.limits.max_virtual_time_s;
   tc.clock = clock;
   runtime::ThreadedExecutor executor(b.build(), tc);
+  if (config.realtime.lock_memory && ::mlockall(MCL_CURRENT | MCL_FUTURE) != 0) {
+    log << "vantage_controller: warning: mlockall refused (" << std::strerror(errno)
+        << "): memory stays pageable\n";
+  }
+  std::unique_ptr<telemetry::TelemetryHub> hub;
+  if (config.telemetry.enabled) hub = std::make_unique<telemetry::TelemetryHub>(config.telemetry);
   link->start_time_origin();
   const runtime::RunResult result = executor.run();
+  if (hub) {
+    telemetry::Reporter timing = hub->make_reporter("controller");
+    (void)telemetry::report_component_timing(timing, result.stats, result.elapsed_s);
+    hub->flush();
+  }
 
   ControllerOutcome out;
   out.run = result;

@@ -25,7 +25,9 @@ void RobotIoConfig::read(YamlReader& reader) {
                             {"pose_topic", &pose_topic},
                             {"joint_state_topic", &joint_state_topic},
                             {"trajectory_topic", &trajectory_topic},
-                            {"clock_topic", &clock_topic}}) {
+                            {"clock_topic", &clock_topic},
+                            {"marker_topic", &marker_topic},
+                            {"path_topic", &path_topic}}) {
     if (reader.read(key, *value) && !valid_topic(*value))
       reader.fail(key, "a ROS 2 topic name without the leading '/' (letters, digits, '_', '/')");
   }
@@ -41,6 +43,7 @@ void RobotIoConfig::read(YamlReader& reader) {
   reader.read("stall_timeout_s", stall_timeout_s, Range{0.01, 600.0});
   reader.read("connect_timeout_s", connect_timeout_s, Range{0.1, 3600.0});
   reader.read("max_state_gap_s", max_state_gap_s, Range{0.001, 10.0});
+  reader.read("viewer_rate_hz", viewer_rate_hz, Range{0.0, 100.0});
   reader.finish();
 }
 

@@ -281,8 +281,13 @@ bool RobotInputComponent::step(runtime::Context& context) {
   link_->take_all(ready_);
   for (DepthFramePtr& f : ready_) (void)frames.try_push(std::move(f));
   ready_.clear();
+  if (const auto c = command.read(); c.value != nullptr && c.is_new && !c.value->held) {
+    if (commands_.size() == 16) commands_.pop_front();
+    commands_.push_back({c.value->stamp_s, c.value->configuration});
+  }
   if (link_->have_state_ && link_->newest_state_s_ != last_state_pushed_s_) {
     last_state_pushed_s_ = link_->newest_state_s_;
+    check_tracking();
     execution::RobotState s;
     s.configuration = link_->newest_state_;
     s.stamp_s = link_->newest_state_s_;
@@ -292,6 +297,37 @@ bool RobotInputComponent::step(runtime::Context& context) {
   }
   watch(context.now_s());
   return true;
+}
+
+void RobotInputComponent::restart_from_measured() {
+  ++override_.restart;
+  override_.configuration = link_->newest_state_;
+  ++link_->stats_.restarts;
+  commands_.clear();
+  off_track_ = 0;
+}
+
+void RobotInputComponent::check_tracking() {
+  RobotLink& l = *link_;
+  if (l.holding() || commands_.empty()) return;
+  // The newest command due by the state's stamp.
+  const Command* due = nullptr;
+  for (const Command& c : commands_) {
+    if (c.arrival_s <= l.newest_state_s_ + 1e-6) due = &c;
+  }
+  if (due == nullptr) return;
+  const double off_me = l.robot().distance(due->q, l.newest_state_);
+  if (off_me <= l.config_.io.start_tolerance_me) {
+    off_track_ = 0;
+    return;
+  }
+  if (++off_track_ < 3) return;
+  restart_from_measured();
+  (void)override_output.try_push(execution::ExecutionOverride(override_));
+  l.log_ << "vantage_controller: the robot is " << std::setprecision(3) << off_me
+         << " me off its command (robot_io.start_tolerance_me " << l.config_.io.start_tolerance_me
+         << "): execution restarts from the robot's measured state\n"
+         << std::flush;
 }
 
 void RobotInputComponent::watch(double now_local_s) {
@@ -334,11 +370,7 @@ void RobotInputComponent::watch(double now_local_s) {
   const bool restart =
       c.value == nullptr || c.value->configuration.size() == 0 ||
       l.robot().distance(c.value->configuration, l.newest_state_) > io.start_tolerance_me;
-  if (restart) {
-    ++override_.restart;
-    override_.configuration = l.newest_state_;
-    ++l.stats_.restarts;
-  }
+  if (restart) restart_from_measured();
   override_.hold = false;
   (void)override_output.try_push(execution::ExecutionOverride(override_));
   l.stats_.held_s += wall - hold_began_wall_s_;

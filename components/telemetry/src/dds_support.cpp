@@ -168,6 +168,7 @@ void to_dds(const ComponentTimingSample& s, vantage_ComponentTiming& d) {
   d.max_step_s = s.max_step_s;
   d.overruns = s.overruns;
   d.ring_drops = s.ring_drops;
+  d.deadline_misses = s.deadline_misses;
 }
 
 void to_dds(const ObjectStatsSample& s, vantage_ObjectStats& d) {
@@ -252,6 +253,7 @@ ComponentTimingSample from_dds(const vantage_ComponentTiming& d) {
   s.max_step_s = d.max_step_s;
   s.overruns = d.overruns;
   s.ring_drops = d.ring_drops;
+  s.deadline_misses = d.deadline_misses;
   return s;
 }
 

@@ -69,6 +69,7 @@ void for_each_field(const ComponentTimingSample& s, F&& f) {
   f("max_step_s", s.max_step_s);
   f("overruns", s.overruns);
   f("ring_drops", s.ring_drops);
+  f("deadline_misses", s.deadline_misses);
 }
 
 template <class F>

@@ -365,4 +365,24 @@ Clock::time_point TelemetryHub::drain_and_write(bool ignore_rate_limits) {
   return due;
 }
 
+std::size_t report_component_timing(Reporter& reporter,
+                                    const std::vector<runtime::ComponentStats>& stats,
+                                    double stamp_s) {
+  std::size_t taken = 0;
+  for (const runtime::ComponentStats& st : stats) {
+    ComponentTimingSample t;
+    t.component.assign(st.name);
+    t.stamp_s = stamp_s;
+    t.steps = st.steps;
+    t.mean_step_s = st.mean_step_s;
+    t.p99_step_s = st.p99_step_s;
+    t.max_step_s = st.max_step_s;
+    t.overruns = st.overruns;
+    t.ring_drops = st.queue_drops;
+    t.deadline_misses = st.deadline_misses;
+    taken += reporter.report(t) ? 1 : 0;
+  }
+  return taken;
+}
+
 }  // namespace vantage::telemetry

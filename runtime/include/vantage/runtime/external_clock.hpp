@@ -10,6 +10,7 @@
 // Thread safety: every member may be called from any thread; now_s() and advance_to() are
 // lock-free and wait-free.
 #include <atomic>
+#include <chrono>
 #include <cstdint>
 #include <limits>
 
@@ -24,6 +25,8 @@ class ExternalClock {
     double now = now_s_.load(std::memory_order_relaxed);
     while (t_s > now) {
       if (now_s_.compare_exchange_weak(now, t_s, std::memory_order_release)) {
+        advanced_at_ns_.store(std::chrono::steady_clock::now().time_since_epoch().count(),
+                              std::memory_order_release);
         started_.store(true, std::memory_order_release);
         wake_all();
         return;
@@ -33,6 +36,11 @@ class ExternalClock {
   // The current time (s); 0 until started().
   double now_s() const noexcept { return started() ? now_s_.load(std::memory_order_acquire) : 0.0; }
   bool started() const noexcept { return started_.load(std::memory_order_acquire); }
+  // Steady-clock time of the last advance (the tick's arrival).
+  std::chrono::steady_clock::time_point advanced_at() const noexcept {
+    return std::chrono::steady_clock::time_point(
+        std::chrono::steady_clock::duration(advanced_at_ns_.load(std::memory_order_acquire)));
+  }
 
   // Blocks until the clock has started and now_s() >= t_s, or `cancel` becomes true (the caller
   // then calls wake_all() to make waiters look). Returns whether the time was reached.
@@ -53,6 +61,7 @@ class ExternalClock {
  private:
   std::atomic<double> now_s_{-std::numeric_limits<double>::infinity()};
   std::atomic<bool> started_{false};
+  std::atomic<std::chrono::steady_clock::rep> advanced_at_ns_{0};
   mutable std::atomic<std::uint32_t> generation_{0};
 };
 

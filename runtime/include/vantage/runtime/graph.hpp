@@ -37,6 +37,9 @@ struct ScheduleConfig {
   int fifo_priority = 0;
   // ThreadedExecutor: CPU to pin the component's thread to; -1 leaves affinity alone.
   int cpu = -1;
+  // ThreadedExecutor: a step that takes longer than this (s, wall clock) counts as a deadline
+  // miss (ComponentStats::deadline_misses); 0: no deadline.
+  double deadline_s = 0.0;
 };
 
 // Throws std::invalid_argument naming `component` if a field is out of range.

@@ -26,7 +26,13 @@ struct ComponentStats {
   double mean_step_s = 0.0;
   double p99_step_s = 0.0;
   double max_step_s = 0.0;
-  std::uint64_t overruns = 0;     // periodic steps that ran past their next activation
+  std::uint64_t overruns = 0;         // periodic steps that ran past their next activation
+  std::uint64_t deadline_misses = 0;  // steps longer than ScheduleConfig::deadline_s
+  // ThreadedExecutor, periodic components: how late each step began after its activation (s,
+  // steady clock; on an ExternalClock, after the tick that reached it arrived): the wake-up
+  // latency and the jitter against the schedule.
+  double p99_wakeup_latency_s = 0.0;
+  double max_wakeup_latency_s = 0.0;
   std::uint64_t queue_drops = 0;  // items dropped on the way into this component's inputs
 };
 
@@ -35,7 +41,8 @@ struct RunResult {
   std::string failed_component;  // empty unless kFailed
   std::string error;             // "component 'x' failed in step(): message", empty unless kFailed
   int signal = 0;                // the signal number when kInterrupted
-  double elapsed_s = 0.0;  // wall seconds (threaded; external-clock seconds on one), virtual (stepped)
+  double elapsed_s =
+      0.0;  // wall seconds (threaded; external-clock seconds on one), virtual (stepped)
   std::vector<ComponentStats> stats;  // in graph order
 
   bool ok() const noexcept {

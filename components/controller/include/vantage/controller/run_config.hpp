@@ -6,6 +6,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -13,6 +14,7 @@
 #include "vantage/mapping/map_config.hpp"
 #include "vantage/object_modeling/object_modeling_component.hpp"
 #include "vantage/robot_io/robot_io_config.hpp"
+#include "vantage/runtime/graph.hpp"
 #include "vantage/sim/arm_plant.hpp"
 #include "vantage/sim/depth_camera.hpp"
 #include "vantage/telemetry/telemetry_config.hpp"
@@ -75,6 +77,23 @@ struct ObjectModelingRunConfig {
   bool enabled() const { return !background_map.empty(); }
 };
 
+// realtime.*: the threads of the ThreadedExecutor's components (vantage_controller, and
+// `vantage run` with executor: threaded) and memory locking (vantage_controller).
+struct ThreadSettings {
+  int fifo_priority = 0;    // SCHED_FIFO priority 1..99; 0: the default scheduler
+  int cpu = -1;             // the CPU the thread is pinned to; -1: any
+  double deadline_s = 0.0;  // steps longer than this (s) count as deadline misses; 0: none
+};
+struct RealtimeConfig {
+  bool lock_memory = false;  // mlockall(MCL_CURRENT | MCL_FUTURE) before the run starts
+  std::map<std::string, ThreadSettings> threads;  // by component name
+  // `base` with the settings given for `component`.
+  runtime::ScheduleConfig schedule(const std::string& component,
+                                   runtime::ScheduleConfig base) const;
+};
+// The component names realtime.threads may name.
+const std::vector<std::string>& realtime_component_names();
+
 struct RunConfig {
   std::filesystem::path file;        // the config file it came from
   std::string name;                  // file stem, e.g. simenv1_free_flyer
@@ -100,6 +119,7 @@ struct RunConfig {
   telemetry::TelemetryConfig telemetry{.enabled = false};
   // robot_io.*: the DDS topics of vantage_controller and `vantage sim_robot` (docs/robot_io.md).
   robot_io::RobotIoConfig robot_io;
+  RealtimeConfig realtime;
 
   // The scene file; throws ConfigError "<file>: scene: expected a scene file" when none was
   // given (vantage run and sim_robot need one; vantage_controller reads none).

@@ -27,6 +27,9 @@ struct SimRobotOptions {
   double speed = 1.0;         // sim seconds per wall second (> 0; the clock topic tells which)
   double duration_s = 0.0;    // sim time to run; 0: until stop
   double start_time_s = 0.0;  // sim time of the first frame (a restart continues the clock)
+  // Real time: stamps are the system clock's (ROS time, seconds since the epoch), speed 1; for a
+  // controller without robot_io.use_sim_time. start_time_s is then ignored.
+  bool realtime = false;
   // Where the robot starts instead of the config's start (a restart from the last state): the
   // robot's configuration vector (free-flyer: x y z qw qx qy qz of the camera body; arm: joint
   // positions, rad or m). Empty: the config's.

@@ -9,6 +9,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <ostream>
 #include <string>
 #include <vector>
@@ -17,6 +18,7 @@
 #include "vantage/mapping/map_snapshot.hpp"
 #include "vantage/mapping/mesh.hpp"
 #include "vantage/robot_io/robot_link.hpp"
+#include "vantage/runtime/graph.hpp"
 #include "vantage/runtime/run_result.hpp"
 
 namespace vantage::robot_controller {
@@ -56,9 +58,13 @@ struct ControllerOutcome {
 // at the end. Progress rows go to `progress` when set (on the monitor's thread); events (holds,
 // dropped data) are logged on `log`. Throws ConfigError or std::runtime_error (one line) for a
 // config it cannot run or a robot that does not answer within robot_io.connect_timeout_s.
+// `extend` may add components and connections to the graph before it is built (a benchmark's
+// probes; the controller's components are named as in docs/robot_io.md).
 using ControllerProgress = std::function<void(const ControllerRow&)>;
+using GraphExtension = std::function<void(runtime::GraphBuilder&)>;
 ControllerOutcome run_controller(const controller::RunConfig& config, std::ostream& log,
-                                 const ControllerProgress& progress = {});
+                                 const ControllerProgress& progress = {},
+                                 const GraphExtension& extend = {});
 
 // metrics.json of a controller run.
 std::string controller_metrics_json(const controller::RunConfig& config,

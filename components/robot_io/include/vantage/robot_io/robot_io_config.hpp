@@ -39,6 +39,11 @@ struct RobotIoConfig {
   double connect_timeout_s = 10.0;
   // Depth frames between two robot states farther apart than this (s) are not paired.
   double max_state_gap_s = 0.5;
+  // RViz-style viewer topics: the map mesh (visualization_msgs/Marker) and the camera path
+  // (nav_msgs/Path), published at most this often (Hz); 0: not at all.
+  std::string marker_topic = "vantage/map_marker";
+  std::string path_topic = "vantage/camera_path";
+  double viewer_rate_hz = 1.0;
 
   // Reads the keys of a `robot_io:` mapping (absent keys keep their defaults) and rejects
   // unknown keys. Throws ConfigError (one line, naming file, line and key) on a bad value.

@@ -12,7 +12,10 @@
 //    for robot_io.stall_timeout_s (wall-clock s), it holds: a hold trajectory (the robot's
 //    latest state) goes out once and ExecutionOverride::hold stops the command. When data
 //    returns it resumes, restarting execution from the measured state if the robot is farther
-//    than robot_io.start_tolerance_me from the command.
+//    than robot_io.start_tolerance_me from the command. It also watches the robot follow: when
+//    three states in a row lie farther than start_tolerance_me from the command due at their
+//    stamp (a robot that refuses or cannot follow the trajectories), execution restarts from
+//    the measured state.
 //  - RobotCommandComponent ("robot_command"): on each execution state, unless held, sends a
 //    trajectory from the previous command (now) to the new one (its stamp: now + T_map, with
 //    ExecutionConfig::command_lead_s = T_map), at the velocity D_map / T_map; each one also
@@ -67,7 +70,7 @@ struct RobotLinkStats {
   std::uint64_t clock_ticks = 0;
   std::uint64_t trajectories_sent = 0;
   std::uint64_t holds = 0;           // times the watchdog held the robot
-  std::uint64_t restarts = 0;        // resumes that restarted execution
+  std::uint64_t restarts = 0;        // resumes and tracking losses that restarted execution
   double distance_traveled_m = 0.0;  // the camera body's, from the measured states
   double held_s = 0.0;               // wall-clock seconds spent holding
 };
@@ -103,6 +106,8 @@ class RobotLink {
   const RobotLinkStats& stats() const { return stats_; }
   const RobotLinkConfig& config() const { return config_; }
   const robot::RobotModel& robot() const { return *robot_; }
+  // For more endpoints before the run (the viewer's).
+  RobotIoParticipant& participant() { return dds_; }
 
  private:
   friend class RobotInputComponent;
@@ -175,8 +180,18 @@ class RobotInputComponent final : public runtime::Component {
 
  private:
   void watch(double now_local_s);
+  void check_tracking();
+  void restart_from_measured();
 
   std::shared_ptr<RobotLink> link_;
+  // The commands sent lately (execution's states, stamped when the robot is to be there), and
+  // how many measured states in a row were off them.
+  struct Command {
+    double arrival_s = 0.0;
+    robot::Configuration q;
+  };
+  std::deque<Command> commands_;
+  int off_track_ = 0;
   std::vector<DepthFramePtr> ready_;
   execution::ExecutionOverride override_;
   double hold_began_wall_s_ = 0.0;

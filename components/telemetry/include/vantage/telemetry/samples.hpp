@@ -111,8 +111,9 @@ struct ComponentTimingSample {
   double mean_step_s = 0.0;
   double p99_step_s = 0.0;
   double max_step_s = 0.0;
-  std::uint64_t overruns = 0;    // steps that ran past their period (threaded executor)
-  std::uint64_t ring_drops = 0;  // items dropped or rejected on the component's input rings
+  std::uint64_t overruns = 0;         // steps that ran past their period (threaded executor)
+  std::uint64_t ring_drops = 0;       // items dropped or rejected on the component's input rings
+  std::uint64_t deadline_misses = 0;  // steps longer than the component's deadline_s
 
   friend bool operator==(const ComponentTimingSample&, const ComponentTimingSample&) = default;
 };

@@ -39,6 +39,7 @@
 #include <variant>
 #include <vector>
 
+#include "vantage/runtime/run_result.hpp"
 #include "vantage/runtime/spsc_ring.hpp"
 #include "vantage/telemetry/samples.hpp"
 #include "vantage/telemetry/telemetry_config.hpp"
@@ -218,5 +219,11 @@ class TelemetryHub {
   std::atomic<std::uint64_t> wakeups_{0};
   std::thread thread_;
 };
+
+// Reports the executor's per-component figures (a RunResult's stats) as ComponentTiming
+// samples stamped stamp_s; returns how many the reporter's ring took.
+std::size_t report_component_timing(Reporter& reporter,
+                                    const std::vector<runtime::ComponentStats>& stats,
+                                    double stamp_s);
 
 }  // namespace vantage::telemetry
