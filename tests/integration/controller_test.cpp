@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cstdio>
 #include <filesystem>
@@ -12,6 +13,7 @@
 #include <sstream>
 #include <string>
 #include <thread>
+#include <tuple>
 #include <vector>
 
 #include "child_process.hpp"
@@ -120,15 +122,16 @@ class ControllerTest : public ::testing::Test {
   std::string domain_set() const { return "robot_io.domain_id=" + std::to_string(domain_); }
 
   bool start_sim_robot(ChildProcess& p, const std::string& name, double speed,
-                       std::vector<std::string> extra = {}) {
+                       std::vector<std::string> extra = {}, const std::string& config = kConfig) {
     std::vector<std::string> args = {
-        kVantage, "sim_robot", kConfig, "--speed", std::to_string(speed), "--set", domain_set()};
+        kVantage, "sim_robot", config, "--speed", std::to_string(speed), "--set", domain_set()};
     args.insert(args.end(), extra.begin(), extra.end());
     return p.start(args, dir_ / (name + ".log"));
   }
-  bool start_controller(ChildProcess& p, std::vector<std::string> extra = {}) {
+  bool start_controller(ChildProcess& p, std::vector<std::string> extra = {},
+                        const std::string& config = kConfig) {
     std::vector<std::string> args = {
-        kController, kConfig,     "--quiet", "--out", (dir_ / "results").string(),
+        kController, config,      "--quiet", "--out", (dir_ / "results").string(),
         "--set",     domain_set()};
     args.insert(args.end(), extra.begin(), extra.end());
     return p.start(args, dir_ / "controller.log");
@@ -266,6 +269,56 @@ TEST_F(ControllerTest, TheSimRobotStopsWithinItsCommandTimeoutWhenTheControllerD
   EXPECT_LT((observer.pose().translation() - stopped).norm(), 1e-9) << "it stands still";
   sim.signal(SIGINT);
   ASSERT_TRUE(sim.wait(10.0).has_value());
+}
+
+TEST_F(ControllerTest, ConfigsItCannotRunAreOneLineErrors) {
+  const std::string no_bounds =
+      std::string(VANTAGE_SOURCE_DIR) + "/tests/controller/data/reduced_simenv1.yaml";
+  for (const auto& [config, extra, expected] :
+       std::vector<std::tuple<std::string, std::vector<std::string>, std::string>>{
+           {no_bounds, {}, "map.bounds_min_m: expected the mapped volume"},
+           {kConfig,
+            {"--set", "robot_io.start_tolerance_me=0.01"},
+            "robot_io.start_tolerance_me: expected more than timing.d_map_me"},
+           {kConfig, {"--set", "robot_io.stale_timeout_s=0"}, "robot_io.stale_timeout_s"}}) {
+    ChildProcess controller;
+    ASSERT_TRUE(start_controller(controller, extra, config));
+    const std::optional<int> code = controller.wait(30.0);
+    ASSERT_TRUE(code.has_value());
+    EXPECT_EQ(*code, 2);
+    const std::string log = controller.log();
+    EXPECT_NE(log.find(expected), std::string::npos) << log;
+    EXPECT_EQ(std::count(log.begin(), log.end(), '\n'), 1) << log;
+  }
+}
+
+// The WAM through its Simbody plant: joint states in, joint trajectories out, followed without a
+// refusal or a restart for 100 iterations.
+TEST_F(ControllerTest, DrivesTheArmWithJointTrajectories) {
+  const std::string arm =
+      std::string(VANTAGE_SOURCE_DIR) + "/tests/controller/data/reduced_simenv1_arm.yaml";
+  // The arm config moves 5 cm per iteration: the start tolerance leaves room for a step or two.
+  const std::vector<std::string> common = {"--set", "robot_io.start_tolerance_me=0.12"};
+  std::vector<std::string> ctl = common;
+  for (const char* s : {"robot_io.use_sim_time=true", "map.bounds_min_m=[-1,-1,0]",
+                        "map.bounds_max_m=[1,1,2]", "limits.max_iterations=100"}) {
+    ctl.push_back("--set");
+    ctl.push_back(s);
+  }
+  ChildProcess sim, controller;
+  ASSERT_TRUE(start_sim_robot(sim, "sim_robot_arm", 2.0, common, arm));
+  ASSERT_TRUE(start_controller(controller, ctl, arm));
+  const std::optional<int> code = controller.wait(120.0);
+  sim.signal(SIGINT);
+  ASSERT_TRUE(code.has_value()) << controller.log();
+  ASSERT_EQ(*code, 0) << controller.log();
+  ASSERT_TRUE(sim.wait(30.0).has_value());
+  const YAML::Node m = metrics();
+  EXPECT_EQ(m["terminated_because"].as<std::string>(), "iteration limit");
+  EXPECT_GE(m["frames_paired"].as<int>(), 95);
+  EXPECT_EQ(m["restarts"].as<int>(), 0) << controller.log();
+  EXPECT_GT(m["distance_traveled_m"].as<double>(), 0.3);
+  EXPECT_NE(sim.log().find(" 0 refused"), std::string::npos) << sim.log();
 }
 
 }  // namespace

@@ -1,5 +1,6 @@
 #include "vantage/controller/sim_robot.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <csignal>
@@ -134,10 +135,13 @@ SimRobotStats run_sim_robot(const RunConfig& config, const SimRobotOptions& opti
       }
     }
     if (error.empty()) {
-      // A trajectory replaces the one being followed from now on (a controller resends it to
-      // keep it alive): the robot must be where it says the robot is now.
+      // A trajectory replaces the one being followed from now on: the robot must be where it
+      // starts (its first point; a controller's trajectory that arrives a period late) or where
+      // it says the robot is now (one resent to keep it alive).
       bool done = false;
-      const double off_me = model.distance(q, candidate.at(model, t, candidate.q.front(), done));
+      const double off_me =
+          std::min(model.distance(q, candidate.q.front()),
+                   model.distance(q, candidate.at(model, t, candidate.q.front(), done)));
       if (off_me > io.start_tolerance_me)
         error = "trajectory: starts " + std::to_string(off_me) +
                 " me from the robot (robot_io.start_tolerance_me " +

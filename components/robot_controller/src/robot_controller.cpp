@@ -112,6 +112,13 @@ ControllerOutcome run_controller(const RunConfig& config, std::ostream& log,
          "the mapped volume (map.bounds_min_m and map.bounds_max_m: vantage_controller has no "
          "scene)");
   }
+  // A command is a step ahead of the robot, two when a tick comes late: the tolerance on where a
+  // trajectory starts must leave room for that.
+  if (!(config.robot_io.start_tolerance_me > config.timing.d_map_me)) {
+    fail(config, "robot_io.start_tolerance_me",
+         "more than timing.d_map_me (" + std::to_string(config.timing.d_map_me) +
+             " me): a command runs a step ahead of the robot");
+  }
   mapping::MapConfig map_config = config.map;
   map_config.validate();
   config.camera.validate();
@@ -183,6 +190,7 @@ ControllerOutcome run_controller(const RunConfig& config, std::ostream& log,
   b.connect("robot_input.state", "monitor.robot");
   b.connect("execution.state", "robot_input.command");
   b.connect("execution.state", "robot_command.command");
+  b.connect("robot_input.state", "robot_command.robot");
   b.connect("execution.feedback", "view_selection.feedback");
   b.connect("mapping.snapshot", "view_selection.map");
   b.connect("mapping.snapshot", "monitor.map");

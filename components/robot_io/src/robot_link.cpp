@@ -400,7 +400,15 @@ bool RobotCommandComponent::step(runtime::Context&) {
     previous_ = s.configuration;
     have_previous_ = true;
   }
-  if (!link_->holding() && !s.held) link_->send_move(previous_, s.configuration, s.stamp_s);
+  // Trajectories start where the robot is (as a ROS trajectory controller's do): the newest
+  // measured state when it is at most two periods old, else the previous command.
+  const double period_s = link_->config().t_map_s;
+  const auto m = measured.read();
+  const bool fresh = m.value != nullptr &&
+                     m.value->configuration.size() == s.configuration.size() &&
+                     m.value->stamp_s >= s.stamp_s - 3.0 * period_s;
+  const robot::Configuration& from = fresh ? m.value->configuration : previous_;
+  if (!link_->holding() && !s.held) link_->send_move(from, s.configuration, s.stamp_s);
   previous_ = s.configuration;
   return true;
 }

@@ -5,8 +5,8 @@
 // robot's state and the clock (sim time, ROS's use_sim_time convention). Like a real driver it
 // stops by itself when no trajectory arrived for robot_io.command_timeout_s. A trajectory
 // (waypoints at its header stamp + time_from_start, sim time) replaces the one being followed;
-// it is refused when the configuration it gives for now (its first point, if it starts later)
-// lies farther than robot_io.start_tolerance_me from where the robot is.
+// it is refused when both its first point and the configuration it gives for now lie farther
+// than robot_io.start_tolerance_me from where the robot is.
 // A free-flyer publishes its camera body's pose and follows MultiDOFJointTrajectory; an arm
 // publishes its joint states (the Simbody plant's realized positions; the camera pose too, for
 // viewers) and follows JointTrajectory, its joints by their URDF names. The depth images keep

@@ -17,13 +17,15 @@
 //    stamp (a robot that refuses or cannot follow the trajectories), execution restarts from
 //    the measured state.
 //  - RobotCommandComponent ("robot_command"): on each execution state, unless held, sends a
-//    trajectory from the previous command (now) to the new one (its stamp: now + T_map, with
+//    trajectory from where the robot was last measured (now; the previous command when no
+//    state came for two periods) to the new command (its stamp: now + T_map, with
 //    ExecutionConfig::command_lead_s = T_map), at the velocity D_map / T_map; each one also
 //    keeps the robot's command timeout from running out.
 //
 // Ports: robot_input: "frames" (DepthFramePtr), "state" (RobotState, measured), "override"
 // (ExecutionOverride, to execution.override), "command" (latest input, execution.state);
-// robot_command: "command" (latest input, execution.state).
+// robot_command: "command" (latest input, execution.state), "robot" (optional latest input,
+// robot_input.state).
 // Thread safety: each component is stepped by its executor thread; they share the RobotLink,
 // whose cross-thread state is atomic and whose DDS writers are thread-safe.
 #pragma once
@@ -206,6 +208,8 @@ class RobotCommandComponent final : public runtime::Component {
 
   runtime::InputPort<execution::RobotState>& command =
       add_latest_input<execution::RobotState>("command");
+  runtime::InputPort<execution::RobotState>& measured =
+      add_latest_input<execution::RobotState>("robot", runtime::kOptional);
 
  private:
   std::shared_ptr<RobotLink> link_;
