@@ -1,7 +1,11 @@
 # Helpers shared by every folder: one library target per folder with a vantage:: alias, the
 # project's warning flags on our code only, and GoogleTest registration.
 
-set(VANTAGE_WARNINGS -Wall -Wextra -Werror -Wno-error=deprecated-declarations)
+# -Wno-maybe-uninitialized: at -O3 GCC 12 reports the inline storage of Eigen vectors with a fixed
+# maximum size (robot::Configuration) as maybe-uninitialized where they are copied; the copies are
+# of initialized coefficients (Eigen copies only size() of them), a false positive.
+set(VANTAGE_WARNINGS -Wall -Wextra -Werror -Wno-error=deprecated-declarations
+                     -Wno-maybe-uninitialized)
 
 # Records every library target so VantagePackage.cmake can install and export them.
 set_property(GLOBAL PROPERTY VANTAGE_LIBRARY_TARGETS "")

@@ -3,9 +3,11 @@
 #include <gtest/gtest.h>
 
 #include <deque>
+#include <memory>
 #include <string>
 
 #include "vantage/runtime/graph.hpp"
+#include "vantage/testing/allocation_counter.hpp"
 
 #include "vantage/robot/free_flyer.hpp"
 
@@ -26,6 +28,40 @@ view_selection::Plan straight(const robot::RobotModel& robot, const robot::Confi
   p.reaches_goal = true;
   return p;
 }
+
+// Feeds execution plans and overrides, and keeps what it publishes.
+struct Source final : runtime::Component {
+  bool step(runtime::Context&) override { return false; }
+  runtime::OutputPort<view_selection::Plan>& plans = add_output<view_selection::Plan>("plans");
+  runtime::OutputPort<ExecutionOverride>& o = add_output<ExecutionOverride>("o");
+};
+struct Sink final : runtime::Component {
+  bool step(runtime::Context&) override { return false; }
+  runtime::InputPort<RobotState>& state = add_latest_input<RobotState>("state");
+  runtime::InputPort<view_selection::PlanFeedback>& feedback =
+      add_latest_input<view_selection::PlanFeedback>("feedback");
+};
+
+// An execution component between the two, D_map 0.02, starting at x = 0.
+struct Wired {
+  Wired() {
+    runtime::GraphBuilder b;
+    src = &b.add<Source>("src", {});
+    exec = &b.add<ExecutionComponent>("execution", {}, ExecutionConfig{0.02}, robot, at(0.0));
+    sink = &b.add<Sink>("sink", {});
+    b.connect("src.plans", "execution.plans", {.capacity = 2});
+    b.connect("src.o", "execution.override");
+    b.connect("execution.state", "sink.state");
+    b.connect("execution.feedback", "sink.feedback");
+    graph = std::make_unique<runtime::Graph>(b.build());
+  }
+  std::shared_ptr<const robot::FreeFlyer> robot = std::make_shared<const robot::FreeFlyer>(
+      robot::FreeFlyerConfig{Aabb{Vec3(-2, -2, 0), Vec3(2, 2, 2)}, 0.1});
+  Source* src = nullptr;
+  ExecutionComponent* exec = nullptr;
+  Sink* sink = nullptr;
+  std::unique_ptr<runtime::Graph> graph;
+};
 
 TEST(ExecutionTest, MovesAtMostDMapPerStepAcrossPlans) {
   auto robot = std::make_shared<const robot::FreeFlyer>(
@@ -90,28 +126,11 @@ TEST(ExecutionTest, RestartDropsPlansThatNoLongerStartAtTheRobot) {
 // The component under an override: held, the command stays; a restart moves it to the given
 // configuration and tells view selection (PlanFeedback::restarts).
 TEST(ExecutionTest, ComponentHoldsAndRestartsOnItsOverride) {
-  struct Source final : runtime::Component {
-    bool step(runtime::Context&) override { return false; }
-    runtime::OutputPort<view_selection::Plan>& plans = add_output<view_selection::Plan>("plans");
-    runtime::OutputPort<ExecutionOverride>& o = add_output<ExecutionOverride>("o");
-  };
-  struct Sink final : runtime::Component {
-    bool step(runtime::Context&) override { return false; }
-    runtime::InputPort<RobotState>& state = add_latest_input<RobotState>("state");
-    runtime::InputPort<view_selection::PlanFeedback>& feedback =
-        add_latest_input<view_selection::PlanFeedback>("feedback");
-  };
-  auto robot = std::make_shared<const robot::FreeFlyer>(
-      robot::FreeFlyerConfig{Aabb{Vec3(-2, -2, 0), Vec3(2, 2, 2)}, 0.1});
-  runtime::GraphBuilder b;
-  auto& src = b.add<Source>("src", {});
-  auto& exec = b.add<ExecutionComponent>("execution", {}, ExecutionConfig{0.02}, robot, at(0.0));
-  auto& sink = b.add<Sink>("sink", {});
-  b.connect("src.plans", "execution.plans", {.capacity = 2});
-  b.connect("src.o", "execution.override");
-  b.connect("execution.state", "sink.state");
-  b.connect("execution.feedback", "sink.feedback");
-  runtime::Graph graph = b.build();
+  Wired w;
+  const auto& robot = w.robot;
+  Source& src = *w.src;
+  ExecutionComponent& exec = *w.exec;
+  Sink& sink = *w.sink;
   const std::string name = "execution";
   runtime::Context ctx = runtime::ContextAccess::make(name, 0.0);
   ASSERT_TRUE(src.plans.try_push(straight(*robot, at(0.0), at(0.1))));
@@ -129,6 +148,28 @@ TEST(ExecutionTest, ComponentHoldsAndRestartsOnItsOverride) {
   EXPECT_EQ(f.restarts, 1u);
   EXPECT_EQ(f.plans_finished, 1u);
   EXPECT_NEAR(f.configuration[0], 0.5, 1e-12);
+}
+
+// Once running, an execution step allocates nothing on the heap: configurations are inline,
+// plans are popped into a reused slot, states go into the output rings' preallocated slots.
+TEST(ExecutionTest, AStepAllocatesNothingOnceRunning) {
+  Wired w;
+  const std::string name = "execution";
+  std::uint64_t allocations = 0;
+  double x = 0.0;
+  for (int i = 0; i < 200; ++i) {
+    // A new plan every 5 steps (0.1 m at 0.02 per step), made outside the measured step.
+    if (i % 5 == 0) {
+      (void)w.src->plans.try_push(straight(*w.robot, at(x), at(x + 0.1)));
+      x += 0.1;
+    }
+    runtime::Context ctx = runtime::ContextAccess::make(name, 0.2 * i);
+    vantage::testing::AllocationScope scope;
+    w.exec->step(ctx);
+    if (i >= 10) allocations += scope.allocations();
+  }
+  EXPECT_NEAR(w.sink->state.read().value->configuration[0], x, 0.1 + 1e-9);
+  EXPECT_EQ(allocations, 0u);
 }
 
 }  // namespace

@@ -609,9 +609,9 @@ TEST(SerialArm, KinematicsAndCollisionChecksDoNotAllocate) {
   }
   g_counting = false;
   EXPECT_EQ(g_mallocs.load(), 0) << sink;
-  // The guard works: a VectorXd allocates.
+  // The guard works: a VectorXd allocates (a Configuration, inline, does not).
   g_counting = true;
-  Configuration copy = qs[0];
+  Eigen::VectorXd copy = qs[0];
   g_counting = false;
   EXPECT_GT(g_mallocs.load(), 0) << copy.sum();
 #else

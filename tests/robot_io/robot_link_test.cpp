@@ -14,6 +14,7 @@
 
 #include "vantage/robot/free_flyer.hpp"
 #include "vantage/runtime/graph.hpp"
+#include "vantage/testing/allocation_counter.hpp"
 
 namespace vantage::robot_io {
 namespace {
@@ -355,6 +356,46 @@ TEST_F(RobotLinkTest, ARobotOffItsCommandRestartsExecutionFromTheMeasuredState) 
   EXPECT_TRUE(o.value->configuration.isApprox(robot::FreeFlyer::configuration_from_pose(T_W_B_)));
   EXPECT_EQ(link_->stats().restarts, 1u);
   EXPECT_NE(log_.str().find("me off its command"), std::string::npos) << log_.str();
+}
+
+// Once running, the robot I/O path allocates nothing on the heap per step (operator new is
+// counted; Cyclone's own C allocations inside dds_take/dds_write are not ours to count): frames
+// come from a pool, decoding swaps buffers, configurations are inline, rings are fixed.
+TEST_F(RobotLinkTest, TheRobotIoPathAllocatesNothingPerStepOnceRunning) {
+  RosImage image;
+  RosCameraInfo info;
+  execution::RobotState cmd;
+  cmd.configuration = robot::FreeFlyer::configuration_from_pose(T_W_B_);
+  std::uint64_t input_allocations = 0, command_allocations = 0, warm_up_allocations = 0;
+  int frames = 0;
+  for (int k = 0; k < 60; ++k) {
+    const double t = 1.0 + 0.2 * k;
+    make_image(t, image, info);
+    publish_state(t);
+    (void)dds_write(info_, &info);
+    (void)dds_write(image_, &image);
+    cmd.stamp_s = t + 0.2;
+    ASSERT_TRUE(commander_->out.try_push(execution::RobotState(cmd)));
+    for (int i = 0; i < 5; ++i) {
+      runtime::Context ctx = runtime::ContextAccess::make(name_, t, false);
+      {
+        vantage::testing::AllocationScope scope;
+        (void)input_->step(ctx);
+        (k >= 20 ? input_allocations : warm_up_allocations) += scope.allocations();
+      }
+      {
+        vantage::testing::AllocationScope scope;
+        (void)command_->step(ctx);
+        if (k >= 20) command_allocations += scope.allocations();
+      }
+    }
+    if (pop_frame() != nullptr) ++frames;  // mapping lets go of its frame
+  }
+  EXPECT_GE(frames, 50) << log_.str();
+  EXPECT_GE(link_->stats().trajectories_sent, 50u);
+  EXPECT_GT(warm_up_allocations, 0u) << "the counter counts (the pool grows at first)";
+  EXPECT_EQ(input_allocations, 0u);
+  EXPECT_EQ(command_allocations, 0u);
 }
 
 }  // namespace

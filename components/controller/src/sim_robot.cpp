@@ -57,7 +57,7 @@ SimRobotStats run_sim_robot(const RunConfig& config, const SimRobotOptions& opti
     throw std::invalid_argument("sim_robot: --start-time: expected seconds >= 0");
   detail::RobotSetup setup = detail::make_robot(config, scene);
   if (!options.start.empty()) {
-    robot::Configuration q0 = Eigen::Map<const robot::Configuration>(
+    robot::Configuration q0 = Eigen::Map<const Eigen::VectorXd>(
         options.start.data(), static_cast<Eigen::Index>(options.start.size()));
     if (!setup.model->is_valid(q0) || !setup.model->within_bounds(q0))
       throw std::invalid_argument("sim_robot: --start: expected a configuration of " +
@@ -181,7 +181,7 @@ SimRobotStats run_sim_robot(const RunConfig& config, const SimRobotOptions& opti
             std::vector<double> times;
             if (error.empty()) {
               for (const robot_io::JointWaypoint& w : joint_waypoints) {
-                qs.push_back(Eigen::Map<const robot::Configuration>(
+                qs.push_back(Eigen::Map<const Eigen::VectorXd>(
                     w.positions.data(), static_cast<Eigen::Index>(w.positions.size())));
                 times.push_back(w.time_s);
               }

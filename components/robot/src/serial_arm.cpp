@@ -87,6 +87,10 @@ SerialArm::SerialArm(SerialChain chain, SerialArmConfig config)
   const int n = chain_.dof();
   const std::string& src = chain_.source;
   require(n >= 1, src + ": the chain has no movable joint");
+  if (n > kMaxConfigurationSize) {
+    throw RobotDescriptionError(src + ": " + std::to_string(n) + " movable joints (at most " +
+                                std::to_string(kMaxConfigurationSize) + ")");
+  }
   require(is_valid_pose(config_.T_W_base, 1e-6), "T_W_base is not a valid pose");
   require(is_valid_pose(chain_.T_last_camera, 1e-6), "T_last_camera is not a valid pose");
   require(std::isfinite(config_.sphere_padding_m) && config_.sphere_padding_m >= 0.0,

@@ -11,8 +11,6 @@ namespace vantage::robot_io {
 
 namespace {
 
-constexpr std::size_t kMaxPendingFrames = 4;
-
 template <class... Parts>
 std::string line(const Parts&... parts) {
   std::ostringstream os;
@@ -170,8 +168,8 @@ void RobotLink::take_states() {
         return;
       }
       accept(stamp,
-             Eigen::Map<const robot::Configuration>(
-                 joint_positions_.data(), static_cast<Eigen::Index>(joint_positions_.size())));
+             Eigen::Map<const Eigen::VectorXd>(joint_positions_.data(),
+                                               static_cast<Eigen::Index>(joint_positions_.size())));
     });
   }
 }
@@ -185,7 +183,7 @@ void RobotLink::take_images() {
   });
   take_each<RosImage>(depth_reader_, [&](const RosImage& msg) {
     ++stats_.images_received;
-    auto frame = std::make_shared<DepthFrame>();
+    std::shared_ptr<DepthFrame> frame = acquire_frame();
     std::string error = have_info_ ? decode_depth_image(msg, info_, config_.camera, *frame)
                                    : std::string("no camera info received yet");
     if (!error.empty()) {
@@ -196,21 +194,38 @@ void RobotLink::take_images() {
     frame->stamp_s = to_local_s(frame->stamp_s);
     frame->sequence = sequence_++;
     last_image_wall_s_ = wall_s();
-    if (pending_.size() == kMaxPendingFrames) {
+    if (pending_size_ == kMaxPendingFrames) {
       ++stats_.frames_unpaired;
-      log_ << "vantage_controller: depth frame at " << pending_.front().frame->stamp_s
+      log_ << "vantage_controller: depth frame at " << pending_[pending_head_].frame->stamp_s
            << " s dropped: no robot state for it while " << kMaxPendingFrames
            << " newer frames arrived\n";
-      pending_.pop_front();
+      pending_[pending_head_].frame.reset();
+      pending_head_ = (pending_head_ + 1) % kMaxPendingFrames;
+      --pending_size_;
     }
-    pending_.push_back({std::move(frame), last_image_wall_s_});
+    pending_[(pending_head_ + pending_size_) % kMaxPendingFrames] = {std::move(frame),
+                                                                     last_image_wall_s_};
+    ++pending_size_;
   });
+}
+
+std::shared_ptr<DepthFrame> RobotLink::acquire_frame() {
+  for (std::shared_ptr<DepthFrame>& f : frame_pool_) {
+    if (f.use_count() == 1) {
+      // The last other holder's release (acq_rel) happens before the reuse.
+      std::atomic_thread_fence(std::memory_order_acquire);
+      return f;
+    }
+  }
+  auto f = std::make_shared<DepthFrame>();
+  if (frame_pool_.size() < 32) frame_pool_.push_back(f);
+  return f;
 }
 
 void RobotLink::pair_pending(std::vector<DepthFramePtr>& frames_out) {
   robot::Configuration q;
-  while (!pending_.empty()) {
-    Pending& p = pending_.front();
+  while (pending_size_ > 0) {
+    Pending& p = pending_[pending_head_];
     const StateLookup result = states_.lookup(p.frame->stamp_s, q);
     if (result == StateLookup::kOk) {
       p.frame->T_W_C = robot_->camera_pose(q);
@@ -224,7 +239,9 @@ void RobotLink::pair_pending(std::vector<DepthFramePtr>& frames_out) {
       log_ << "vantage_controller: depth frame at " << p.frame->stamp_s
            << " s dropped: " << to_string(result) << '\n';
     }
-    pending_.pop_front();
+    p.frame.reset();
+    pending_head_ = (pending_head_ + 1) % kMaxPendingFrames;
+    --pending_size_;
   }
 }
 
@@ -273,8 +290,9 @@ void RobotLink::send_move(const robot::Configuration& q0, const robot::Configura
   fill_trajectory(2, local_stamp_s);
 }
 
-RobotInputComponent::RobotInputComponent(std::shared_ptr<RobotLink> link)
-    : link_(std::move(link)) {}
+RobotInputComponent::RobotInputComponent(std::shared_ptr<RobotLink> link) : link_(std::move(link)) {
+  ready_.reserve(2 * RobotLink::kMaxPendingFrames);
+}
 
 bool RobotInputComponent::step(runtime::Context& context) {
   (void)dds_waitset_wait(link_->waitset_, nullptr, 0, DDS_MSECS(20));
@@ -282,8 +300,13 @@ bool RobotInputComponent::step(runtime::Context& context) {
   for (DepthFramePtr& f : ready_) (void)frames.try_push(std::move(f));
   ready_.clear();
   if (const auto c = command.read(); c.value != nullptr && c.is_new && !c.value->held) {
-    if (commands_.size() == 16) commands_.pop_front();
-    commands_.push_back({c.value->stamp_s, c.value->configuration});
+    commands_[(commands_head_ + commands_size_) % kCommandsKept] = {c.value->stamp_s,
+                                                                    c.value->configuration};
+    if (commands_size_ == kCommandsKept) {
+      commands_head_ = (commands_head_ + 1) % kCommandsKept;
+    } else {
+      ++commands_size_;
+    }
   }
   if (link_->have_state_ && link_->newest_state_s_ != last_state_pushed_s_) {
     last_state_pushed_s_ = link_->newest_state_s_;
@@ -303,16 +326,17 @@ void RobotInputComponent::restart_from_measured() {
   ++override_.restart;
   override_.configuration = link_->newest_state_;
   ++link_->stats_.restarts;
-  commands_.clear();
+  commands_size_ = 0;
   off_track_ = 0;
 }
 
 void RobotInputComponent::check_tracking() {
   RobotLink& l = *link_;
-  if (l.holding() || commands_.empty()) return;
+  if (l.holding() || commands_size_ == 0) return;
   // The newest command due by the state's stamp.
   const Command* due = nullptr;
-  for (const Command& c : commands_) {
+  for (std::size_t i = 0; i < commands_size_; ++i) {
+    const Command& c = commands_[(commands_head_ + i) % kCommandsKept];
     if (c.arrival_s <= l.newest_state_s_ + 1e-6) due = &c;
   }
   if (due == nullptr) return;

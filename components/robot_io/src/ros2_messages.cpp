@@ -183,7 +183,10 @@ std::string decode_depth_image(const RosImage& image, const RosCameraInfo& info,
     return "depth image: " + e;
 
   const bool swap = (image.is_bigendian != 0) != (std::endian::native == std::endian::big);
-  std::vector<float> depth(static_cast<std::size_t>(width) * height);
+  // Decoded into this thread's scratch, then swapped with the frame's buffer: a frame reused at
+  // the same size (the controller's pool) costs no allocation, and a bad image leaves it alone.
+  thread_local std::vector<float> depth;
+  depth.resize(static_cast<std::size_t>(width) * height);
   const std::uint8_t* data = image.data._buffer;
   for (int v = 0; v < height; ++v) {
     const std::uint8_t* row = data + static_cast<std::size_t>(v) * image.step;
@@ -211,7 +214,7 @@ std::string decode_depth_image(const RosImage& image, const RosCameraInfo& info,
   }
   out.intrinsics = expected;
   out.stamp_s = stamp_s;
-  out.depth_m = std::move(depth);
+  out.depth_m.swap(depth);
   out.color.clear();
   out.object_id.clear();
   return {};

@@ -26,8 +26,11 @@
 namespace vantage::robot {
 
 // A robot configuration: the free-flyer's pose [x, y, z, qw, qx, qy, qz], the arm's joint
-// angles, ... Its meaning and size (dof()) are the model's.
-using Configuration = Eigen::VectorXd;
+// angles, ... Its meaning and size (dof()) are the model's. At most kMaxConfigurationSize values,
+// stored inline: making, copying and passing configurations never touches the heap (execution
+// and the robot I/O path allocate nothing per step).
+inline constexpr int kMaxConfigurationSize = 16;
+using Configuration = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxConfigurationSize, 1>;
 
 // Collision geometry: a union of spheres in the world frame (capsules are sampled as spheres).
 struct CollisionSphere {

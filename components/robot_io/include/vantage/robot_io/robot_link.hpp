@@ -30,10 +30,10 @@
 // whose cross-thread state is atomic and whose DDS writers are thread-safe.
 #pragma once
 
+#include <array>
 #include <atomic>
 #include <chrono>
 #include <cstdint>
-#include <deque>
 #include <memory>
 #include <mutex>
 #include <ostream>
@@ -147,7 +147,17 @@ class RobotLink {
     std::shared_ptr<DepthFrame> frame;
     double received_wall_s = 0.0;
   };
-  std::deque<Pending> pending_;
+  // Frames waiting for their robot state: a ring of kMaxPendingFrames (no allocation).
+ public:
+  static constexpr std::size_t kMaxPendingFrames = 4;
+
+ private:
+  std::array<Pending, kMaxPendingFrames> pending_;
+  std::size_t pending_head_ = 0, pending_size_ = 0;
+  // Frames handed out and reused once every holder let go (use_count 1): decoding a frame
+  // allocates nothing once the pool has grown to the pipeline's depth.
+  std::vector<std::shared_ptr<DepthFrame>> frame_pool_;
+  std::shared_ptr<DepthFrame> acquire_frame();
   std::vector<double> joint_positions_;
   std::vector<PoseWaypoint> pose_scratch_;
   std::uint64_t sequence_ = 0;
@@ -192,7 +202,9 @@ class RobotInputComponent final : public runtime::Component {
     double arrival_s = 0.0;
     robot::Configuration q;
   };
-  std::deque<Command> commands_;
+  static constexpr std::size_t kCommandsKept = 16;
+  std::array<Command, kCommandsKept> commands_;  // a ring (no allocation)
+  std::size_t commands_head_ = 0, commands_size_ = 0;
   int off_track_ = 0;
   std::vector<DepthFramePtr> ready_;
   execution::ExecutionOverride override_;
