@@ -35,6 +35,20 @@ struct ThreadedExecutor::Worker {
   std::uint64_t overruns = 0;
   std::uint64_t deadline_misses = 0;
   std::thread thread;
+
+  // A periodic sleep on the worker's own mutex and condition variable: waking on time never
+  // waits for another thread's lock (the supervisor's poll, other periodic components).
+  bool sleep_until(Clock::time_point deadline, const std::atomic<bool>& stopping) {
+    std::unique_lock<std::mutex> lock(sleep_mutex);
+    return sleep_cv.wait_until(lock, deadline,
+                               [&] { return stopping.load(std::memory_order_acquire); });
+  }
+  void wake() {
+    { std::lock_guard<std::mutex> lock(sleep_mutex); }  // a sleeper is either waiting or sees stop
+    sleep_cv.notify_all();
+  }
+  std::mutex sleep_mutex;
+  std::condition_variable sleep_cv;
 };
 
 ThreadedExecutor::ThreadedExecutor(Graph graph, ThreadedExecutorConfig config)
@@ -74,7 +88,10 @@ void ThreadedExecutor::stop(RunStatus status, int signal) {
   }
   wake_cv_.notify_all();
   if (config_.clock) config_.clock->wake_all();
-  for (auto& w : workers_) w->component.wake_signal().notify();
+  for (auto& w : workers_) {
+    w->wake();
+    w->component.wake_signal().notify();
+  }
 }
 
 double ThreadedExecutor::now_s(Clock::time_point now) const {
@@ -124,7 +141,7 @@ void ThreadedExecutor::worker_main(Worker& w) {
         break;
       }
     } else if (periodic) {
-      if (wait_until_or_stopped(start_ + period * activation)) break;
+      if (w.sleep_until(start_ + period * activation, stopping_)) break;
     }
     const std::uint32_t seen = wake.value();
     const Clock::time_point begin = Clock::now();

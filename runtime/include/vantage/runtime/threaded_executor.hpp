@@ -87,7 +87,7 @@ class ThreadedExecutor {
   std::chrono::steady_clock::time_point start_{};
 
   std::mutex mutex_;                 // guards the fields below and the condition variables' waits
-  std::condition_variable wake_cv_;  // periodic sleeps and the supervisor wait here
+  std::condition_variable wake_cv_;  // the supervisor waits here
   RunStatus status_ = RunStatus::kStopped;
   bool status_set_ = false;
   int signal_ = 0;
