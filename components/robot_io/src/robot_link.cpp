@@ -76,9 +76,17 @@ double RobotLink::wall_s() const {
 
 void RobotLink::start_time_origin() {
   if (!config_.io.use_sim_time) {
-    // Executor time 0 is now: ROS time is the system clock's.
-    ros_offset_s_ =
+    // Executor time 0 is now: ROS time is the system clock's. What came before was stamped on
+    // the previous base: the states go (the newest is kept for the start), pending frames too.
+    const double offset_s =
         std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
+    newest_state_s_ -= offset_s - ros_offset_s_;
+    ros_offset_s_ = offset_s;
+    states_.clear();
+    for (; pending_size_ > 0; --pending_size_) {
+      pending_[pending_head_].frame.reset();
+      pending_head_ = (pending_head_ + 1) % kMaxPendingFrames;
+    }
   }
   const double now = wall_s();
   last_image_wall_s_ = std::max(last_image_wall_s_, now);
@@ -88,8 +96,6 @@ void RobotLink::start_time_origin() {
 
 robot::Configuration RobotLink::wait_for_robot() {
   const RobotIoConfig& io = config_.io;
-  // Wall mode: stamps become executor seconds from now on (set again right before the run).
-  start_time_origin();
   std::vector<DepthFramePtr> ignored;
   while (true) {
     (void)dds_waitset_wait(waitset_, nullptr, 0, DDS_MSECS(50));

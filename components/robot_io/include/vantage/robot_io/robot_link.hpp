@@ -91,8 +91,8 @@ class RobotLink {
   // stayed silent after robot_io.connect_timeout_s.
   robot::Configuration wait_for_robot();
   // Right before the executor runs: without use_sim_time, executor time 0 is now (stamps are
-  // converted with that offset, to within the threads' start, about a millisecond); the
-  // watchdog's timers start.
+  // converted with that offset, to within the threads' start, about a millisecond; the states
+  // received before are dropped, the newest kept); the watchdog's timers start.
   void start_time_origin();
 
   // Executor time (the clock topic's, or seconds since this link started) to ROS time and back.

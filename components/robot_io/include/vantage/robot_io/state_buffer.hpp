@@ -58,6 +58,11 @@ class StateBuffer {
   StateLookup lookup(double stamp_s, robot::Configuration& out);
 
   std::size_t size() const { return size_; }
+  // Forgets every state (a change of time base); the counters stay.
+  void clear() {
+    head_ = 0;
+    size_ = 0;
+  }
   // Stamp of the newest state; only when size() > 0.
   double newest_stamp_s() const { return stamps_[index(size_ - 1)]; }
   const StateBufferStats& stats() const { return stats_; }
