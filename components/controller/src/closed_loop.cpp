@@ -393,23 +393,13 @@ RunOutcome run_closed_loop(const RunConfig& config, const ProgressCallback& prog
     objects = &b.add<object_modeling::ObjectModelingComponent>(
         "object_modeling", schedule("object_modeling", {.modeled_duration_s = 0.0}), background,
         omc);
-    b.connect("camera.frames", "object_modeling.frames",
-              {.capacity = 2, .policy = runtime::OverflowPolicy::kDropOldest});
-    b.connect("mapping.snapshot", "object_modeling.map");
-    b.connect("object_modeling.objects", "view_selection.objects");
     b.connect("object_modeling.objects", "monitor.objects");
   }
+  connect_closed_loop(b, "camera.frames", config.timing.plan_queue_k, background != nullptr);
   b.connect("execution.state", "camera.robot");
-  b.connect("camera.frames", "mapping.frames",
-            {.capacity = 2, .policy = runtime::OverflowPolicy::kDropOldest});
-  b.connect("mapping.snapshot", "view_selection.map");
   b.connect("mapping.snapshot", "monitor.map");
-  b.connect("execution.feedback", "view_selection.feedback");
   b.connect("execution.state", "monitor.robot");
   b.connect("view_selection.report", "monitor.report");
-  b.connect("view_selection.plans", "execution.plans",
-            {.capacity = static_cast<std::size_t>(config.timing.plan_queue_k),
-             .policy = runtime::OverflowPolicy::kReject});
   runtime::Graph graph = b.build();
 
   RunOutcome out;

@@ -40,4 +40,21 @@ ObjectModelingSetup make_object_modeling(const RunConfig& config, const mapping:
   return om;
 }
 
+void connect_closed_loop(runtime::GraphBuilder& b, const std::string& frames, int plan_queue_k,
+                         bool with_objects) {
+  const runtime::ConnectionOptions latest_frames{.capacity = 2,
+                                                 .policy = runtime::OverflowPolicy::kDropOldest};
+  if (with_objects) {
+    b.connect(frames, "object_modeling.frames", latest_frames);
+    b.connect("mapping.snapshot", "object_modeling.map");
+    b.connect("object_modeling.objects", "view_selection.objects");
+  }
+  b.connect(frames, "mapping.frames", latest_frames);
+  b.connect("mapping.snapshot", "view_selection.map");
+  b.connect("execution.feedback", "view_selection.feedback");
+  b.connect("view_selection.plans", "execution.plans",
+            {.capacity = static_cast<std::size_t>(plan_queue_k),
+             .policy = runtime::OverflowPolicy::kReject});
+}
+
 }  // namespace vantage::controller

@@ -179,25 +179,16 @@ ControllerOutcome run_controller(const RunConfig& config, std::ostream& log,
   if (background) {
     b.add<object_modeling::ObjectModelingComponent>("object_modeling", schedule("object_modeling"),
                                                     background, omc);
-    b.connect("robot_input.frames", "object_modeling.frames",
-              {.capacity = 2, .policy = runtime::OverflowPolicy::kDropOldest});
-    b.connect("mapping.snapshot", "object_modeling.map");
-    b.connect("object_modeling.objects", "view_selection.objects");
   }
-  b.connect("robot_input.frames", "mapping.frames",
-            {.capacity = 2, .policy = runtime::OverflowPolicy::kDropOldest});
+  controller::connect_closed_loop(b, "robot_input.frames", config.timing.plan_queue_k,
+                                  background != nullptr);
   b.connect("robot_input.override", "execution.override");
   b.connect("robot_input.state", "monitor.robot");
   b.connect("execution.state", "robot_input.command");
   b.connect("execution.state", "robot_command.command");
   b.connect("robot_input.state", "robot_command.robot");
-  b.connect("execution.feedback", "view_selection.feedback");
-  b.connect("mapping.snapshot", "view_selection.map");
   b.connect("mapping.snapshot", "monitor.map");
   b.connect("view_selection.report", "monitor.report");
-  b.connect("view_selection.plans", "execution.plans",
-            {.capacity = static_cast<std::size_t>(config.timing.plan_queue_k),
-             .policy = runtime::OverflowPolicy::kReject});
 
   if (config.robot_io.viewer_rate_hz > 0.0) {
     b.add<robot_io::ViewerComponent>("viewer", schedule("viewer"), link);

@@ -140,11 +140,9 @@ void RobotLink::take_states() {
       return;
     }
     ++stats_.states_received;
-    if (have_state_) {
-      stats_.distance_traveled_m += (robot_->camera_body_pose(q).translation() -
-                                     robot_->camera_body_pose(newest_state_).translation())
-                                        .norm();
-    }
+    const Vec3 position = robot_->camera_body_pose(q).translation();
+    if (have_state_) stats_.distance_traveled_m += (position - newest_position_).norm();
+    newest_position_ = position;
     newest_state_ = q;
     newest_state_s_ = stamp;
     have_state_ = true;

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <memory>
+#include <string>
 
 #include "vantage/controller/run_config.hpp"
 #include "vantage/object_modeling/change_detection.hpp"
@@ -24,5 +25,13 @@ struct ObjectModelingSetup {
 // std::runtime_error naming the file when it does not match), the detector's noise model the
 // camera's, the change grid over `map`'s voxels and bounds.
 ObjectModelingSetup make_object_modeling(const RunConfig& config, const mapping::MapConfig& map);
+
+// The connections every closed loop has, between components named mapping, view_selection,
+// execution and (with_objects) object_modeling: `frames` (an output port, "camera.frames" or
+// "robot_input.frames") into mapping and object modeling (capacity 2, oldest dropped), the map
+// into view selection and object modeling, objects into view selection, execution's feedback
+// into view selection, and the plan queue (capacity k, refused when full).
+void connect_closed_loop(runtime::GraphBuilder& b, const std::string& frames, int plan_queue_k,
+                         bool with_objects);
 
 }  // namespace vantage::controller

@@ -138,6 +138,7 @@ class RobotLink {
   StateBuffer states_;
   bool have_state_ = false;
   robot::Configuration newest_state_;
+  Vec3 newest_position_ = Vec3::Zero();  // its camera body's, world frame (m)
   double newest_state_s_ = 0.0;
   double last_state_wall_s_ = 0.0;
   double last_image_wall_s_ = 0.0;
