@@ -22,11 +22,15 @@ void install_stop_signal_handlers() {
   action.sa_flags = SA_RESTART;
   sigaction(SIGINT, &action, nullptr);
   sigaction(SIGTERM, &action, nullptr);
+  // A write past RLIMIT_FSIZE then fails with EFBIG, which the writers report, instead of the
+  // signal killing the process with its results unwritten.
+  std::signal(SIGXFSZ, SIG_IGN);
 }
 
 void uninstall_stop_signal_handlers() {
   std::signal(SIGINT, SIG_DFL);
   std::signal(SIGTERM, SIG_DFL);
+  std::signal(SIGXFSZ, SIG_DFL);
 }
 
 int stop_signal_received() noexcept {

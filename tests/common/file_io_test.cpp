@@ -2,6 +2,11 @@
 
 #include <gtest/gtest.h>
 
+#include <signal.h>
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include <filesystem>
 
 namespace vantage {
@@ -35,6 +40,64 @@ TEST_F(FileIoTest, WriteIntoMissingDirectoryNamesThePath) {
     FAIL();
   } catch (const std::runtime_error& e) {
     EXPECT_NE(std::string(e.what()).find("f.txt: cannot write"), std::string::npos);
+  }
+}
+
+// A write that runs out of space (RLIMIT_FSIZE stands in for a full disk) throws naming the
+// file, removes its temporary and leaves the file it would have replaced as it was.
+TEST_F(FileIoTest, WriteThatRunsOutOfSpaceKeepsTheOldFile) {
+  const auto p = dir_ / "out.bin";
+  write_file_atomically(p, "complete");
+  rlimit old{};
+  ASSERT_EQ(::getrlimit(RLIMIT_FSIZE, &old), 0);
+  rlimit small = old;
+  small.rlim_cur = 4096;
+  const auto old_handler = ::signal(SIGXFSZ, SIG_IGN);
+  ASSERT_EQ(::setrlimit(RLIMIT_FSIZE, &small), 0);
+  std::string error;
+  try {
+    write_file_atomically(p, std::string(64 * 1024, 'x'));
+  } catch (const std::runtime_error& e) {
+    error = e.what();
+  }
+  ASSERT_EQ(::setrlimit(RLIMIT_FSIZE, &old), 0);
+  ::signal(SIGXFSZ, old_handler);
+  EXPECT_EQ(error, p.string() + ": cannot write: File too large");
+  EXPECT_EQ(read_file(p), "complete");
+  int files = 0;
+  for ([[maybe_unused]] const auto& e : std::filesystem::directory_iterator(dir_)) ++files;
+  EXPECT_EQ(files, 1);
+}
+
+// prepare_output_dir: creates the folder, removes the temporaries of dead writers only, and
+// names the folder when it cannot take files.
+TEST_F(FileIoTest, PrepareOutputDirRemovesOnlyDeadWritersTemporaries) {
+  const pid_t dead = ::fork();
+  ASSERT_GE(dead, 0);
+  if (dead == 0) ::_exit(0);
+  ASSERT_EQ(::waitpid(dead, nullptr, 0), dead);
+  const auto out = dir_ / "results" / "run";
+  std::filesystem::create_directories(out / "objects");
+  const auto stale = out / "objects" / ("object_1.ply.tmp-" + std::to_string(dead));
+  const auto mine = out / ("metrics.json.tmp-" + std::to_string(::getpid()));
+  const auto kept = out / "notes.tmp-draft";
+  for (const auto& f : {stale, mine, kept}) write_file_atomically(f, "partial");
+  prepare_output_dir(out);
+  EXPECT_FALSE(std::filesystem::exists(stale));
+  EXPECT_TRUE(std::filesystem::exists(mine));
+  EXPECT_TRUE(std::filesystem::exists(kept));
+  EXPECT_FALSE(std::filesystem::exists(out / ".write-probe"));
+
+  prepare_output_dir(dir_ / "new" / "nested");
+  EXPECT_TRUE(std::filesystem::is_directory(dir_ / "new" / "nested"));
+  const auto file = dir_ / "a_file";
+  write_file_atomically(file, "x");
+  try {
+    prepare_output_dir(file);
+    FAIL();
+  } catch (const std::runtime_error& e) {
+    EXPECT_EQ(std::string(e.what()).rfind(file.string() + ": cannot write results: ", 0), 0u)
+        << e.what();
   }
 }
 

@@ -12,3 +12,8 @@ add_test(NAME experiment_smoke_suite
                  -DOUT=${CMAKE_CURRENT_BINARY_DIR}/experiment_smoke
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/experiment_smoke.cmake
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+vantage_add_executable(results_writer SOURCES results_writer.cpp DEPS vantage::controller)
+vantage_add_test(results_test SOURCES results_test.cpp DEPS vantage::controller)
+target_compile_definitions(results_test PRIVATE
+                           VANTAGE_RESULTS_WRITER="$<TARGET_FILE:results_writer>")
+add_dependencies(results_test results_writer)

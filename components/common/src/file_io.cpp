@@ -1,6 +1,7 @@
 #include "vantage/common/file_io.hpp"
 
 #include <png.h>
+#include <signal.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -22,21 +23,58 @@ void write_file_atomically(const std::filesystem::path& path, std::string_view b
     if (f == nullptr) {
       throw std::runtime_error(path.string() + ": cannot write: " + std::strerror(errno));
     }
-    const bool ok = std::fwrite(bytes.data(), 1, bytes.size(), f) == bytes.size() &&
-                    std::fflush(f) == 0 && ::fsync(::fileno(f)) == 0;
-    const int err = errno;
-    std::fclose(f);
+    bool ok = std::fwrite(bytes.data(), 1, bytes.size(), f) == bytes.size() &&
+              std::fflush(f) == 0 && ::fsync(::fileno(f)) == 0;
+    int err = errno;
+    if (std::fclose(f) != 0 && ok) {  // a deferred write error (NFS, quota) shows up here
+      ok = false;
+      err = errno;
+    }
     if (!ok) {
-      std::filesystem::remove(tmp);
+      std::error_code ignored;
+      std::filesystem::remove(tmp, ignored);
       throw std::runtime_error(path.string() + ": cannot write: " + std::strerror(err));
     }
   }
   std::error_code ec;
   std::filesystem::rename(tmp, path, ec);
   if (ec) {
-    std::filesystem::remove(tmp);
+    std::error_code ignored;
+    std::filesystem::remove(tmp, ignored);
     throw std::runtime_error(path.string() + ": cannot rename into place: " + ec.message());
   }
+}
+
+void prepare_output_dir(const std::filesystem::path& dir) {
+  const auto fail = [&dir](const std::string& reason) {
+    return std::runtime_error(dir.string() + ": cannot write results: " + reason);
+  };
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec) throw fail(ec.message());
+  if (!std::filesystem::is_directory(dir, ec)) throw fail("not a directory");
+  // Temporaries of dead writers: their targets were never renamed into place, so they are junk.
+  for (const auto& entry : std::filesystem::recursive_directory_iterator(dir, ec)) {
+    const std::string name = entry.path().filename().string();
+    const std::size_t at = name.rfind(".tmp-");
+    if (at == std::string::npos || !entry.is_regular_file()) continue;
+    const std::string pid = name.substr(at + 5);
+    if (pid.empty() || pid.size() > 9 || pid.find_first_not_of("0123456789") != std::string::npos)
+      continue;
+    const long owner = std::stol(pid);
+    if (owner == static_cast<long>(::getpid())) continue;
+    if (::kill(static_cast<pid_t>(owner), 0) == 0 || errno == EPERM) continue;  // still alive
+    std::filesystem::remove(entry.path(), ec);
+  }
+  // A probe file, since permissions alone do not tell (read-only mounts, /proc, quotas).
+  const std::filesystem::path probe = dir / ".write-probe";
+  std::FILE* f = std::fopen(probe.c_str(), "wb");
+  if (f == nullptr) throw fail(std::strerror(errno));
+  const bool written = std::fputs("vantage\n", f) >= 0 && std::fflush(f) == 0;
+  int err = written ? 0 : errno;
+  if (std::fclose(f) != 0 && written) err = errno;
+  std::filesystem::remove(probe, ec);
+  if (err != 0) throw fail(std::strerror(err));
 }
 
 std::string read_file(const std::filesystem::path& path) {

@@ -14,6 +14,7 @@
 #include <sstream>
 #include <thread>
 
+#include "vantage/common/file_io.hpp"
 #include "vantage/controller/experiment_report.hpp"
 #include "vantage/controller/results.hpp"
 #include "vantage/runtime/stop_signal.hpp"
@@ -117,6 +118,12 @@ int experiment_command(const ExperimentOptions& options, std::ostream& out, std:
   }
   const std::filesystem::path dir =
       options.out_dir.empty() ? timestamped_results_dir(suite.name) : options.out_dir;
+  try {
+    prepare_output_dir(dir);
+  } catch (const std::exception& e) {
+    err << "vantage experiment: " << e.what() << "\n";
+    return 2;
+  }
   const std::size_t total = suite.runs.size();
   out << "suite " << suite.name << ": " << total << " runs validated, " << options.jobs
       << (options.jobs == 1 ? " at a time" : " at a time (update times compete for the cores)")

@@ -386,6 +386,8 @@ void write_object_results(const std::filesystem::path& dir, const RunOutcome& ou
 
 void write_results(const std::filesystem::path& dir, const RunOutcome& outcome) {
   std::filesystem::create_directories(dir);
+  // An earlier run's metrics.json would vouch for the files this write replaces; it goes first.
+  std::filesystem::remove(dir / "metrics.json");
   write_file_atomically(dir / "series.csv", series_csv(outcome.series));
   mapping::write_ply(dir / "final_map.ply", outcome.final_mesh);
   // The map itself, for a later run to load (object_modeling.background_map).

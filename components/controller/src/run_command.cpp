@@ -3,6 +3,7 @@
 #include <iomanip>
 #include <iostream>
 
+#include "vantage/common/file_io.hpp"
 #include "vantage/common/yaml_reader.hpp"
 #include "vantage/controller/closed_loop.hpp"
 #include "vantage/controller/results.hpp"
@@ -20,6 +21,12 @@ int run_command(const RunCommandOptions& options, std::ostream& out, std::ostrea
   }
   const std::filesystem::path dir =
       options.out_dir.empty() ? timestamped_results_dir(config.name) : options.out_dir;
+  try {
+    prepare_output_dir(dir);  // before the run, which may take hours
+  } catch (const std::exception& e) {
+    err << "vantage run: " << e.what() << "\n";
+    return 2;
+  }
 
   ProgressCallback progress;
   if (options.progress == ProgressStyle::kJsonl) {

@@ -304,6 +304,7 @@ std::string controller_metrics_json(const RunConfig& config, const ControllerOut
 void write_controller_results(const std::filesystem::path& dir, const RunConfig& config,
                               const ControllerOutcome& o) {
   std::filesystem::create_directories(dir);
+  std::filesystem::remove(dir / "metrics.json");  // it would vouch for the files replaced below
   std::ostringstream csv;
   csv << std::setprecision(10)
       << "iteration,time_s,wall_s,frontier_triangles,surface_triangles,distance_traveled_m,"
@@ -337,6 +338,12 @@ int controller_command(const ControllerCommandOptions& options, std::ostream& ou
     std::ostringstream os;
     os << "results/" << config.name << "-controller-" << std::put_time(&tm, "%Y%m%d-%H%M%S");
     dir = os.str();
+  }
+  try {
+    prepare_output_dir(dir);
+  } catch (const std::exception& e) {
+    err << "vantage_controller: " << e.what() << "\n";
+    return 2;
   }
   ControllerProgress progress;
   if (!options.quiet) {

@@ -2,6 +2,7 @@
 // SIGINT / SIGTERM → clean stop. install_stop_signal_handlers() makes both signals set a
 // process-wide atomic flag (async-signal-safe) instead of killing the process; both executors
 // check it and end the run with RunStatus::kInterrupted, running every component's shutdown().
+// SIGXFSZ is ignored too, so that exceeding a file-size limit is a write error, not a kill.
 //
 // Thread safety: all functions may be called from any thread.
 namespace vantage::runtime {

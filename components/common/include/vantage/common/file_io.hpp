@@ -16,6 +16,10 @@ namespace vantage {
 using Rgb8 = std::array<std::uint8_t, 3>;
 
 void write_file_atomically(const std::filesystem::path& path, std::string_view bytes);
+// Makes `dir` ready to take results before any work is done: creates it, removes temporaries
+// left by a writer that was killed (".tmp-<pid>" of a process no longer alive) and writes and
+// removes a probe file. Throws std::runtime_error "<dir>: cannot write results: <reason>".
+void prepare_output_dir(const std::filesystem::path& dir);
 // Reads a whole file; throws std::runtime_error "<path>: cannot read: <reason>".
 std::string read_file(const std::filesystem::path& path);
 

@@ -48,6 +48,8 @@ std::string row_json(const SeriesRow& row);
 void write_map_render(const std::filesystem::path& path, const mapping::LabeledMesh& mesh,
                       const Aabb& bounds, int width_px = 960, int height_px = 720);
 
+// metrics.json is removed first and written last: present, it vouches that every file in `dir`
+// is this run's and complete. Each file is written atomically (file_io.hpp).
 void write_results(const std::filesystem::path& dir, const RunOutcome& outcome);
 
 // results/<name>-<UTC date>-<UTC time>/, the default results folder of a command.
