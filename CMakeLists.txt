@@ -7,6 +7,7 @@ option(VANTAGE_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(VANTAGE_BUILD_PERF "Build the Google Benchmark binaries in perf/ (needs the peer libraries)" ON)
 option(VANTAGE_WITH_DDS "Build the Cyclone DDS telemetry component" ON)
 option(VANTAGE_CONCURRENCY_TESTS_ONLY "Build only runtime/ and its tests (the tsan CI job)" OFF)
+option(VANTAGE_FUZZ "Also build the libFuzzer binaries of tests/fuzz (the fuzz preset: clang)" OFF)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)

@@ -13,16 +13,25 @@ PACKAGES := cmake ninja-build g++ pkg-config libeigen3-dev libsimbody-dev libemb
   libtinyobjloader-dev liburdfdom-dev liborocos-kdl-dev libgtest-dev libgmock-dev libbenchmark-dev \
   libboost-dev liboctomap-dev libompl-dev libboost-serialization-dev libboost-filesystem-dev \
   libboost-system-dev zlib1g-dev
+# The fuzz build (make fuzz): clang with libFuzzer and the sanitizer runtimes.
+FUZZ_PACKAGES := clang libclang-rt-14-dev
+FUZZ_SECONDS ?= 60
 
 RUN_CONFIG ?= config/simenv1_free_flyer.yaml
 export CYCLONEDDS_URI ?= file://$(CURDIR)/config/dds/loopback.xml
 
-.PHONY: deps configure build test run bench tsan format clean
+.PHONY: deps fuzz-deps configure build test run bench tsan asan asan-ci fuzz soak format clean
 
 deps:
-	@missing=$$(dpkg-query -W -f='$${Package} $${Status}\n' $(PACKAGES) 2>/dev/null \
+	@$(MAKE) --no-print-directory install-packages WANTED="$(PACKAGES)"
+fuzz-deps: deps
+	@$(MAKE) --no-print-directory install-packages WANTED="$(FUZZ_PACKAGES)"
+
+.PHONY: install-packages
+install-packages:
+	@missing=$$(dpkg-query -W -f='$${Package} $${Status}\n' $(WANTED) 2>/dev/null \
 	    | awk '$$NF != "installed" {print $$1}'; \
-	  for p in $(PACKAGES); do dpkg-query -W $$p >/dev/null 2>&1 || echo $$p; done); \
+	  for p in $(WANTED); do dpkg-query -W $$p >/dev/null 2>&1 || echo $$p; done); \
 	missing=$$(echo $$missing | tr ' ' '\n' | sort -u | tr '\n' ' '); \
 	if [ -n "$${missing// /}" ]; then \
 	  echo "installing Debian packages: $$missing"; \
@@ -53,6 +62,32 @@ tsan: deps
 	cmake --preset tsan
 	cmake --build --preset tsan -j $(JOBS)
 	ctest --preset tsan
+
+# 200 reduced closed loops in one process: memory, descriptors, threads (tests/integration).
+soak: build
+	ctest --preset soak
+
+# The whole suite under AddressSanitizer + UndefinedBehaviorSanitizer (about an hour here: the
+# end-to-end runs take 7 x longer than in release).
+asan: fuzz-deps
+	cmake --preset asan
+	cmake --build --preset asan -j $(JOBS)
+	ctest --preset asan
+
+# CI's share of it (.ci/run): every test but these long end-to-end runs (1-15 min each under
+# ASan). Their code paths run under ASan in CI all the same, in shorter runs: soak_short (30
+# closed loops), results_test, the fault and two-process tests (docs/fuzzing.md).
+ASAN_LONG_TESTS := ClosedLoopTest\.(DistanceToCam|RandomFrontier)CompletesSimenv1|ClosedLoopTest\.Arm|ObjectLoopTest\.|TelemetryRunTest\.ObjectStats|experiment_smoke_suite|ExperimentCommandTest\.Smoke|ControllerTest\.(TwoProcesses|DrivesTheArm)|DdsSecurityTest\.TheAuthorisedPair
+asan-ci: fuzz-deps
+	cmake --preset asan
+	cmake --build --preset asan -j $(JOBS)
+	ctest --preset asan -E '$(ASAN_LONG_TESTS)'
+
+# Every libFuzzer target for FUZZ_SECONDS each (CI: FUZZ_SECONDS=30). docs/fuzzing.md.
+fuzz: fuzz-deps
+	cmake --preset asan
+	cmake --build --preset fuzz -j $(JOBS)
+	tests/fuzz/run_fuzzers.sh build/asan $(FUZZ_SECONDS)
 
 format:
 	@git ls-files '*.cpp' '*.hpp' '*.h' | xargs clang-format -i

@@ -4,8 +4,10 @@
 # -Wno-maybe-uninitialized: at -O3 GCC 12 reports the inline storage of Eigen vectors with a fixed
 # maximum size (robot::Configuration) as maybe-uninitialized where they are copied; the copies are
 # of initialized coefficients (Eigen copies only size() of them), a false positive.
-set(VANTAGE_WARNINGS -Wall -Wextra -Werror -Wno-error=deprecated-declarations
-                     -Wno-maybe-uninitialized)
+set(VANTAGE_WARNINGS -Wall -Wextra -Werror -Wno-error=deprecated-declarations)
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  list(APPEND VANTAGE_WARNINGS -Wno-maybe-uninitialized)  # clang (the fuzz preset) has no such
+endif()
 
 # Records every library target so VantagePackage.cmake can install and export them.
 set_property(GLOBAL PROPERTY VANTAGE_LIBRARY_TARGETS "")

@@ -18,8 +18,11 @@
 // scheduler): robot_input, execution, robot_command and the ticker SCHED_FIFO on CPU 1; mapping,
 // view selection and the sim robot on the default scheduler.
 //
-// Usage: bench_controller [--iterations N] [--domain D] [--no-realtime]
-// (defaults 150 iterations = 30 s, domain 231). Ends with `summary: <key> = <value>` lines.
+// Usage: bench_controller [--iterations N] [--domain D] [--no-realtime] [--secure DIR]
+// (defaults 150 iterations = 30 s, domain 231; 230 with --secure). --secure: both processes on
+// config/dds/secure.xml with the profile `vantage security init DIR` made (the sim robot as
+// sim_robot, this process as controller): DDS Security's cost. Ends with `summary: <key> =
+// <value>` lines.
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -88,8 +91,9 @@ struct Ticker final : runtime::Component {
 
 int main(int argc, char** argv) {
   int iterations = 150;
-  int domain = 231;
+  int domain = -1;
   bool realtime = true;
+  std::string secure_dir;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--iterations" && i + 1 < argc) {
@@ -98,15 +102,25 @@ int main(int argc, char** argv) {
       domain = std::atoi(argv[++i]);
     } else if (a == "--no-realtime") {
       realtime = false;
+    } else if (a == "--secure" && i + 1 < argc) {
+      secure_dir = std::filesystem::absolute(argv[++i]).string();
     } else {
       std::fprintf(stderr,
-                   "usage: bench_controller [--iterations N] [--domain D] [--no-realtime]\n");
+                   "usage: bench_controller [--iterations N] [--domain D] [--no-realtime] "
+                   "[--secure DIR]\n");
       return 2;
     }
   }
+  if (domain < 0) domain = secure_dir.empty() ? 231 : 230;  // secure governance: ids <= 230
   const std::string config_file =
       perf::source_file("tests/integration/data/reduced_simenv1_robot.yaml").string();
-  if (std::getenv("CYCLONEDDS_URI") == nullptr) {
+  if (!secure_dir.empty()) {
+    const std::string uri =
+        "file://" + std::filesystem::absolute(perf::source_file("config/dds/secure.xml")).string();
+    setenv("CYCLONEDDS_URI", uri.c_str(), 1);
+    setenv("VANTAGE_DDS_SECURITY_DIR", secure_dir.c_str(), 1);
+    setenv("VANTAGE_DDS_IDENTITY", "sim_robot", 1);  // the child's; this process's after it
+  } else if (std::getenv("CYCLONEDDS_URI") == nullptr) {
     const std::string uri =
         "file://" +
         std::filesystem::absolute(perf::source_file("config/dds/loopback.xml")).string();
@@ -121,6 +135,7 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "bench_controller: cannot start %s\n", VANTAGE_BINARY);
     return 1;
   }
+  if (!secure_dir.empty()) setenv("VANTAGE_DDS_IDENTITY", "controller", 1);
   std::vector<std::string> overrides = {domain_set, "robot_io.use_sim_time=false",
                                         "limits.max_iterations=" + std::to_string(iterations)};
   if (realtime) {

@@ -6,7 +6,7 @@ if(VANTAGE_CONCURRENCY_TESTS_ONLY)
   add_subdirectory(mapping)
 else()
   foreach(dir common robot mapping sim object_modeling view_selection execution controller telemetry
-               robot_io integration)
+               robot_io integration fuzz)
     if((dir STREQUAL "telemetry" OR dir STREQUAL "robot_io") AND NOT VANTAGE_WITH_DDS)
       continue()
     endif()

@@ -11,7 +11,7 @@ idlc_generate(TARGET vantage_ros2_msgs_idl FILES ros2_msgs.idl WARNINGS no-impli
 
 vantage_add_library(robot_io
   SOURCES src/ros2_messages.cpp src/state_buffer.cpp src/dds_io.cpp src/robot_link.cpp
-          src/viewer_messages.cpp
+          src/viewer_messages.cpp src/dds_security.cpp
   PUBLIC_DEPS vantage::robot_io_config vantage::common vantage::robot vantage::telemetry
               vantage::runtime vantage::execution vantage::mapping
               CycloneDDS::ddsc

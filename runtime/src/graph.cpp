@@ -85,6 +85,14 @@ void validate(const ScheduleConfig& schedule, const std::string& component) {
     throw std::invalid_argument(component + ": cpu must be >= -1, got " +
                                 std::to_string(schedule.cpu));
   }
+  if (!std::isfinite(schedule.deadline_s) || schedule.deadline_s < 0.0) {
+    throw std::invalid_argument(component + ": deadline_s must be finite and >= 0, got " +
+                                std::to_string(schedule.deadline_s));
+  }
+  if (!std::isfinite(schedule.stall_timeout_s) || schedule.stall_timeout_s < 0.0) {
+    throw std::invalid_argument(component + ": stall_timeout_s must be finite and >= 0, got " +
+                                std::to_string(schedule.stall_timeout_s));
+  }
 }
 
 Component* Graph::find(std::string_view name) const {

@@ -22,6 +22,12 @@ using Clock = std::chrono::steady_clock;
 // counts as reached this close before it.
 constexpr double kClockTolerance_s = 1e-6;
 
+std::string format_seconds(double s) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.3g s", s);
+  return text;
+}
+
 struct ThreadedExecutor::Worker {
   Worker(Component& c, const ScheduleConfig& s, std::size_t samples)
       : component(c), schedule(s), durations(samples), wakeups(samples) {}
@@ -34,6 +40,10 @@ struct ThreadedExecutor::Worker {
   std::uint64_t busy_steps = 0;
   std::uint64_t overruns = 0;
   std::uint64_t deadline_misses = 0;
+  std::uint32_t consecutive_overruns = 0;
+  // Steady-clock time (ns since its epoch) at which the running step began; -1 between steps.
+  // Written by the worker, read by the supervisor's stall check.
+  std::atomic<std::int64_t> step_began_ns{-1};
   std::thread thread;
 
   // A periodic sleep on the worker's own mutex and condition variable: waking on time never
@@ -157,15 +167,19 @@ void ThreadedExecutor::worker_main(Worker& w) {
     ctx.reported_duration_s_ = -1.0;
     ctx.step_index_ = w.steps;
     bool did_work = false;
+    w.step_began_ns.store(begin.time_since_epoch().count(), std::memory_order_relaxed);
     try {
       did_work = w.component.step(ctx);
     } catch (const std::exception& e) {
+      w.step_began_ns.store(-1, std::memory_order_relaxed);
       fail(w.component.name(), e.what(), "step()");
       break;
     } catch (...) {
+      w.step_began_ns.store(-1, std::memory_order_relaxed);
       fail(w.component.name(), "unknown exception", "step()");
       break;
     }
+    w.step_began_ns.store(-1, std::memory_order_relaxed);
     const Clock::time_point end = Clock::now();
     ++w.steps;
     if (did_work) ++w.busy_steps;
@@ -176,24 +190,56 @@ void ThreadedExecutor::worker_main(Worker& w) {
       stop(RunStatus::kStopped);
       break;
     }
-    if (periodic && clock != nullptr) {
+    if (periodic) {
       ++activation;
-      const double since_start_s = clock->now_s() - clock_start_s;
-      if (since_start_s > w.schedule.period_s * activation + kClockTolerance_s) {
-        ++w.overruns;
-        activation = static_cast<std::uint64_t>(since_start_s / w.schedule.period_s) + 1;
-      }
-    } else if (periodic) {
-      ++activation;
-      if (end > start_ + period * activation) {
-        ++w.overruns;
+      bool overran = false;
+      if (clock != nullptr) {
+        const double since_start_s = clock->now_s() - clock_start_s;
+        if (since_start_s > w.schedule.period_s * activation + kClockTolerance_s) {
+          overran = true;
+          activation = static_cast<std::uint64_t>(since_start_s / w.schedule.period_s) + 1;
+        }
+      } else if (end > start_ + period * activation) {
+        overran = true;
         // Skip to the first activation after the step ended.
         activation = static_cast<std::uint64_t>((end - start_) / period) + 1;
+      }
+      if (overran) {
+        ++w.overruns;
+        ++w.consecutive_overruns;
+        const std::uint32_t limit = w.schedule.max_consecutive_overruns;
+        if (limit > 0 && w.consecutive_overruns >= limit) {
+          fail(w.component.name(),
+               "overran its period of " + format_seconds(w.schedule.period_s) + " " +
+                   std::to_string(limit) + " times in a row (max_consecutive_overruns)",
+               "step()");
+          break;
+        }
+      } else {
+        w.consecutive_overruns = 0;
       }
     } else if (!did_work) {
       while (wake.value() == seen && !stopping_.load(std::memory_order_acquire)) wake.wait(seen);
     }
   }
+}
+
+bool ThreadedExecutor::check_stalls(Clock::time_point now) {
+  for (auto& w : workers_) {
+    if (w->schedule.stall_timeout_s <= 0.0) continue;
+    const std::int64_t began = w->step_began_ns.load(std::memory_order_relaxed);
+    if (began < 0) continue;
+    const double running_s =
+        std::chrono::duration<double>(now.time_since_epoch() - Clock::duration(began)).count();
+    if (running_s > w->schedule.stall_timeout_s) {
+      fail(w->component.name(),
+           "stalled: its step has run for " + format_seconds(running_s) + " (stall_timeout_s " +
+               format_seconds(w->schedule.stall_timeout_s) + ")",
+           "step()");
+      return true;
+    }
+  }
+  return false;
 }
 
 void ThreadedExecutor::apply_thread_settings() {
@@ -262,6 +308,7 @@ RunResult ThreadedExecutor::run(const StopPredicate& stop_when) {
         stop(RunStatus::kDeadline);
         break;
       }
+      if (check_stalls(now)) break;
       if (stop_when) {
         bool should_stop = false;
         try {

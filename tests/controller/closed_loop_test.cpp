@@ -4,6 +4,10 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <chrono>
+#include <thread>
+
+#include "vantage/common/file_io.hpp"
 #include "vantage/controller/results.hpp"
 #include "vantage/mapping/completeness.hpp"
 #include "vantage/robot/serial_arm.hpp"
@@ -69,6 +73,58 @@ TEST(ClosedLoopTest, RandomFrontierCompletesSimenv1Threaded) {
                        kReduced, {"executor=threaded", "valuation=random-frontier",
                                   "timing.t_map_s=0.03", "limits.max_virtual_time_s=300"})),
                    kThreadedMinCoverage);
+}
+
+// Injected faults under the threaded executor: a component that throws, mapping's own step
+// running past its stall_timeout_s (set by config), a component that overruns every period. Each
+// ends the run as failed with the component named in metrics.json, and the results are written.
+TEST(ClosedLoopTest, InjectedFaultsEndTheRunNamingTheComponent) {
+  struct Thrower final : runtime::Component {
+    bool step(runtime::Context& ctx) override {
+      if (ctx.step_index() == 5) throw std::runtime_error("injected fault");
+      return true;
+    }
+  };
+  struct Overrunner final : runtime::Component {
+    bool step(runtime::Context&) override {
+      std::this_thread::sleep_for(std::chrono::milliseconds(30));
+      return true;
+    }
+  };
+  const std::vector<std::string> threaded = {"executor=threaded", "timing.t_map_s=0.03",
+                                             "limits.max_virtual_time_s=60"};
+  std::vector<std::string> stalling = threaded;
+  stalling.push_back("realtime.threads.mapping.stall_timeout_s=0.0001");
+  struct Case {
+    const char* name;
+    std::vector<std::string> overrides;
+    GraphExtension extend;
+    std::string reason;
+  };
+  const Case cases[] = {
+      {"throws", threaded,
+       [](runtime::GraphBuilder& b) { b.add<Thrower>("fault", {.period_s = 0.02}); },
+       "component 'fault' failed in step(): injected fault"},
+      {"stalls", stalling, {}, "component 'mapping' failed in step(): stalled: its step has run"},
+      {"overruns", threaded,
+       [](runtime::GraphBuilder& b) {
+         b.add<Overrunner>("fault", {.period_s = 0.01, .max_consecutive_overruns = 3});
+       },
+       "component 'fault' failed in step(): overran its period of 0.01 s 3 times in a row"},
+  };
+  for (const Case& c : cases) {
+    const RunOutcome o = run_closed_loop(load_run_config(kReduced, c.overrides), {}, c.extend);
+    EXPECT_EQ(o.run.status, runtime::RunStatus::kFailed) << c.name;
+    EXPECT_EQ(o.metrics.terminated_because.rfind("failed: " + c.reason, 0), 0u)
+        << c.name << ": " << o.metrics.terminated_because;
+    const auto dir = std::filesystem::temp_directory_path() /
+                     ("vantage_fault_" + std::string(c.name) + "_" + std::to_string(::getpid()));
+    write_results(dir, o);
+    EXPECT_NE(read_file(dir / "metrics.json").find(c.reason), std::string::npos) << c.name;
+    for (const char* f : {"series.csv", "final_map.ply", "render.png", "completeness.svg"})
+      EXPECT_TRUE(std::filesystem::exists(dir / f)) << c.name << ": " << f;
+    std::filesystem::remove_all(dir);
+  }
 }
 
 TEST(ClosedLoopTest, SameSeedAndModeledTimingGiveIdenticalMetrics) {

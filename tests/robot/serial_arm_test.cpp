@@ -20,12 +20,13 @@
 #include <utility>
 #include <vector>
 
+#include "sanitizers.hpp"
 #include "vantage/robot/serial_arm.hpp"
 
 // A malloc-counting guard: this executable's malloc (ELF interposition over glibc's, which it
 // calls) counts the calls made while counting is on. Eigen allocates through malloc directly, so
 // operator new alone would not see it. Not under the sanitizers, which interpose malloc too.
-#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+#if VANTAGE_SANITIZED
 #define VANTAGE_COUNT_MALLOC 0
 #else
 #define VANTAGE_COUNT_MALLOC 1

@@ -6,8 +6,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
+#include <random>
 #include <sstream>
 #include <string>
 #include <thread>
@@ -236,6 +238,47 @@ TEST_F(RobotLinkTest, BadImagesAndStatesAreDroppedCountedAndLoggedInOneLine) {
   std::istringstream lines(log_.str());
   for (std::string line; std::getline(lines, line);)
     EXPECT_EQ(line.rfind("vantage_controller: ", 0), 0u) << line;
+}
+
+// A robot that floods: ten samples per step, each sent twice, each batch shuffled. Every frame
+// reaches mapping once and in time order; the repeats and late images are counted, out-of-order
+// states rejected, and the link's buffers stay bounded (pending frames, the frame pool).
+TEST_F(RobotLinkTest, RepeatedAndShuffledFloodsAreCountedAndStayBounded) {
+  RosImage image;
+  RosCameraInfo info;
+  make_image(1.0, image, info);
+  ASSERT_TRUE(publish_until(1.0, image, info, [&] { return pop_frame() != nullptr; }));
+  std::mt19937 rng(3);
+  std::vector<double> stamps_out;
+  double last_stamp = 1.0;
+  for (int batch = 0; batch < 40; ++batch) {
+    std::vector<double> stamps;
+    for (int i = 0; i < 10; ++i) stamps.push_back(1.0 + 0.01 * (batch * 10 + i + 1));
+    std::shuffle(stamps.begin(), stamps.end(), rng);
+    for (const double t : stamps) {
+      for (int repeat = 0; repeat < 2; ++repeat) {
+        publish_state(t);
+        make_image(t, image, info);
+        ASSERT_GE(dds_write(info_, &info), 0);
+        ASSERT_GE(dds_write(image_, &image), 0);
+      }
+    }
+    step();
+    for (DepthFramePtr f; sink_->frames.try_pop(f);) {
+      EXPECT_GT(f->stamp_s, last_stamp) << "a frame out of order or repeated reached mapping";
+      last_stamp = f->stamp_s;
+      stamps_out.push_back(f->stamp_s);
+    }
+    EXPECT_LE(link_->pooled_frames(), RobotLink::kMaxPooledFrames);
+  }
+  const RobotLinkStats& s = link_->stats();
+  EXPECT_FALSE(stamps_out.empty());
+  EXPECT_GT(s.images_out_of_order, 0u);
+  EXPECT_GT(s.states_rejected, 0u);
+  EXPECT_LE(s.frames_paired + s.images_out_of_order + s.images_rejected, s.images_received);
+  // Drops are counted, not logged one by one: the log stays short.
+  const std::string log = log_.str();
+  EXPECT_LT(std::count(log.begin(), log.end(), '\n'), 60) << log;
 }
 
 TEST_F(RobotLinkTest, AFrameWithoutAStateAtItsStampIsDroppedAfterTheStaleTimeout) {

@@ -324,13 +324,16 @@ TEST(ThreadedExecutor, PeriodicComponentsFollowAnExternalClock) {
   done = true;
   sim.join();
   EXPECT_EQ(r.status, RunStatus::kDeadline);
-  EXPECT_NEAR(r.elapsed_s, 4.0, 0.1 + 1e-9) << "clock seconds, not wall seconds";
+  // Clock seconds (the run takes about 80 ms of wall time): the deadline is seen on a tick at or
+  // past it, later by the ticks that pass while a loaded machine keeps the supervisor waiting.
+  EXPECT_GE(r.elapsed_s, 4.0 - 1e-9);
+  EXPECT_LT(r.elapsed_s, 5.0) << "clock seconds, not wall seconds";
   ASSERT_GE(rec.times.size(), 15u);
   EXPECT_DOUBLE_EQ(rec.times.front(), 10.0) << "the first step waits for the clock's start";
   for (std::size_t i = 1; i < rec.times.size(); ++i) {
     EXPECT_NEAR(rec.times[i] - rec.times[i - 1], 0.2, 0.1 + 1e-9) << "step " << i;
   }
-  EXPECT_LE(rec.times.size(), 21u);
+  EXPECT_LE(rec.times.size(), static_cast<std::size_t>(r.elapsed_s / 0.2 + 1e-9) + 1);
 }
 
 TEST(ThreadedExecutor, AClockThatNeverStartsHoldsPeriodicComponentsUntilStop) {
@@ -367,6 +370,63 @@ TEST(ThreadedExecutor, StepsLongerThanTheDeadlineAreCounted) {
   EXPECT_EQ(r.stats[0].steps, 10u);
   EXPECT_GE(r.stats[0].deadline_misses, 5u);
   EXPECT_LE(r.stats[0].deadline_misses, 7u) << "a 8 ms sleep misses, a no-op rarely";
+}
+
+// Fault limits: a step that runs past stall_timeout_s fails the run, naming the component, while
+// the others are stopped and shut down as usual; the run returns once the stalled step does.
+TEST(ThreadedExecutor, AStepPastItsStallTimeoutFailsTheRunNamingTheComponent) {
+  struct Staller final : Component {
+    bool step(Context& ctx) override {
+      if (ctx.step_index() == 3) std::this_thread::sleep_for(std::chrono::milliseconds(400));
+      return true;
+    }
+  };
+  struct Ticker final : Component {
+    bool step(Context&) override { return true; }
+    void shutdown() override { ++shutdowns; }
+    int shutdowns = 0;
+  };
+  GraphBuilder b;
+  b.add<Staller>("planner", ScheduleConfig{.period_s = 0.01, .stall_timeout_s = 0.1});
+  Ticker& other = b.add<Ticker>("other", ScheduleConfig{.period_s = 0.01});
+  ThreadedExecutorConfig config;
+  config.max_duration_s = 10.0;
+  ThreadedExecutor ex(b.build(), config);
+  const RunResult r = ex.run();
+  EXPECT_EQ(r.status, RunStatus::kFailed);
+  EXPECT_EQ(r.failed_component, "planner");
+  EXPECT_THAT(r.error, ::testing::HasSubstr("stalled: its step has run for"));
+  EXPECT_THAT(r.error, ::testing::HasSubstr("stall_timeout_s 0.1 s"));
+  EXPECT_EQ(r.stats[0].steps, 4u) << "the stalled step finished; no step after it";
+  EXPECT_EQ(other.shutdowns, 1);
+  EXPECT_LT(r.elapsed_s, 5.0);
+}
+
+TEST(ThreadedExecutor, OverrunningEveryPeriodFailsTheRunAfterTheLimit) {
+  struct Overrunner final : Component {
+    bool step(Context&) override {
+      std::this_thread::sleep_for(std::chrono::milliseconds(15));  // period 10 ms
+      return true;
+    }
+  };
+  GraphBuilder b;
+  b.add<Overrunner>("mapping", ScheduleConfig{.period_s = 0.01, .max_consecutive_overruns = 5});
+  ThreadedExecutorConfig config;
+  config.max_duration_s = 10.0;
+  ThreadedExecutor ex(b.build(), config);
+  const RunResult r = ex.run();
+  EXPECT_EQ(r.status, RunStatus::kFailed);
+  EXPECT_EQ(r.failed_component, "mapping");
+  EXPECT_THAT(r.error, ::testing::HasSubstr("overran its period of 0.01 s 5 times in a row"));
+  EXPECT_EQ(r.stats[0].overruns, 5u);
+  EXPECT_EQ(r.stats[0].steps, 5u);
+}
+
+TEST(ThreadedExecutor, FaultLimitsOutOfRangeAreRejected) {
+  for (const double bad : {-1.0, std::numeric_limits<double>::quiet_NaN()}) {
+    EXPECT_THROW(validate(ScheduleConfig{.stall_timeout_s = bad}, "c"), std::invalid_argument);
+    EXPECT_THROW(validate(ScheduleConfig{.deadline_s = bad}, "c"), std::invalid_argument);
+  }
 }
 
 TEST(ExternalClock, MovesOnlyForward) {

@@ -10,23 +10,7 @@
 #include <random>
 
 #include "sim_test_util.hpp"
-
-// Counts operator new calls while armed, to prove the steady-state render does not allocate.
-namespace {
-std::atomic<bool> g_count_allocations{false};
-std::atomic<long> g_allocations{0};
-}  // namespace
-void* operator new(std::size_t size) {
-  if (g_count_allocations.load(std::memory_order_relaxed)) g_allocations.fetch_add(1);
-  if (void* p = std::malloc(size ? size : 1)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept {
-  std::free(p);
-}
-void operator delete(void* p, std::size_t) noexcept {
-  std::free(p);
-}
+#include "vantage/testing/allocation_counter.hpp"
 
 namespace vantage::sim {
 namespace {
@@ -230,11 +214,10 @@ TEST(DepthCamera, SteadyStateRenderDoesNotAllocate) {
   const Isometry3 T_W_C = optical_from_body(s.start_pose);
   camera.render(T_W_C, f);  // sizes the buffers
   camera.render(T_W_C, f);  // warms TBB
-  g_allocations = 0;
-  g_count_allocations = true;
+  // Every thread's allocations: TBB's workers render tiles too.
+  const std::uint64_t before = vantage::testing::total_allocations();
   camera.render(T_W_C, f);
-  g_count_allocations = false;
-  EXPECT_EQ(g_allocations.load(), 0);
+  EXPECT_EQ(vantage::testing::total_allocations() - before, 0u);
 }
 
 TEST(DepthCamera, SimenvViewShowsTablesAndObjects) {

@@ -332,7 +332,8 @@ void check_run_config(const RunConfig& config, const sim::Scene& scene) {
   (void)detail::make_robot(config, scene);
 }
 
-RunOutcome run_closed_loop(const RunConfig& config, const ProgressCallback& progress) {
+RunOutcome run_closed_loop(const RunConfig& config, const ProgressCallback& progress,
+                           const GraphExtension& extend) {
   const auto wall_start = Clock::now();
   const sim::Scene scene = sim::load_scene(config.require_scene());
 
@@ -400,6 +401,7 @@ RunOutcome run_closed_loop(const RunConfig& config, const ProgressCallback& prog
   b.connect("mapping.snapshot", "monitor.map");
   b.connect("execution.state", "monitor.robot");
   b.connect("view_selection.report", "monitor.report");
+  if (extend) extend(b);
   runtime::Graph graph = b.build();
 
   RunOutcome out;
@@ -479,7 +481,9 @@ RunOutcome run_closed_loop(const RunConfig& config, const ProgressCallback& prog
     const std::size_t frontier = out.final_mesh.count(mapping::TriangleLabel::kFrontier);
     m.frontier_triangles_remaining = frontier;
     m.surface_triangles = out.final_mesh.size() - frontier;
-    if (!vsel.terminated_because().empty()) {
+    if (result.status == runtime::RunStatus::kFailed) {
+      m.terminated_because = "failed: " + result.error;  // before what the others saw meanwhile
+    } else if (!vsel.terminated_because().empty()) {
       m.terminated_because = vsel.terminated_because();
     } else if (!monitor.limit_reason().empty()) {
       m.terminated_because = monitor.limit_reason();
@@ -487,8 +491,6 @@ RunOutcome run_closed_loop(const RunConfig& config, const ProgressCallback& prog
       m.terminated_because = "virtual-time limit";
     } else if (result.status == runtime::RunStatus::kInterrupted) {
       m.terminated_because = "interrupted";
-    } else if (result.status == runtime::RunStatus::kFailed) {
-      m.terminated_because = "failed: " + result.error;
     } else {
       m.terminated_because = runtime::to_string(result.status);
     }

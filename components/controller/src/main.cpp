@@ -6,6 +6,7 @@
 //   vantage telemetry [--topic T]... [--format text|jsonl] [--count N] [--timeout S]
 //   vantage sim_robot CONFIG.yaml [--set key=value]... [--speed X] [--duration S]
 //                     [--start-time S] [--start Q,...]
+//   vantage security init DIR [--config CONFIG.yaml]
 #include <CLI/CLI.hpp>
 
 #include <iostream>
@@ -15,7 +16,9 @@
 #include "vantage/controller/run_command.hpp"
 #include "vantage/sim/render_tool.hpp"
 #ifdef VANTAGE_WITH_DDS
+#include "vantage/controller/run_config.hpp"
 #include "vantage/controller/sim_robot.hpp"
+#include "vantage/robot_io/dds_security.hpp"
 #include "vantage/telemetry/telemetry_command.hpp"
 #endif
 
@@ -89,6 +92,16 @@ int main(int argc, char** argv) {
       ->add_option("--start", sim.start,
                    "start configuration: x,y,z,qw,qx,qy,qz (free-flyer) or joint positions")
       ->delimiter(',');
+
+  std::string security_dir, security_config;
+  auto* security_cmd = app.add_subcommand("security", "DDS Security (config/dds/secure.xml)");
+  auto* security_init = security_cmd->add_subcommand(
+      "init", "make a CA, identities and signed governance and permissions in DIR");
+  security_init->add_option("dir", security_dir, "output folder")->required();
+  security_init->add_option("--config", security_config,
+                            "run configuration whose robot_io topics to permit (default: "
+                            "the default topics)");
+  security_cmd->require_subcommand(1);
 #endif
 
   try {
@@ -116,6 +129,18 @@ int main(int argc, char** argv) {
   if (*sim_cmd)
     return vantage::controller::sim_robot_command(sim_config, sim_overrides, sim, std::cout,
                                                   std::cerr);
+  if (*security_cmd) {
+    vantage::robot_io::RobotIoConfig io;
+    if (!security_config.empty()) {
+      try {
+        io = vantage::controller::load_run_config(security_config).robot_io;
+      } catch (const std::exception& e) {
+        std::cerr << "vantage security init: " << e.what() << "\n";
+        return 2;
+      }
+    }
+    return vantage::robot_io::security_init_command(security_dir, io, std::cout, std::cerr);
+  }
 #endif
   return 2;
 }

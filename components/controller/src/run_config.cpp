@@ -110,6 +110,10 @@ void read_realtime(YamlReader& r, RealtimeConfig& rt) {
       t->read("fifo_priority", s.fifo_priority, Range{0, 99});
       t->read("cpu", s.cpu, Range{-1, 1023});
       t->read("deadline_s", s.deadline_s, Range::non_negative());
+      t->read("stall_timeout_s", s.stall_timeout_s, Range::non_negative());
+      int max_overruns = 0;
+      t->read("max_consecutive_overruns", max_overruns, Range{0, 1000000});
+      s.max_consecutive_overruns = static_cast<std::uint32_t>(max_overruns);
       t->finish();
       rt.threads[name] = s;
     }
@@ -133,6 +137,8 @@ runtime::ScheduleConfig RealtimeConfig::schedule(const std::string& component,
     base.fifo_priority = it->second.fifo_priority;
     base.cpu = it->second.cpu;
     base.deadline_s = it->second.deadline_s;
+    base.stall_timeout_s = it->second.stall_timeout_s;
+    base.max_consecutive_overruns = it->second.max_consecutive_overruns;
   }
   return base;
 }

@@ -233,7 +233,9 @@ ControllerOutcome run_controller(const RunConfig& config, std::ostream& log,
   out.link = link->stats();
   out.distance_traveled_m = out.link.distance_traveled_m;
   out.series = monitor.series();
-  if (!vsel.terminated_because().empty()) {
+  if (result.status == runtime::RunStatus::kFailed) {
+    out.terminated_because = "failed: " + result.error;  // before what the others saw meanwhile
+  } else if (!vsel.terminated_because().empty()) {
     out.terminated_because = vsel.terminated_because();
   } else if (!monitor.limit_reason().empty()) {
     out.terminated_because = monitor.limit_reason();
@@ -241,8 +243,6 @@ ControllerOutcome run_controller(const RunConfig& config, std::ostream& log,
     out.terminated_because = "time limit";
   } else if (result.status == runtime::RunStatus::kInterrupted) {
     out.terminated_because = "interrupted";
-  } else if (result.status == runtime::RunStatus::kFailed) {
-    out.terminated_because = "failed: " + result.error;
   } else {
     out.terminated_because = runtime::to_string(result.status);
   }
@@ -281,6 +281,7 @@ std::string controller_metrics_json(const RunConfig& config, const ControllerOut
     << "  \"images_received\": " << l.images_received << ",\n"
     << "  \"frames_paired\": " << l.frames_paired << ",\n"
     << "  \"images_rejected\": " << l.images_rejected << ",\n"
+    << "  \"images_out_of_order\": " << l.images_out_of_order << ",\n"
     << "  \"frames_unpaired\": " << l.frames_unpaired << ",\n"
     << "  \"states_received\": " << l.states_received << ",\n"
     << "  \"states_rejected\": " << l.states_rejected << ",\n"
@@ -375,11 +376,11 @@ int controller_command(const ControllerCommandOptions& options, std::ostream& ou
   out << std::fixed << std::setprecision(1) << "terminated: " << outcome.terminated_because
       << "\n  iterations " << outcome.iterations << ", time " << outcome.runtime_s << " s, wall "
       << outcome.runtime_wall_s << " s\n  frames " << l.frames_paired << " of " << l.images_received
-      << " images (" << l.images_rejected << " rejected, " << l.frames_unpaired
-      << " without a state), holds " << l.holds << ", restarts " << l.restarts << "\n  distance "
-      << outcome.distance_traveled_m << " m, view targets " << outcome.view_targets
-      << ", frontier left " << outcome.frontier_triangles_remaining << "\n  results in "
-      << dir.string() << "\n";
+      << " images (" << l.images_rejected << " rejected, " << l.images_out_of_order
+      << " repeated or out of order, " << l.frames_unpaired << " without a state), holds "
+      << l.holds << ", restarts " << l.restarts << "\n  distance " << outcome.distance_traveled_m
+      << " m, view targets " << outcome.view_targets << ", frontier left "
+      << outcome.frontier_triangles_remaining << "\n  results in " << dir.string() << "\n";
   if (outcome.run.status == runtime::RunStatus::kFailed) {
     err << "vantage_controller: " << outcome.run.error << "\n";
     return 1;

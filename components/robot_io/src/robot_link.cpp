@@ -11,6 +11,12 @@ namespace vantage::robot_io {
 
 namespace {
 
+// Whether the n-th drop of a kind gets a log line: the first 20, then every 1000th, so that a
+// misbehaving publisher cannot flood the log (RobotLinkStats counts every one).
+bool log_this_drop(std::uint64_t n) {
+  return n <= 20 || n % 1000 == 0;
+}
+
 template <class... Parts>
 std::string line(const Parts&... parts) {
   std::ostringstream os;
@@ -155,8 +161,8 @@ void RobotLink::take_states() {
       std::string error = decode_time(msg.header.stamp, stamp);
       if (error.empty()) error = decode_pose(msg.pose, T_W_B);
       if (!error.empty()) {
-        ++stats_.states_rejected;
-        log_ << "vantage_controller: robot state dropped: " << error << '\n';
+        if (log_this_drop(++stats_.states_rejected))
+          log_ << "vantage_controller: robot state dropped: " << error << '\n';
         return;
       }
       accept(stamp, robot::FreeFlyer::configuration_from_pose(T_W_B));
@@ -167,8 +173,8 @@ void RobotLink::take_states() {
       const std::string error =
           decode_joint_state(msg, config_.joint_names, stamp, joint_positions_);
       if (!error.empty()) {
-        ++stats_.states_rejected;
-        log_ << "vantage_controller: joint state dropped: " << error << '\n';
+        if (log_this_drop(++stats_.states_rejected))
+          log_ << "vantage_controller: joint state dropped: " << error << '\n';
         return;
       }
       accept(stamp,
@@ -191,10 +197,17 @@ void RobotLink::take_images() {
     std::string error = have_info_ ? decode_depth_image(msg, info_, config_.camera, *frame)
                                    : std::string("no camera info received yet");
     if (!error.empty()) {
-      ++stats_.images_rejected;
-      log_ << "vantage_controller: depth image dropped: " << error << '\n';
+      if (log_this_drop(++stats_.images_rejected))
+        log_ << "vantage_controller: depth image dropped: " << error << '\n';
       return;
     }
+    if (frame->stamp_s <= newest_image_ros_s_) {
+      // Mapping takes frames in time order, once each; a repeat or a late one is counted only
+      // (no log line: a misbehaving publisher must not flood the log).
+      ++stats_.images_out_of_order;
+      return;
+    }
+    newest_image_ros_s_ = frame->stamp_s;
     frame->stamp_s = to_local_s(frame->stamp_s);
     frame->sequence = sequence_++;
     last_image_wall_s_ = wall_s();
@@ -222,7 +235,7 @@ std::shared_ptr<DepthFrame> RobotLink::acquire_frame() {
     }
   }
   auto f = std::make_shared<DepthFrame>();
-  if (frame_pool_.size() < 32) frame_pool_.push_back(f);
+  if (frame_pool_.size() < kMaxPooledFrames) frame_pool_.push_back(f);
   return f;
 }
 

@@ -13,6 +13,7 @@
 // second producer on one input, a required input left unconnected (at build()).
 // Not thread-safe; build on one thread before running.
 #include <cstddef>
+#include <cstdint>
 #include <memory>
 #include <string>
 #include <string_view>
@@ -40,6 +41,12 @@ struct ScheduleConfig {
   // ThreadedExecutor: a step that takes longer than this (s, wall clock) counts as a deadline
   // miss (ComponentStats::deadline_misses); 0: no deadline.
   double deadline_s = 0.0;
+  // ThreadedExecutor: a step still running after this long (s, wall clock) ends the run as
+  // failed, naming the component ("stalled"); the run returns once that step does. 0: none.
+  double stall_timeout_s = 0.0;
+  // ThreadedExecutor, periodic components: this many overruns in a row end the run as failed,
+  // naming the component. 0: none (overruns are only counted).
+  std::uint32_t max_consecutive_overruns = 0;
 };
 
 // Throws std::invalid_argument naming `component` if a field is out of range.

@@ -18,9 +18,12 @@
 // and max_duration_s counts its seconds from its first value.
 //
 // The run ends when the stop predicate holds, request_stop() is called, a component calls
-// Context::request_stop(), the deadline passes, SIGINT/SIGTERM arrives (see stop_signal.hpp), or
-// a component throws. Then every thread finishes its current step, all threads are joined and
-// every component's shutdown() runs exactly once, in graph order, on the run() caller's thread.
+// Context::request_stop(), the deadline passes, SIGINT/SIGTERM arrives (see stop_signal.hpp), a
+// component throws, or a component breaks its ScheduleConfig's fault limits: a step running past
+// stall_timeout_s, or max_consecutive_overruns overruns in a row (RunStatus::kFailed, the error
+// naming the component; a stalled step is waited for). Then every thread finishes its current step,
+// all threads are joined and every component's shutdown() runs exactly once, in graph order, on the
+// run() caller's thread.
 #include <atomic>
 #include <condition_variable>
 #include <cstdint>
@@ -74,6 +77,8 @@ class ThreadedExecutor {
   void stop(RunStatus status, int signal = 0);
   void fail(const std::string& component, const std::string& what, const char* where);
   bool wait_until_or_stopped(std::chrono::steady_clock::time_point deadline);
+  // Supervisor: fails the run when a step has run past its stall_timeout_s; true then.
+  bool check_stalls(std::chrono::steady_clock::time_point now);
   // Executor time (s): the external clock's, else steady-clock seconds since the start.
   double now_s(std::chrono::steady_clock::time_point now) const;
   void apply_thread_settings();

@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "vantage/controller/component_configs.hpp"
 #include "vantage/controller/run_config.hpp"
 #include "vantage/mapping/map_snapshot.hpp"
 #include "vantage/mapping/mesh.hpp"
@@ -152,8 +153,10 @@ struct RunOutcome {
 using ProgressCallback = std::function<void(const SeriesRow&)>;
 
 // Loads the scene, builds the camera, the ground truth and the graph, runs to termination.
-// Throws ConfigError / std::runtime_error for bad input (before anything runs).
-RunOutcome run_closed_loop(const RunConfig& config, const ProgressCallback& progress = {});
+// Throws ConfigError / std::runtime_error for bad input (before anything runs). `extend` may add
+// components and connections before the graph is built.
+RunOutcome run_closed_loop(const RunConfig& config, const ProgressCallback& progress = {},
+                           const GraphExtension& extend = {});
 
 // The run's robot model as run_closed_loop builds it: the free-flyer inside the scene's bounds,
 // or the URDF arm with the run's arm.* settings (IK avoiding self-collision). Throws ConfigError

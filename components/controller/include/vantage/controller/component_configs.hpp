@@ -3,12 +3,14 @@
 // background map loaded and checked against the run's map).
 #pragma once
 
+#include <functional>
 #include <memory>
 #include <string>
 
 #include "vantage/controller/run_config.hpp"
 #include "vantage/object_modeling/change_detection.hpp"
 #include "vantage/object_modeling/object_modeling_component.hpp"
+#include "vantage/runtime/graph.hpp"
 #include "vantage/view_selection/view_selection_component.hpp"
 
 namespace vantage::controller {
@@ -31,6 +33,10 @@ ObjectModelingSetup make_object_modeling(const RunConfig& config, const mapping:
 // "robot_input.frames") into mapping and object modeling (capacity 2, oldest dropped), the map
 // into view selection and object modeling, objects into view selection, execution's feedback
 // into view selection, and the plan queue (capacity k, refused when full).
+// Adds components and connections to a closed loop's graph before it is built: benchmark probes,
+// tests' injected faults. The loop's components are named as in docs/architecture.md.
+using GraphExtension = std::function<void(runtime::GraphBuilder&)>;
+
 void connect_closed_loop(runtime::GraphBuilder& b, const std::string& frames, int plan_queue_k,
                          bool with_objects);
 

@@ -80,9 +80,11 @@ struct ObjectModelingRunConfig {
 // realtime.*: the threads of the ThreadedExecutor's components (vantage_controller, and
 // `vantage run` with executor: threaded) and memory locking (vantage_controller).
 struct ThreadSettings {
-  int fifo_priority = 0;    // SCHED_FIFO priority 1..99; 0: the default scheduler
-  int cpu = -1;             // the CPU the thread is pinned to; -1: any
-  double deadline_s = 0.0;  // steps longer than this (s) count as deadline misses; 0: none
+  int fifo_priority = 0;         // SCHED_FIFO priority 1..99; 0: the default scheduler
+  int cpu = -1;                  // the CPU the thread is pinned to; -1: any
+  double deadline_s = 0.0;       // steps longer than this (s) count as deadline misses; 0: none
+  double stall_timeout_s = 0.0;  // a step running longer (s) fails the run; 0: never
+  std::uint32_t max_consecutive_overruns = 0;  // periodic: this many in a row fail it; 0: never
 };
 struct RealtimeConfig {
   bool lock_memory = false;  // mlockall(MCL_CURRENT | MCL_FUTURE) before the run starts

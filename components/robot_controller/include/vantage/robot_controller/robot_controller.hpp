@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "vantage/controller/component_configs.hpp"
 #include "vantage/controller/run_config.hpp"
 #include "vantage/mapping/map_snapshot.hpp"
 #include "vantage/mapping/mesh.hpp"
@@ -61,7 +62,7 @@ struct ControllerOutcome {
 // `extend` may add components and connections to the graph before it is built (a benchmark's
 // probes; the controller's components are named as in docs/robot_io.md).
 using ControllerProgress = std::function<void(const ControllerRow&)>;
-using GraphExtension = std::function<void(runtime::GraphBuilder&)>;
+using controller::GraphExtension;
 ControllerOutcome run_controller(const controller::RunConfig& config, std::ostream& log,
                                  const ControllerProgress& progress = {},
                                  const GraphExtension& extend = {});

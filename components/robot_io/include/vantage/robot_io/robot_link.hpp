@@ -66,6 +66,8 @@ struct RobotLinkStats {
   std::uint64_t images_received = 0;
   std::uint64_t frames_paired = 0;    // left as DepthFrames
   std::uint64_t images_rejected = 0;  // did not decode: size, encoding, data, no info
+  // Stamped at or before an image already taken (a duplicate, or delivered out of order).
+  std::uint64_t images_out_of_order = 0;
   std::uint64_t frames_unpaired = 0;  // no robot state at the stamp
   std::uint64_t states_received = 0;
   std::uint64_t states_rejected = 0;  // not decodable, out of order, invalid
@@ -142,6 +144,7 @@ class RobotLink {
   double newest_state_s_ = 0.0;
   double last_state_wall_s_ = 0.0;
   double last_image_wall_s_ = 0.0;
+  double newest_image_ros_s_ = -1.0;  // ROS stamp of the newest image taken (-1: none yet)
   bool have_info_ = false;
   RosCameraInfo info_{};  // width, height and K of the newest camera info
   struct Pending {
@@ -159,6 +162,12 @@ class RobotLink {
   // allocates nothing once the pool has grown to the pipeline's depth.
   std::vector<std::shared_ptr<DepthFrame>> frame_pool_;
   std::shared_ptr<DepthFrame> acquire_frame();
+
+ public:
+  static constexpr std::size_t kMaxPooledFrames = 32;  // frames beyond are not kept for reuse
+  std::size_t pooled_frames() const { return frame_pool_.size(); }  // input thread only
+
+ private:
   std::vector<double> joint_positions_;
   std::vector<PoseWaypoint> pose_scratch_;
   std::uint64_t sequence_ = 0;

@@ -1,5 +1,5 @@
-// Cyclone's XCDR1 serializer and reader path for the robot_io message tests: what a writer puts
-// on the wire and what a reader makes of it.
+// Cyclone's XCDR1 serializer and reader path for the robot_io message tests and the DDS fuzz
+// targets: what a writer puts on the wire and what a reader makes of it.
 #pragma once
 
 #include <dds/dds.h>

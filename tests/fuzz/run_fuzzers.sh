@@ -1,0 +1,47 @@
+#!/usr/bin/env bash
+# Runs every libFuzzer binary of the fuzz build for a bounded time (`make fuzz` calls this).
+#   tests/fuzz/run_fuzzers.sh BUILD_DIR SECONDS_PER_TARGET
+# Each target starts from its committed seeds (tests/fuzz/corpus/<name>) and regression inputs
+# (tests/fuzz/regressions/<name>) and keeps what it finds under BUILD_DIR/fuzz-corpus/<name>; a
+# crash, leak, hang (10 s) or out-of-memory input is saved under BUILD_DIR/fuzz-artifacts/<name>/.
+# Prints executions and executions per second per target; exits 1 if any target found something.
+set -uo pipefail
+build=$1
+seconds=$2
+src=$(cd "$(dirname "$0")" && pwd)
+root=$(cd "$src/../.." && pwd)
+cd "$root"  # mesh paths of fuzzed scenes resolve in the source tree
+export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:halt_on_error=1}
+export UBSAN_OPTIONS=${UBSAN_OPTIONS:-halt_on_error=1:print_stacktrace=1}
+failed=0
+total=0
+printf '%-12s %12s %10s  %s\n' target executions exec/s result
+for bin in "$build"/bin/fuzz_*; do
+  name=${bin##*/fuzz_}
+  [[ $name == *_replay || $name == make_seeds ]] && continue
+  mkdir -p "$build/fuzz-corpus/$name" "$build/fuzz-artifacts/$name"
+  log="$build/fuzz-artifacts/$name/log.txt"
+  dirs=("$build/fuzz-corpus/$name" "$src/corpus/$name")
+  [[ -d $src/regressions/$name ]] && dirs+=("$src/regressions/$name")
+  timeout $((seconds + 120)) "$bin" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 \
+    -print_final_stats=1 -artifact_prefix="$build/fuzz-artifacts/$name/" "${dirs[@]}" \
+    >"$log" 2>&1
+  rc=$?
+  runs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$log" | tail -1)
+  rate=$(sed -n 's/^stat::average_exec_per_sec: *//p' "$log" | tail -1)
+  total=$((total + ${runs:-0}))
+  if [[ $rc -eq 0 ]]; then
+    result=ok
+  else
+    failed=1
+    found=$(ls "$build/fuzz-artifacts/$name" | grep -v '^log.txt$' | head -1)
+    result="FOUND (exit $rc): $build/fuzz-artifacts/$name/$found; see $log"
+  fi
+  printf '%-12s %12s %10s  %s\n' "$name" "${runs:-?}" "${rate:-?}" "$result"
+done
+echo "total executions: $total"
+if [[ $failed -ne 0 ]]; then
+  echo "A target found an input that breaks its contract. Fix the code, then copy the input into"
+  echo "tests/fuzz/regressions/<target>/ so that the test suite replays it (docs/fuzzing.md)."
+fi
+exit $failed
