@@ -7,12 +7,13 @@ PRESET ?= release
 BUILD_DIR := build/$(PRESET)
 JOBS ?= 2
 
-# Core libraries, test/bench tools, and benchmark peers (perf/ only). See DEPENDENCIES.md.
+# Core libraries, test/bench tools, benchmark peers (perf/ only) and openssl (vantage security
+# init). See DEPENDENCIES.md.
 PACKAGES := cmake ninja-build g++ pkg-config libeigen3-dev libsimbody-dev libembree-dev libtbb-dev \
   libsuitesparse-dev cyclonedds-dev cyclonedds-tools libyaml-cpp-dev libcli11-dev libpng-dev \
   libtinyobjloader-dev liburdfdom-dev liborocos-kdl-dev libgtest-dev libgmock-dev libbenchmark-dev \
   libboost-dev liboctomap-dev libompl-dev libboost-serialization-dev libboost-filesystem-dev \
-  libboost-system-dev zlib1g-dev
+  libboost-system-dev zlib1g-dev openssl
 # The fuzz build (make fuzz): clang with libFuzzer and the sanitizer runtimes.
 FUZZ_PACKAGES := clang libclang-rt-14-dev
 FUZZ_SECONDS ?= 60
@@ -75,9 +76,9 @@ asan: fuzz-deps
 	ctest --preset asan
 
 # CI's share of it (.ci/run): every test but these long end-to-end runs (1-15 min each under
-# ASan). Their code paths run under ASan in CI all the same, in shorter runs: soak_short (30
-# closed loops), results_test, the fault and two-process tests (docs/fuzzing.md).
-ASAN_LONG_TESTS := ClosedLoopTest\.(DistanceToCam|RandomFrontier)CompletesSimenv1|ClosedLoopTest\.Arm|ObjectLoopTest\.|TelemetryRunTest\.ObjectStats|experiment_smoke_suite|ExperimentCommandTest\.Smoke|ControllerTest\.(TwoProcesses|DrivesTheArm)|DdsSecurityTest\.TheAuthorisedPair
+# ASan; soak_short runs in `make test`). Their code paths run under ASan in CI all the same, in
+# shorter runs: results_test's writers, the injected-fault loops, the controller's fault tests.
+ASAN_LONG_TESTS := ClosedLoopTest\.(DistanceToCam|RandomFrontier)CompletesSimenv1|ClosedLoopTest\.Arm|ObjectLoopTest\.|TelemetryRunTest\.ObjectStats|experiment_smoke_suite|ExperimentCommandTest\.Smoke|ControllerTest\.(TwoProcesses|DrivesTheArm)|DdsSecurityTest\.TheAuthorisedPair|soak_short
 asan-ci: fuzz-deps
 	cmake --preset asan
 	cmake --build --preset asan -j $(JOBS)

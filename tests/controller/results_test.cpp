@@ -34,14 +34,27 @@ std::vector<std::filesystem::path> files_under(const std::filesystem::path& dir)
   return files;
 }
 
-// A writer killed (SIGKILL) at random moments of writing the results leaves only complete files
-// under their final names (each one byte-identical to a complete write), and no metrics.json
-// unless every file is there; the next writer removes the dead one's temporaries.
+bool has_temporary(const std::filesystem::path& dir) {
+  std::error_code ec;
+  for (auto it = std::filesystem::recursive_directory_iterator(dir, ec);
+       !ec && it != std::filesystem::recursive_directory_iterator(); it.increment(ec)) {
+    if (is_temporary(it->path())) return true;
+  }
+  return false;
+}
+
+// A writer killed (SIGKILL) while writing the results leaves only complete files under their
+// final names (each one byte-identical to a complete write), and no metrics.json unless every
+// file is there; the next writer removes the dead one's temporaries. Half the kills come at a
+// random moment of the writing, half the moment a temporary appears (most of a pass is spent
+// computing bytes, with no file open: random kills alone rarely hit a write in progress under
+// the sanitizers).
 TEST(ResultsTest, KilledWritersLeaveOnlyCompleteFiles) {
   const auto ref = fresh_dir("vantage_results_ref");
   const auto victim = fresh_dir("vantage_results_victim");
   std::mt19937 rng(7);
-  // One pass over the results takes 0.1-0.2 s here; the writer repeats it.
+  // One pass over the results takes 0.1-0.2 s here (about a second under ASan); the writer
+  // repeats it.
   std::uniform_int_distribution<int> delay_us(0, 250000);
   int kills_mid_write = 0, kills_before_metrics = 0;
   constexpr int kKills = 16;
@@ -55,7 +68,13 @@ TEST(ResultsTest, KilledWritersLeaveOnlyCompleteFiles) {
         [&] { return child.log().find("ready") != std::string::npos || !child.running(); }, 120))
         << child.log();
     ASSERT_TRUE(child.running()) << child.log();
-    std::this_thread::sleep_for(std::chrono::microseconds(delay_us(rng)));
+    if (k % 2 == 0) {
+      std::this_thread::sleep_for(std::chrono::microseconds(delay_us(rng)));
+    } else {
+      const auto give_up = std::chrono::steady_clock::now() + std::chrono::seconds(30);
+      while (!has_temporary(victim) && std::chrono::steady_clock::now() < give_up) {
+      }
+    }
     child.signal(SIGKILL);
     ASSERT_EQ(child.wait(10.0), 128 + SIGKILL);
 
@@ -79,7 +98,7 @@ TEST(ResultsTest, KilledWritersLeaveOnlyCompleteFiles) {
     for (const auto& f : files_under(victim)) EXPECT_FALSE(is_temporary(f)) << f;
   }
   // The kills must have hit writes in progress, or the test checked nothing.
-  EXPECT_GT(kills_mid_write, 0);
+  EXPECT_GT(kills_mid_write, kKills / 4);
   std::cout << kills_mid_write << " of " << kKills << " kills hit a file being written, "
             << kills_before_metrics << " left no metrics.json\n";
 }

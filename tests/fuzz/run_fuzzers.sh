@@ -13,6 +13,7 @@ root=$(cd "$src/../.." && pwd)
 cd "$root"  # mesh paths of fuzzed scenes resolve in the source tree
 export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:halt_on_error=1}
 export UBSAN_OPTIONS=${UBSAN_OPTIONS:-halt_on_error=1:print_stacktrace=1}
+export LSAN_OPTIONS=${LSAN_OPTIONS:-suppressions=$src/lsan.supp}  # third-party leaks only
 failed=0
 total=0
 printf '%-12s %12s %10s  %s\n' target executions exec/s result

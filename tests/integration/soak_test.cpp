@@ -69,7 +69,11 @@ TEST(SoakTest, BackToBackClosedLoopsLeakNothing) {
     const bool is_stepped = i % 10 == 0;
     const RunOutcome o = run_closed_loop(is_stepped ? stepped : threaded);
     ASSERT_TRUE(o.run.ok()) << "run " << i << ": " << o.run.error;
-    ASSERT_EQ(o.metrics.iterations, 60u) << "run " << i;
+    // Threaded: the frames in flight when the limit is seen are still integrated (7 under ASan).
+    ASSERT_GE(o.metrics.iterations, 60u) << "run " << i;
+    if (is_stepped) {
+      ASSERT_EQ(o.metrics.iterations, 60u) << "run " << i;
+    }
     if (is_stepped) {
       const std::string results = deterministic_results(o);
       if (first_stepped.empty()) {

@@ -24,6 +24,7 @@ add_test(NAME install_consumer
                  -DCONSUMER_SOURCE_DIR=${PROJECT_SOURCE_DIR}/tests/install_consumer
                  -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/install_consumer_work
                  -DGENERATOR=${CMAKE_GENERATOR}
+                 -DCXX_COMPILER=${CMAKE_CXX_COMPILER}
                  -DBUILD_TYPE=${CMAKE_BUILD_TYPE}
                  "-DCXX_FLAGS=${CMAKE_CXX_FLAGS}"
                  "-DLINKER_FLAGS=${CMAKE_EXE_LINKER_FLAGS}"

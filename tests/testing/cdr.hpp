@@ -30,6 +30,8 @@ class Received {
  public:
   Received(Bytes payload, const dds_topic_descriptor_t& desc) : desc_(desc) {
     std::uint32_t offset = 0;
+    // An empty payload still comes with a buffer on the wire (Cyclone's arguments are nonnull).
+    if (payload.empty()) payload.reserve(1);
     valid_ = dds_stream_normalize_data(reinterpret_cast<char*>(payload.data()), &offset,
                                        static_cast<std::uint32_t>(payload.size()), false, 1,
                                        desc.m_ops) != nullptr;

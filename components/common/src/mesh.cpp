@@ -428,8 +428,13 @@ TriangleMesh load_ply(const std::filesystem::path& file) {
           const double n = body.read(p.count_type);
           if (n < 0 || n > 1e6) mesh_fail(file, "malformed PLY list count");
           poly.clear();
-          for (int j = 0; j < static_cast<int>(n); ++j)
-            poly.push_back(static_cast<int>(body.read(p.type)));
+          for (int j = 0; j < static_cast<int>(n); ++j) {
+            // A float list or a huge value must not reach the int conversion (undefined).
+            const double index = body.read(p.type);
+            if (!(index >= 0.0 && index <= 2147483647.0))
+              mesh_fail(file, "PLY vertex index out of range");
+            poly.push_back(static_cast<int>(index));
+          }
           if (is_face && static_cast<int>(k) == iface) {
             if (poly.size() < 3) mesh_fail(file, "PLY face with fewer than 3 vertices");
             add_polygon(m, poly);

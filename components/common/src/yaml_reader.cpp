@@ -298,7 +298,11 @@ std::vector<YamlReader> YamlReader::sequence(std::string_view key) {
 
 void YamlReader::finish() const {
   for (const auto& kv : node_) {
-    const std::string key = kv.first.as<std::string>();
+    if (!kv.first.IsScalar()) {  // `[a, b]: x` or `? {a: 1}`: YAML allows it, a config not
+      throw ConfigError(location(kv.first) + ": " + (path_.empty() ? "the file" : path_) +
+                        ": a key that is a list or a mapping (expected names as keys)");
+    }
+    const std::string key = kv.first.Scalar();
     if (!consumed_.contains(key)) {
       throw ConfigError(location(kv.first) + ": " + full_key(key) +
                         ": unknown key (expected one of the documented keys; see "

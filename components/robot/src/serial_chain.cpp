@@ -205,14 +205,31 @@ const char* type_name(int type) {
 SerialChain parse_urdf_chain(const std::string& urdf_xml, const std::string& source,
                              const std::string& camera_link) {
   const urdf::ModelInterfaceSharedPtr model = parse_with_urdfdom(urdf_xml, source);
+  // urdfdom links hold their children by shared_ptr: a joint loop (which it accepts) would keep
+  // the links alive forever. Cut every link's ties when done, whatever the outcome.
+  struct TieCutter {
+    const urdf::ModelInterfaceSharedPtr& model;
+    ~TieCutter() {
+      for (auto& [name, link] : model->links_) {
+        link->child_links.clear();
+        link->child_joints.clear();
+        link->parent_joint.reset();
+      }
+    }
+  } cut_ties{model};
   const urdf::LinkConstSharedPtr root = model->getRoot();
   if (!root) fail(source, "robot", "no root link");
   const urdf::LinkConstSharedPtr camera = model->getLink(camera_link);
   if (!camera) fail(source, "link " + in_quotes(camera_link), "not found");
 
   // The joints on the path root -> camera, and every joint's type.
+  // urdfdom accepts some joint loops (a link its own ancestor): walking up must end in as many
+  // steps as there are links.
   std::set<std::string> on_path;
+  std::size_t steps = 0;
   for (urdf::LinkConstSharedPtr l = camera; l && l->parent_joint; l = l->getParent()) {
+    if (++steps > model->links_.size())
+      fail(source, "link " + in_quotes(camera_link), "its joints form a loop: not a tree");
     on_path.insert(l->parent_joint->name);
   }
 
@@ -231,11 +248,14 @@ SerialChain parse_urdf_chain(const std::string& urdf_xml, const std::string& sou
     Isometry3 T_F_L;
   };
   std::vector<Visit> stack{{root, 0, Isometry3::Identity()}};
+  std::set<std::string> visited;
   bool camera_seen = false;
   while (!stack.empty()) {
     const Visit v = stack.back();
     stack.pop_back();
     const urdf::Link& link = *v.link;
+    if (!visited.insert(link.name).second)
+      fail(source, "link " + in_quotes(link.name), "reached twice: the joints form a loop");
     add_link(link, v.T_F_L, source, bodies[static_cast<std::size_t>(v.body)]);
     if (link.name == camera_link) {
       camera_seen = true;

@@ -1,5 +1,7 @@
 #include "vantage/robot_io/ros2_messages.hpp"
 
+#include "vantage/common/input_error.hpp"
+
 #include <algorithm>
 #include <bit>
 #include <cmath>
@@ -30,11 +32,12 @@ std::string_view view(const char* s) {
   return s != nullptr ? std::string_view(s) : std::string_view();
 }
 
+// A rejection's message: one line whatever the message held (its strings come off the wire).
 template <class... Parts>
 std::string line(const Parts&... parts) {
   std::ostringstream out;
   (out << ... << parts);
-  return out.str();
+  return one_line(out.str());
 }
 
 bool close_relative(double a, double b) {

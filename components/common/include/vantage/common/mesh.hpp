@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "vantage/common/geometry.hpp"
+#include "vantage/common/input_error.hpp"
 
 namespace vantage {
 
@@ -33,9 +34,9 @@ struct TriangleMesh {
 };
 
 // Thrown by the mesh loaders; the message names the file and what is wrong with it.
-class MeshError : public std::runtime_error {
+class MeshError : public InputError {
  public:
-  using std::runtime_error::runtime_error;
+  using InputError::InputError;
 };
 
 // Primitive tessellations in their own frame (metres). Closed, outward-facing.

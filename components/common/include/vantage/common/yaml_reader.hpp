@@ -19,12 +19,13 @@
 #include <vector>
 
 #include "vantage/common/geometry.hpp"
+#include "vantage/common/input_error.hpp"
 
 namespace vantage {
 
-class ConfigError : public std::runtime_error {
+class ConfigError : public InputError {
  public:
-  using std::runtime_error::runtime_error;
+  using InputError::InputError;
 };
 
 // Inclusive numeric range for validated reads.

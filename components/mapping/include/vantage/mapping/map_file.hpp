@@ -18,14 +18,15 @@
 #include <filesystem>
 #include <stdexcept>
 
+#include "vantage/common/input_error.hpp"
 #include "vantage/mapping/map_config.hpp"
 #include "vantage/mapping/map_snapshot.hpp"
 
 namespace vantage::mapping {
 
-class MapFileError : public std::runtime_error {
+class MapFileError : public InputError {
  public:
-  using std::runtime_error::runtime_error;
+  using InputError::InputError;
 };
 
 inline constexpr std::uint32_t kMapFileVersion = 1;

@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "vantage/common/geometry.hpp"
+#include "vantage/common/input_error.hpp"
 
 namespace vantage::robot {
 
@@ -73,9 +74,9 @@ struct SerialChain {
 };
 
 // Bad robot description; the message is one line "<file>: <element>: <what is wrong>".
-class RobotDescriptionError : public std::runtime_error {
+class RobotDescriptionError : public InputError {
  public:
-  using std::runtime_error::runtime_error;
+  using InputError::InputError;
 };
 
 // Reads a URDF (urdfdom) and extracts the chain from its root link to `camera_link`. Throws
