@@ -17,6 +17,7 @@ PACKAGES := cmake ninja-build g++ pkg-config libeigen3-dev libsimbody-dev libemb
 # The fuzz build (make fuzz): clang with libFuzzer and the sanitizer runtimes.
 FUZZ_PACKAGES := clang libclang-rt-14-dev
 FUZZ_SECONDS ?= 60
+FUZZ_SEED ?=
 
 RUN_CONFIG ?= config/simenv1_free_flyer.yaml
 export CYCLONEDDS_URI ?= file://$(CURDIR)/config/dds/loopback.xml
@@ -84,11 +85,11 @@ asan-ci: fuzz-deps
 	cmake --build --preset asan -j $(JOBS)
 	ctest --preset asan -E '$(ASAN_LONG_TESTS)'
 
-# Every libFuzzer target for FUZZ_SECONDS each (CI: FUZZ_SECONDS=30). docs/fuzzing.md.
+# Every libFuzzer target for FUZZ_SECONDS each (CI: 15 s, FUZZ_SEED=1). docs/fuzzing.md.
 fuzz: fuzz-deps
 	cmake --preset asan
 	cmake --build --preset fuzz -j $(JOBS)
-	tests/fuzz/run_fuzzers.sh build/asan $(FUZZ_SECONDS)
+	FUZZ_SEED=$(FUZZ_SEED) tests/fuzz/run_fuzzers.sh build/asan $(FUZZ_SECONDS)
 
 format:
 	@git ls-files '*.cpp' '*.hpp' '*.h' | xargs clang-format -i

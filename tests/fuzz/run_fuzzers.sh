@@ -5,6 +5,7 @@
 # (tests/fuzz/regressions/<name>) and keeps what it finds under BUILD_DIR/fuzz-corpus/<name>; a
 # crash, leak, hang (10 s) or out-of-memory input is saved under BUILD_DIR/fuzz-artifacts/<name>/.
 # Prints executions and executions per second per target; exits 1 if any target found something.
+# FUZZ_SEED=N fixes libFuzzer's seed (CI: the same mutations each run, so a failure is the code's).
 set -uo pipefail
 build=$1
 seconds=$2
@@ -24,8 +25,10 @@ for bin in "$build"/bin/fuzz_*; do
   log="$build/fuzz-artifacts/$name/log.txt"
   dirs=("$build/fuzz-corpus/$name" "$src/corpus/$name")
   [[ -d $src/regressions/$name ]] && dirs+=("$src/regressions/$name")
-  timeout $((seconds + 120)) "$bin" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 \
-    -print_final_stats=1 -artifact_prefix="$build/fuzz-artifacts/$name/" "${dirs[@]}" \
+  seed=()
+  [[ -n ${FUZZ_SEED:-} ]] && seed=(-seed="$FUZZ_SEED")
+  timeout $((seconds + 120)) "$bin" "${seed[@]}" -max_total_time="$seconds" -timeout=10 \
+    -rss_limit_mb=2048 -print_final_stats=1 -artifact_prefix="$build/fuzz-artifacts/$name/" "${dirs[@]}" \
     >"$log" 2>&1
   rc=$?
   runs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$log" | tail -1)
