@@ -41,16 +41,25 @@ function(vantage_add_library name)
           OPTIONAL)
 endfunction()
 
-# vantage_add_test(<name> SOURCES ... DEPS ... [LABELS ...])
+# vantage_add_test(<name> SOURCES ... DEPS ... [LABELS ...] [PROPERTIES <name> <value> ...])
 # One executable per unit test file; tests are discovered so each TEST() is a CTest test.
 function(vantage_add_test name)
-  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS;LABELS" ${ARGN})
+  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS;LABELS;PROPERTIES" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE ${ARG_DEPS} GTest::gtest GTest::gmock GTest::gtest_main)
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests/testing)
   target_compile_options(${name} PRIVATE ${VANTAGE_WARNINGS})
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "${ARG_LABELS}"
-                       WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  # An empty LABELS value would shift the name/value pairs after it.
+  set(properties ${ARG_PROPERTIES})
+  if(ARG_LABELS)
+    list(PREPEND properties LABELS "${ARG_LABELS}")
+  endif()
+  if(properties)
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES ${properties}
+                         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  else()
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  endif()
 endfunction()
 
 # vantage_add_executable(<name> SOURCES ... DEPS ...)

@@ -1,6 +1,9 @@
 vantage_add_test(run_config_test SOURCES run_config_test.cpp DEPS vantage::controller)
-vantage_add_test(closed_loop_test SOURCES closed_loop_test.cpp DEPS vantage::controller)
-set_tests_properties(${closed_loop_test_TESTS} PROPERTIES TIMEOUT 900)
+# One closed loop at a time (the other core runs the rest of the suite): two threaded loops side
+# by side on 2 cores starve each other's real-time steps (an object loop next to the arm's found
+# a spurious object in a clean-clone run at 39e165c).
+vantage_add_test(closed_loop_test SOURCES closed_loop_test.cpp DEPS vantage::controller
+                 PROPERTIES RESOURCE_LOCK closed_loop TIMEOUT 900)
 vantage_add_test(experiment_suite_test SOURCES experiment_suite_test.cpp DEPS vantage::controller)
 vantage_add_test(experiment_report_test SOURCES experiment_report_test.cpp
                  DEPS vantage::controller)
