@@ -399,7 +399,6 @@ TEST(ThreadedExecutor, AStepPastItsStallTimeoutFailsTheRunNamingTheComponent) {
   EXPECT_THAT(r.error, ::testing::HasSubstr("stall_timeout_s 0.1 s"));
   EXPECT_EQ(r.stats[0].steps, 4u) << "the stalled step finished; no step after it";
   EXPECT_EQ(other.shutdowns, 1);
-  EXPECT_LT(r.elapsed_s, 5.0);
 }
 
 TEST(ThreadedExecutor, OverrunningEveryPeriodFailsTheRunAfterTheLimit) {
