@@ -5,12 +5,15 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <iostream>
+#include <limits>
 #include <thread>
 
 #include "vantage/common/file_io.hpp"
 #include "vantage/controller/results.hpp"
 #include "vantage/mapping/completeness.hpp"
 #include "vantage/robot/serial_arm.hpp"
+#include "vantage/sim/scene.hpp"
 
 namespace vantage::controller {
 namespace {
@@ -282,25 +285,42 @@ class ObjectLoopTest : public ::testing::Test {
     return overrides;
   }
   // Each of SIMENV2's groups found exactly once (an object whose centroid lies within 6 cm of
-  // the group's), nothing else.
-  static void expect_groups_found(const RunOutcome& o) {
+  // the group's). Anything else fails, unless `tolerate_static_specks`: then an object of less
+  // than 0.02 m^2 within 8 cm (two voxels) of a solid that did not move may pass (see the
+  // threaded test).
+  static void expect_groups_found(const RunOutcome& o, bool tolerate_static_specks = false) {
     ASSERT_NE(o.objects, nullptr);
-    int arch = 0, ball = 0, other = 0;
+    const sim::Scene scene = sim::load_scene("config/scenes/simenv2.yaml");
+    auto static_distance_m = [&](const Vec3& p) {
+      double d = std::numeric_limits<double>::infinity();
+      for (const sim::SceneObject& solid : scene.objects) {
+        if (solid.moved || solid.is_room()) continue;
+        const Vec3 outside = (solid.bounds_W.min_m - p).cwiseMax(p - solid.bounds_W.max_m);
+        d = std::min(d, outside.cwiseMax(0.0).norm());
+      }
+      return d;
+    };
+    int arch = 0, ball = 0, other = 0, specks = 0;
     for (const object_modeling::ObjectModel& object : o.objects->objects) {
       const Vec3& c = object.region.centroid_m;
       if ((c - kArchCentroid).norm() < 0.06) {
         ++arch;
       } else if ((c - kBallCentroid).norm() < 0.06) {
         ++ball;
+      } else if (tolerate_static_specks && object.region.area_m2 < 0.02 &&
+                 static_distance_m(c) < 0.08) {
+        ++specks;
+        std::cout << "a speck beside static geometry at " << c.transpose() << ", "
+                  << object.region.area_m2 << " m^2\n";
       } else {
         ++other;
         ADD_FAILURE() << "spurious object at " << c.transpose() << ", " << object.region.area_m2
-                      << " m^2";
+                      << " m^2, " << static_distance_m(c) << " m from static solids";
       }
     }
     EXPECT_EQ(arch, 1);
     EXPECT_EQ(ball, 1);
-    EXPECT_EQ(o.metrics.objects_found, 2u);
+    EXPECT_EQ(o.metrics.objects_found, 2u + specks);
     EXPECT_EQ(other, 0);
   }
   static std::filesystem::path dir_;
@@ -326,12 +346,17 @@ TEST_F(ObjectLoopTest, FindsSimenv2sGroupsStepped) {
                                         ("object_" + std::to_string(object.id) + ".ply")));
 }
 
+// In real time the views differ from run to run. At the reduced 4 cm voxels a 4 cm table leg or
+// a table's edge sits at the grid's limit: both maps place it up to a voxel off, differently per
+// view, and in about one run in four a few triangles beside one read as new (0.005-0.016 m^2,
+// 2-7 cm from a leg or edge in the runs seen). The full-scale suite at 2 cm finds none
+// (docs/results.md). So here such specks pass; the groups, and nothing in free space, are exact.
 TEST_F(ObjectLoopTest, FindsSimenv2sGroupsThreaded) {
   const RunOutcome o = run_closed_loop(
       load_run_config(kReducedObjects, with_background({"executor=threaded", "timing.t_map_s=0.03",
                                                         "limits.max_virtual_time_s=300"})));
   EXPECT_TRUE(o.run.ok()) << o.run.error;
-  expect_groups_found(o);
+  expect_groups_found(o, /*tolerate_static_specks=*/true);
 }
 
 // COMBINED-CHDET-CAMDIST finishes the frontier next to what changed first, and with

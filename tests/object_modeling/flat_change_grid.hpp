@@ -9,6 +9,7 @@
 
 #include "vantage/common/geometry.hpp"
 #include "vantage/mapping/mesh.hpp"
+#include "vantage/mapping/tsdf_map.hpp"
 #include "vantage/object_modeling/change_grid.hpp"
 
 namespace vantage::object_modeling::testing {
@@ -66,6 +67,21 @@ inline ChangeGridSnapshot grid_with(const std::vector<Aabb>& changed, double siz
         layer->put(std::move(block));
       }
   return ChangeGridSnapshot(c, std::move(layer), 1);
+}
+
+// A background map (1 cm voxels) that saw free space over `free` and nothing elsewhere: the
+// flat mesh's plane was empty there.
+inline mapping::MapSnapshot background_free_over(const std::vector<Aabb>& free, double size_m) {
+  mapping::MapConfig c;
+  c.voxel_size_m = 0.01;
+  c.truncation_voxels = 3;
+  c.bounds_m = {Vec3(-0.1, -0.1, -0.1), Vec3(size_m + 0.1, size_m + 0.1, 0.1)};
+  c.threads = 1;
+  mapping::TsdfMap map(c);
+  mapping::FreeRegion region;
+  region.boxes = free;
+  map.carve_free(region);
+  return map.snapshot();
 }
 
 inline Aabb rect(double x0, double y0, double x1, double y1) {

@@ -15,11 +15,19 @@ using testing::flat_mesh;
 using testing::grid_with;
 using testing::rect;
 
+// The flat tests' background: the 40 cm plane was seen empty.
+const mapping::MapSnapshot& empty_background() {
+  static const mapping::MapSnapshot map =
+      testing::background_free_over({rect(-0.1, -0.1, 0.5, 0.5)}, 0.4);
+  return map;
+}
+
 TEST(ObjectSegmenter, SeparatePatchesAreSeparateObjectsWithTheirOwnMeshes) {
   const mapping::LabeledMesh mesh = flat_mesh(40, 0.01);  // 40 x 40 cm
   ObjectSegmenter segmenter({});
   const Segmentation s = segmenter.segment(
-      mesh, grid_with({rect(0.02, 0.02, 0.12, 0.12), rect(0.25, 0.25, 0.35, 0.30)}, 0.4));
+      mesh, grid_with({rect(0.02, 0.02, 0.12, 0.12), rect(0.25, 0.25, 0.35, 0.30)}, 0.4),
+      empty_background());
   ASSERT_EQ(s.objects.size(), 2u);
   EXPECT_EQ(s.objects[0].id, 1u);
   EXPECT_EQ(s.objects[1].id, 2u);
@@ -41,7 +49,8 @@ TEST(ObjectSegmenter, SeparatePatchesAreSeparateObjectsWithTheirOwnMeshes) {
 TEST(ObjectSegmenter, SmallRegionsAreNoise) {
   const mapping::LabeledMesh mesh = flat_mesh(40, 0.01);
   ObjectSegmenter segmenter({});
-  const Segmentation s = segmenter.segment(mesh, grid_with({rect(0.1, 0.1, 0.115, 0.115)}, 0.4));
+  const Segmentation s =
+      segmenter.segment(mesh, grid_with({rect(0.1, 0.1, 0.115, 0.115)}, 0.4), empty_background());
   EXPECT_GT(s.likely_changed_triangles, 0u);
   EXPECT_TRUE(s.objects.empty());
 }
@@ -55,31 +64,36 @@ TEST(ObjectSegmenter, IdsStayWhileObjectsGrowMergeAndSplit) {
     return out;
   };
   // Two objects; the second grows: the ids stay.
-  EXPECT_EQ(
-      ids(segmenter.segment(
-          mesh, grid_with({rect(0.02, 0.02, 0.10, 0.10), rect(0.25, 0.02, 0.30, 0.10)}, 0.4))),
-      (std::vector<std::uint32_t>{1, 2}));
-  EXPECT_EQ(
-      ids(segmenter.segment(
-          mesh, grid_with({rect(0.02, 0.02, 0.10, 0.10), rect(0.22, 0.02, 0.36, 0.14)}, 0.4))),
-      (std::vector<std::uint32_t>{1, 2}));
+  EXPECT_EQ(ids(segmenter.segment(
+                mesh, grid_with({rect(0.02, 0.02, 0.10, 0.10), rect(0.25, 0.02, 0.30, 0.10)}, 0.4),
+                empty_background())),
+            (std::vector<std::uint32_t>{1, 2}));
+  EXPECT_EQ(ids(segmenter.segment(
+                mesh, grid_with({rect(0.02, 0.02, 0.10, 0.10), rect(0.22, 0.02, 0.36, 0.14)}, 0.4),
+                empty_background())),
+            (std::vector<std::uint32_t>{1, 2}));
   // A bridge joins them: one object, with the id of the one it overlaps most (the larger, 2).
   const Segmentation merged =
-      segmenter.segment(mesh, grid_with({rect(0.02, 0.02, 0.10, 0.10), rect(0.22, 0.02, 0.36, 0.14),
-                                         rect(0.10, 0.04, 0.22, 0.06)},
-                                        0.4));
+      segmenter.segment(mesh,
+                        grid_with({rect(0.02, 0.02, 0.10, 0.10), rect(0.22, 0.02, 0.36, 0.14),
+                                   rect(0.10, 0.04, 0.22, 0.06)},
+                                  0.4),
+                        empty_background());
   EXPECT_EQ(ids(merged), (std::vector<std::uint32_t>{2}));
   // The bridge goes: the larger part keeps 2, the other is new (3); 1 is never reused.
   const Segmentation split = segmenter.segment(
-      mesh, grid_with({rect(0.02, 0.02, 0.10, 0.10), rect(0.22, 0.02, 0.36, 0.14)}, 0.4));
+      mesh, grid_with({rect(0.02, 0.02, 0.10, 0.10), rect(0.22, 0.02, 0.36, 0.14)}, 0.4),
+      empty_background());
   ASSERT_EQ(split.objects.size(), 2u);
   EXPECT_EQ(ids(split), (std::vector<std::uint32_t>{2, 3}));
   EXPECT_NEAR(split.objects[0].region.centroid_m.x(), 0.29, 0.01);  // id 2: the larger part
   // A new object far from the others gets a new id.
-  const Segmentation more =
-      segmenter.segment(mesh, grid_with({rect(0.02, 0.02, 0.10, 0.10), rect(0.22, 0.02, 0.36, 0.14),
-                                         rect(0.1, 0.28, 0.2, 0.38)},
-                                        0.4));
+  const Segmentation more = segmenter.segment(
+      mesh,
+      grid_with(
+          {rect(0.02, 0.02, 0.10, 0.10), rect(0.22, 0.02, 0.36, 0.14), rect(0.1, 0.28, 0.2, 0.38)},
+          0.4),
+      empty_background());
   EXPECT_EQ(ids(more), (std::vector<std::uint32_t>{2, 3, 4}));
 }
 
@@ -91,7 +105,8 @@ TEST(ObjectSegmenter, FrontierBorderingAnObjectMakesItIncomplete) {
         mesh.info[t].centroid_m.y() < 0.2f)
       mesh.info[t].label = mapping::TriangleLabel::kFrontier;
   ObjectSegmenter segmenter({});
-  const Segmentation s = segmenter.segment(mesh, grid_with({rect(0.02, 0.02, 0.105, 0.12)}, 0.4));
+  const Segmentation s =
+      segmenter.segment(mesh, grid_with({rect(0.02, 0.02, 0.105, 0.12)}, 0.4), empty_background());
   ASSERT_EQ(s.objects.size(), 1u);
   EXPECT_GT(s.objects[0].frontier_triangles, 10u);
   EXPECT_FALSE(s.objects[0].complete());
@@ -108,6 +123,39 @@ std::string describe(const Segmentation& s) {
   std::vector<MeshRegion> regions;
   for (const ObjectModel& o : s.objects) regions.push_back(o.region);
   return describe(regions);
+}
+
+// Change evidence where the background saw no free space is no object: the background surface
+// itself (its silhouette placed a voxel off), or where the background never looked.
+TEST(ObjectSegmenter, OnlyWhatStandsInTheBackgroundsFreeSpaceIsAnObject) {
+  const mapping::LabeledMesh mesh = flat_mesh(40, 0.01);
+  ObjectSegmenter segmenter({});
+  // The background saw the plane empty only where x < 0.2.
+  const mapping::MapSnapshot background =
+      testing::background_free_over({rect(-0.1, -0.1, 0.2, 0.5)}, 0.4);
+  const Segmentation s = segmenter.segment(
+      mesh, grid_with({rect(0.02, 0.02, 0.12, 0.12), rect(0.25, 0.25, 0.35, 0.35)}, 0.4),
+      background);
+  ASSERT_EQ(s.objects.size(), 1u) << describe(s);
+  EXPECT_NEAR(s.objects[0].region.centroid_m.x(), 0.07, 0.01);
+  for (std::size_t t = 0; t < mesh.size(); ++t) {
+    if (mesh.info[t].centroid_m.x() > 0.21f) {
+      EXPECT_EQ(s.likely_changed[t], 0) << t;
+    }
+  }
+  // With the clearance at the background's truncation (3 voxels), carved free space (signed
+  // distance = truncation) still counts; above it nothing would.
+  SegmentationConfig at_truncation;
+  at_truncation.min_background_clearance_voxels = 3.0;
+  EXPECT_EQ(ObjectSegmenter(at_truncation)
+                .segment(mesh, grid_with({rect(0.02, 0.02, 0.12, 0.12)}, 0.4), background)
+                .objects.size(),
+            1u);
+  SegmentationConfig beyond;
+  beyond.min_background_clearance_voxels = 3.5;
+  EXPECT_TRUE(ObjectSegmenter(beyond)
+                  .segment(mesh, grid_with({rect(0.02, 0.02, 0.12, 0.12)}, 0.4), background)
+                  .objects.empty());
 }
 
 // The real pipeline on the test room: the box added on the table is found once, where it is.
@@ -130,7 +178,7 @@ TEST(ObjectSegmenter, FindsTheAddedBoxInTheMappedRoom) {
   }
   const mapping::LabeledMesh mesh = mapping::mesh_whole_map(map.snapshot());
   ObjectSegmenter segmenter({});
-  const Segmentation s = segmenter.segment(mesh, grid.snapshot());
+  const Segmentation s = segmenter.segment(mesh, grid.snapshot(), background->map());
   ASSERT_EQ(s.objects.size(), 1u) << describe(s);
   const MeshRegion& r = s.objects[0].region;
   EXPECT_LT((r.centroid_m - (testing::kAddedBoxCenter + Vec3(0, 0, 0.02))).norm(), 0.05)
@@ -164,8 +212,8 @@ TEST(ObjectSegmenter, ARemovedBoxIsARemovedRegionNotAnObject) {
     grid.integrate(f, detector.detect(f));
   }
   ObjectSegmenter segmenter({});
-  const Segmentation s =
-      segmenter.segment(mapping::mesh_whole_map(map.snapshot()), grid.snapshot());
+  const Segmentation s = segmenter.segment(mapping::mesh_whole_map(map.snapshot()), grid.snapshot(),
+                                           background->map());
   EXPECT_TRUE(s.objects.empty()) << describe(s);
   const std::vector<MeshRegion> removed =
       segmenter.removed_regions(*background, grid.snapshot(), map.snapshot());
@@ -185,6 +233,9 @@ TEST(SegmentationConfig, RejectsOutOfRangeValues) {
   EXPECT_THROW(ObjectSegmenter{c}, std::invalid_argument);
   c = {};
   c.min_object_area_m2 = -1.0;
+  EXPECT_THROW(c.validate(), std::invalid_argument);
+  c = {};
+  c.min_background_clearance_voxels = 4.5;
   EXPECT_THROW(c.validate(), std::invalid_argument);
 }
 

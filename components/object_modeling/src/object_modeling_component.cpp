@@ -44,7 +44,7 @@ bool ObjectModelingComponent::step(runtime::Context& context) {
   const auto t2 = std::chrono::steady_clock::now();
   if (map_) {
     const mapping::LabeledMesh& mesh = mesher_.update(*map_);
-    Segmentation s = segmenter_.segment(mesh, snapshot->grid);
+    Segmentation s = segmenter_.segment(mesh, snapshot->grid, detector_.background().map());
     snapshot->objects = std::move(s.objects);
     triangle_object_ = std::move(s.triangle_object);
     snapshot->likely_changed_triangles = s.likely_changed_triangles;

@@ -15,6 +15,9 @@ void SegmentationConfig::validate() const {
     throw std::invalid_argument("likely_changed_probability: expected a probability in (0, 1)");
   if (!(min_object_area_m2 >= 0.0) || !std::isfinite(min_object_area_m2))
     throw std::invalid_argument("min_object_area_m2: expected a number >= 0 (m^2)");
+  if (!(min_background_clearance_voxels >= 0.0 && min_background_clearance_voxels <= 4.0))
+    throw std::invalid_argument(
+        "min_background_clearance_voxels: expected a number in [0, 4] (voxels)");
 }
 
 namespace {
@@ -166,10 +169,18 @@ ObjectSegmenter::ObjectSegmenter(SegmentationConfig config) : config_(config) {
 }
 
 Segmentation ObjectSegmenter::segment(const mapping::LabeledMesh& mesh,
-                                      const ChangeGridSnapshot& grid) {
+                                      const ChangeGridSnapshot& grid,
+                                      const mapping::MapSnapshot& background_map) {
   Segmentation out;
   out.likely_changed =
       likely_changed_triangles(mesh, grid, config_.likely_changed_probability, /*added=*/true);
+  const double clearance_m =
+      config_.min_background_clearance_voxels * background_map.voxel_size_m();
+  for (std::size_t t = 0; t < out.likely_changed.size(); ++t) {
+    if (!out.likely_changed[t]) continue;
+    const auto sdf = background_map.sdf_at(mesh.info[t].centroid_m.cast<double>());
+    out.likely_changed[t] = sdf && *sdf >= clearance_m;
+  }
   out.likely_changed_triangles =
       static_cast<std::size_t>(std::count(out.likely_changed.begin(), out.likely_changed.end(), 1));
   std::vector<MeshRegion> regions =

@@ -3,7 +3,11 @@
 // regions.
 //
 // - A surface triangle of the map mesh is likely changed when the change grid's p_added at its
-//   centroid exceeds likely_changed_probability (paper: 0.6). Frontier triangles never are.
+//   centroid exceeds likely_changed_probability (paper: 0.6), and the background map saw free
+//   space there, at least min_background_clearance_voxels in front of its own surface (the signed
+//   distance at the centroid). Frontier triangles never are. Per-pixel evidence alone is fooled
+//   at the background's silhouettes: a table's edge or a leg that the background map placed half
+//   a voxel off reads as something new standing half a voxel in front of it.
 // - Objects are the connected regions (triangles sharing a vertex) of likely-changed triangles
 //   with at least min_object_area_m2 of surface; smaller ones are left as noise. Objects in
 //   contact form one region (change detection alone cannot split them).
@@ -40,6 +44,9 @@ namespace vantage::object_modeling {
 struct SegmentationConfig {
   double likely_changed_probability = 0.6;
   double min_object_area_m2 = 0.002;  // 20 cm^2 of surface
+  // How far in front of the background's surface (background voxels, by its signed distance) a
+  // likely-changed triangle's centroid must lie.
+  double min_background_clearance_voxels = 1.0;
   // Throws std::invalid_argument naming the field when a value is out of range.
   void validate() const;
 };
@@ -88,8 +95,10 @@ class ObjectSegmenter {
   // Throws std::invalid_argument for a bad config.
   explicit ObjectSegmenter(SegmentationConfig config);
 
-  // Segments the current map mesh with the current change grid (see the file comment).
-  Segmentation segment(const mapping::LabeledMesh& mesh, const ChangeGridSnapshot& grid);
+  // Segments the current map mesh with the current change grid against the background map (see
+  // the file comment).
+  Segmentation segment(const mapping::LabeledMesh& mesh, const ChangeGridSnapshot& grid,
+                       const mapping::MapSnapshot& background_map);
 
   // The removed regions of the background mesh, given the current map.
   std::vector<MeshRegion> removed_regions(const BackgroundModel& background,
