@@ -48,21 +48,30 @@ double seconds(Clock::time_point t) {
   return std::chrono::duration<double>(t.time_since_epoch()).count();
 }
 
-struct Probe final : runtime::Component {
+// What the probe saw: owned by main, since the graph (and the probe in it) goes with the
+// executor when run_controller returns.
+struct ProbeLog {
   struct Seen {
     double stamp_s;
     std::uint64_t count;
     double wall_s;
   };
+  std::vector<Seen> frames, snapshots, plans;
+};
+
+// Notes when each frame, map snapshot and plan reached it (wall clock). Its thread only writes
+// the log; main reads it after the run.
+struct Probe final : runtime::Component {
+  explicit Probe(ProbeLog& log) : log_(log) {}
   bool step(runtime::Context&) override {
     bool work = false;
     DepthFramePtr f;
     while (frames.try_pop(f)) {
-      frames_seen.push_back({f->stamp_s, f->sequence, seconds(Clock::now())});
+      log_.frames.push_back({f->stamp_s, f->sequence, seconds(Clock::now())});
       work = true;
     }
     if (auto v = map.read(); v.value != nullptr && v.is_new && *v.value) {
-      snapshots.push_back(
+      log_.snapshots.push_back(
           {(*v.value)->stamp_s(), (*v.value)->integration_count(), seconds(Clock::now())});
       work = true;
     }
@@ -70,7 +79,7 @@ struct Probe final : runtime::Component {
       const auto s = v.value->status;
       if (s == view_selection::UpdateStatus::kSelected ||
           s == view_selection::UpdateStatus::kContinued)
-        plans.push_back({v.value->stamp_s, v.value->map_integrations, seconds(Clock::now())});
+        log_.plans.push_back({v.value->stamp_s, v.value->map_integrations, seconds(Clock::now())});
       work = true;
     }
     return work;
@@ -80,7 +89,9 @@ struct Probe final : runtime::Component {
       add_latest_input<view_selection::SnapshotPtr>("map");
   runtime::InputPort<view_selection::ViewSelectionReport>& report =
       add_latest_input<view_selection::ViewSelectionReport>("report");
-  std::vector<Seen> frames_seen, snapshots, plans;
+
+ private:
+  ProbeLog& log_;
 };
 
 struct Ticker final : runtime::Component {
@@ -147,9 +158,9 @@ int main(int argc, char** argv) {
       overrides.push_back(s);
   }
   const controller::RunConfig config = controller::load_run_config(config_file, overrides);
-  Probe* probe = nullptr;
+  ProbeLog probe;
   auto extend = [&](runtime::GraphBuilder& b) {
-    probe = &b.add<Probe>("probe", {});
+    b.add<Probe>("probe", {}, probe);
     b.add<Ticker>("ticker", runtime::ScheduleConfig{.period_s = 0.001,
                                                     .fifo_priority = realtime ? 90 : 0,
                                                     .cpu = realtime ? 1 : -1});
@@ -169,26 +180,26 @@ int main(int argc, char** argv) {
 
   // Latencies, from the probe's notes.
   std::vector<double> frame_to_snapshot, snapshot_to_plan, sensor_to_command;
-  const auto& frames = probe->frames_seen;
-  const auto& snaps = probe->snapshots;
-  const auto& plans = probe->plans;
-  for (const Probe::Seen& f : frames) {
-    auto s = std::find_if(snaps.begin(), snaps.end(), [&](const Probe::Seen& x) {
+  const auto& frames = probe.frames;
+  const auto& snaps = probe.snapshots;
+  const auto& plans = probe.plans;
+  for (const ProbeLog::Seen& f : frames) {
+    auto s = std::find_if(snaps.begin(), snaps.end(), [&](const ProbeLog::Seen& x) {
       return x.stamp_s >= f.stamp_s && x.wall_s >= f.wall_s;
     });
     if (s == snaps.end()) continue;
     frame_to_snapshot.push_back(s->wall_s - f.wall_s);
-    auto p = std::find_if(plans.begin(), plans.end(), [&](const Probe::Seen& x) {
+    auto p = std::find_if(plans.begin(), plans.end(), [&](const ProbeLog::Seen& x) {
       return x.count >= s->count && x.wall_s >= s->wall_s;
     });
     if (p != plans.end()) sensor_to_command.push_back(p->wall_s - f.wall_s);
   }
   std::uint64_t last_count = 0;
-  for (const Probe::Seen& p : plans) {
+  for (const ProbeLog::Seen& p : plans) {
     if (p.count == last_count) continue;  // a plan on a snapshot already planned on
     last_count = p.count;
     auto s = std::find_if(snaps.begin(), snaps.end(),
-                          [&](const Probe::Seen& x) { return x.count == p.count; });
+                          [&](const ProbeLog::Seen& x) { return x.count == p.count; });
     if (s != snaps.end() && p.wall_s >= s->wall_s) snapshot_to_plan.push_back(p.wall_s - s->wall_s);
   }
   const runtime::ComponentStats* exec = nullptr;
