@@ -1,8 +1,11 @@
 // Writes the binary seed inputs of the fuzz targets (the text ones are copies of shipped files):
 // DDS payloads filled by the writers vantage_controller and sim_robot use, serialized as Cyclone
-// does, and a small map file.
+// does, and a small map file (as a file, and as the map_file target's fields).
 //   fuzz_make_seeds CORPUS_DIR
+#include <zlib.h>
+
 #include <algorithm>
+#include <cstring>
 #include <filesystem>
 #include <iostream>
 
@@ -113,6 +116,36 @@ int main(int argc, char** argv) {
   }
   std::filesystem::create_directories(corpus / "map_file");
   mapping::write_map_file(corpus / "map_file" / "corner.vmap", map.snapshot());
+  // The same map as fuzz_map_file's fields (its header after the magic, less the payload size;
+  // the uncompressed payload), for the input kind whose checksums the target computes.
+  const std::string file = read_file(corpus / "map_file" / "corner.vmap");
+  auto u32_at = [&](std::size_t at) {
+    std::uint32_t v;
+    std::memcpy(&v, file.data() + at, sizeof v);
+    return v;
+  };
+  auto u64_at = [&](std::size_t at) {
+    std::uint64_t v;
+    std::memcpy(&v, file.data() + at, sizeof v);
+    return v;
+  };
+  // magic, version, 4 doubles, 2 vec3, flags; the carve counts and shapes; count, stamp, blocks.
+  std::size_t at = 8 + 4 + 32 + 48 + 4;
+  const std::uint32_t boxes = u32_at(at), spheres = u32_at(at + 4);
+  at += 8 + 48 * boxes + 32 * spheres + 8 + 8;
+  const std::uint64_t blocks = u64_at(at);
+  const std::uint64_t packed_size = u64_at(at + 8);
+  const std::size_t header_end = at + 8;  // where the payload size starts
+  uLongf raw_size = static_cast<uLongf>(blocks * (12 + 512 * 12));
+  Bytes raw(raw_size);
+  if (uncompress(raw.data(), &raw_size,
+                 reinterpret_cast<const Bytef*>(file.data() + header_end + 8 + 4),
+                 static_cast<uLong>(packed_size)) != Z_OK) {
+    std::cerr << "fuzz_make_seeds: the seed map does not decompress\n";
+    return 1;
+  }
+  write_seed(corpus / "map_file", "corner_fields",
+             fuzz::join_parts({Bytes(file.begin() + 8, file.begin() + header_end), raw}));
   std::cout << "seeds written under " << corpus.string() << "\n";
   return 0;
 }
