@@ -271,6 +271,26 @@ TEST_F(ControllerTest, TheSimRobotStopsWithinItsCommandTimeoutWhenTheControllerD
   ASSERT_TRUE(sim.wait(10.0).has_value());
 }
 
+// A fault inside the controller: mapping's steps take longer than its stall timeout (a 0.1 ms
+// one), so the first frame ends the run as failed. The controller names the component in
+// metrics.json and exits 1, and what it writes at the end is complete.
+TEST_F(ControllerTest, AStalledComponentEndsTheRunNamingIt) {
+  ChildProcess sim, controller;
+  ASSERT_TRUE(start_sim_robot(sim, "sim_robot", kFaultSpeed));
+  ASSERT_TRUE(
+      start_controller(controller, {"--set", "realtime.threads.mapping.stall_timeout_s=0.0001"}));
+  const std::optional<int> code = controller.wait(60.0);
+  sim.signal(SIGINT);
+  ASSERT_TRUE(code.has_value()) << "the controller did not stop: " << controller.log();
+  EXPECT_EQ(*code, 1) << controller.log();
+  const YAML::Node m = metrics();
+  const std::string why = m["terminated_because"].as<std::string>();
+  EXPECT_EQ(why.rfind("failed: component 'mapping' failed in step(): stalled", 0), 0u) << why;
+  EXPECT_NE(controller.log().find("stalled"), std::string::npos) << controller.log();
+  EXPECT_NO_THROW(mapping::read_map_file(dir_ / "results/map.vmap"));
+  ASSERT_TRUE(sim.wait(10.0).has_value());
+}
+
 TEST_F(ControllerTest, ConfigsItCannotRunAreOneLineErrors) {
   const std::string no_bounds =
       std::string(VANTAGE_SOURCE_DIR) + "/tests/controller/data/reduced_simenv1.yaml";
