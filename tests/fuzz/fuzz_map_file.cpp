@@ -19,7 +19,8 @@ namespace {
 
 constexpr char kMagic[] = {'V', 'N', 'T', 'G', 'M', 'A', 'P', '\n'};
 
-void append_u32(std::string& out, std::uint32_t v) {
+template <class T>
+void append(std::string& out, T v) {
   char b[sizeof v];
   std::memcpy(b, &v, sizeof v);  // little-endian hosts only, as the format
   out.append(b, sizeof v);
@@ -45,13 +46,10 @@ std::string file_of_fields(const std::uint8_t* data, std::size_t size) {
   packed.resize(packed_size);
   std::string file(kMagic, sizeof kMagic);
   file.append(header.begin(), header.end());
-  const std::uint64_t n = packed.size();
-  char b[sizeof n];
-  std::memcpy(b, &n, sizeof n);
-  file.append(b, sizeof n);
-  append_u32(file, crc_of(file));
+  append(file, static_cast<std::uint64_t>(packed.size()));
+  append(file, crc_of(file));
   file += packed;
-  append_u32(file, crc_of(raw));
+  append(file, crc_of(raw));
   return file;
 }
 

@@ -119,22 +119,16 @@ int main(int argc, char** argv) {
   // The same map as fuzz_map_file's fields (its header after the magic, less the payload size;
   // the uncompressed payload), for the input kind whose checksums the target computes.
   const std::string file = read_file(corpus / "map_file" / "corner.vmap");
-  auto u32_at = [&](std::size_t at) {
-    std::uint32_t v;
-    std::memcpy(&v, file.data() + at, sizeof v);
-    return v;
-  };
-  auto u64_at = [&](std::size_t at) {
-    std::uint64_t v;
+  auto field_at = [&]<class T>(std::size_t at, T v = {}) {
     std::memcpy(&v, file.data() + at, sizeof v);
     return v;
   };
   // magic, version, 4 doubles, 2 vec3, flags; the carve counts and shapes; count, stamp, blocks.
   std::size_t at = 8 + 4 + 32 + 48 + 4;
-  const std::uint32_t boxes = u32_at(at), spheres = u32_at(at + 4);
+  const auto boxes = field_at(at, std::uint32_t{}), spheres = field_at(at + 4, std::uint32_t{});
   at += 8 + 48 * boxes + 32 * spheres + 8 + 8;
-  const std::uint64_t blocks = u64_at(at);
-  const std::uint64_t packed_size = u64_at(at + 8);
+  const auto blocks = field_at(at, std::uint64_t{});
+  const auto packed_size = field_at(at + 8, std::uint64_t{});
   const std::size_t header_end = at + 8;  // where the payload size starts
   uLongf raw_size = static_cast<uLongf>(blocks * (12 + 512 * 12));
   Bytes raw(raw_size);

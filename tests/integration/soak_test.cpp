@@ -73,8 +73,6 @@ TEST(SoakTest, BackToBackClosedLoopsLeakNothing) {
     ASSERT_GE(o.metrics.iterations, 60u) << "run " << i;
     if (is_stepped) {
       ASSERT_EQ(o.metrics.iterations, 60u) << "run " << i;
-    }
-    if (is_stepped) {
       const std::string results = deterministic_results(o);
       if (first_stepped.empty()) {
         first_stepped = results;
