@@ -138,13 +138,13 @@ void ThreadedExecutor::worker_main(Worker& w) {
   std::uint64_t activation = 0;  // index k of the next periodic activation
   WakeSignal& wake = w.component.wake_signal();
   const ExternalClock* clock = config_.clock.get();
-  double clock_start_s = 0.0;  // the external clock's time at the first periodic step
+  double clock_start_s = 0.0;  // the external clock's first time (activation 0)
 
   while (!stopping_.load(std::memory_order_acquire)) {
     if (periodic && clock != nullptr) {
       if (activation == 0) {
         if (!clock->wait_until(-std::numeric_limits<double>::infinity(), stopping_)) break;
-        clock_start_s = clock->now_s();
+        clock_start_s = clock->start_s();
       } else if (!clock->wait_until(
                      clock_start_s + w.schedule.period_s * activation - kClockTolerance_s,
                      stopping_)) {
@@ -295,7 +295,7 @@ RunResult ThreadedExecutor::run(const StopPredicate& stop_when) {
       if (clock != nullptr) {
         if (!clock_started && clock->started()) {
           clock_started = true;
-          clock_start_s = clock->now_s();
+          clock_start_s = clock->start_s();
         }
         elapsed_s = clock_started ? clock->now_s() - clock_start_s : 0.0;
         past_deadline = config_.max_duration_s > 0.0 && elapsed_s >= config_.max_duration_s;

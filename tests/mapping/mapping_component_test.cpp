@@ -63,6 +63,10 @@ TEST(MappingComponent, IntegratesQueuedFramesAndPublishesSnapshots) {
   EXPECT_NE(mapping.last_error().find("T_W_C"), std::string_view::npos);
   EXPECT_FALSE(sink.map.try_pop(s));  // nothing new published
   EXPECT_EQ(mapping.stats().frames_integrated, 2u);
+  // The owner's snapshot after the run holds every integrated frame, published or not.
+  const MapSnapshotPtr last = mapping.make_snapshot();
+  EXPECT_EQ(last->integration_count(), 2u);
+  EXPECT_EQ(last->state_at(Vec3(1.0, 0.0, 0.0)), VoxelState::kFree);
 }
 
 }  // namespace

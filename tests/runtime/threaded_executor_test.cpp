@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <cmath>
 #include <csignal>
 #include <cstdio>
 #include <limits>
@@ -291,19 +292,21 @@ TEST(ThreadedExecutor, QueueDropsAreReported) {
   EXPECT_LT(r.elapsed_s, 5.0) << "a long period must not delay the stop";
 }
 
+// Records the time of each step (s, the executor's clock).
+struct TimeRecorder final : Component {
+  bool step(Context& ctx) override {
+    times.push_back(ctx.now_s());
+    return true;
+  }
+  std::vector<double> times;
+};
+
 // A simulator's clock drives the run: a periodic component is stepped once per tick of its
 // period, sees the clock's time, and the deadline counts clock seconds.
 TEST(ThreadedExecutor, PeriodicComponentsFollowAnExternalClock) {
-  struct Recorder final : Component {
-    bool step(Context& ctx) override {
-      times.push_back(ctx.now_s());
-      return true;
-    }
-    std::vector<double> times;
-  };
   auto clock = std::make_shared<ExternalClock>();
   GraphBuilder b;
-  Recorder& rec = b.add<Recorder>("tick", ScheduleConfig{.period_s = 0.2});
+  TimeRecorder& rec = b.add<TimeRecorder>("tick", ScheduleConfig{.period_s = 0.2});
   ThreadedExecutorConfig config;
   config.max_duration_s = 4.0;  // clock seconds
   config.clock = clock;
@@ -313,27 +316,67 @@ TEST(ThreadedExecutor, PeriodicComponentsFollowAnExternalClock) {
     std::this_thread::sleep_for(std::chrono::milliseconds(20));  // not started yet
     double t = 10.0;
     for (int i = 0; i < 400 && !done.load(); ++i) {
-      // Ticks 0.1 clock seconds apart, every 2 ms of wall time: the 0.2 s component is
+      // Ticks 0.1 clock seconds apart, every 10 ms of wall time: the 0.2 s component is
       // stepped on every other one.
       clock->advance_to(t);
       t += 0.1;
-      std::this_thread::sleep_for(std::chrono::milliseconds(2));
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
     }
   });
   const RunResult r = ex.run();
   done = true;
   sim.join();
   EXPECT_EQ(r.status, RunStatus::kDeadline);
-  // Clock seconds (the run takes about 80 ms of wall time): the deadline is seen on a tick at or
+  // Clock seconds (the run takes about 0.4 s of wall time): the deadline is seen on a tick at or
   // past it, later by the ticks that pass while a loaded machine keeps the supervisor waiting.
   EXPECT_GE(r.elapsed_s, 4.0 - 1e-9);
   EXPECT_LT(r.elapsed_s, 5.0) << "clock seconds, not wall seconds";
   ASSERT_GE(rec.times.size(), 15u);
-  EXPECT_DOUBLE_EQ(rec.times.front(), 10.0) << "the first step waits for the clock's start";
+  // Activation 0 is the clock's first tick (10.0); a loaded machine may wake the thread a tick
+  // or so late, but never before the clock starts and never past the next activation.
+  EXPECT_GE(rec.times.front(), 10.0) << "the first step waits for the clock's start";
+  EXPECT_LT(rec.times.front(), 10.2 - 1e-9) << "the first step is activation 0";
+  // One step per activation (10.0 + 0.2 k), each at a tick at or after it: a thread woken late
+  // may take the next activation a tick after its last step, never a second step for one.
+  auto activation = [](double t) { return static_cast<int>(std::floor((t - 10.0) / 0.2 + 1e-6)); };
   for (std::size_t i = 1; i < rec.times.size(); ++i) {
-    EXPECT_NEAR(rec.times[i] - rec.times[i - 1], 0.2, 0.1 + 1e-9) << "step " << i;
+    EXPECT_GT(activation(rec.times[i]), activation(rec.times[i - 1])) << "step " << i;
+    EXPECT_GE(rec.times[i] - rec.times[i - 1], 0.1 - 1e-9) << "step " << i;
   }
   EXPECT_LE(rec.times.size(), static_cast<std::size_t>(r.elapsed_s / 0.2 + 1e-9) + 1);
+}
+
+// A clock that was already ticking when the run began (a simulator started first): activations
+// and the deadline count from its first tick, not from the tick a thread first saw.
+TEST(ThreadedExecutor, AClockStartedBeforeTheRunKeepsItsActivationGrid) {
+  auto clock = std::make_shared<ExternalClock>();
+  clock->advance_to(10.0);
+  clock->advance_to(10.15);
+  GraphBuilder b;
+  TimeRecorder& rec = b.add<TimeRecorder>("tick", ScheduleConfig{.period_s = 0.2});
+  ThreadedExecutorConfig config;
+  config.max_duration_s = 1.0;  // clock seconds from 10.0
+  config.clock = clock;
+  ThreadedExecutor ex(b.build(), config);
+  std::atomic<bool> done{false};
+  std::thread sim([&] {
+    std::this_thread::sleep_for(std::chrono::milliseconds(30));
+    // 0.05 clock seconds every 10 ms of wall time: slow enough that a thread is rarely a tick late.
+    for (int i = 1; i < 200 && !done.load(); ++i) {
+      clock->advance_to(10.15 + 0.05 * i);
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+  });
+  const RunResult r = ex.run();
+  done = true;
+  sim.join();
+  EXPECT_EQ(r.status, RunStatus::kDeadline);
+  ASSERT_GE(rec.times.size(), 3u);
+  EXPECT_GE(rec.times[0], 10.15 - 1e-9) << "activation 0 (10.0) is already past: it runs at once";
+  EXPECT_GE(rec.times[1], 10.2 - 1e-9);
+  EXPECT_LT(rec.times[1], 10.3 - 1e-9) << "activation 1 is 10.2, a period after the clock's start";
+  // The deadline is 11.0 (from 10.15 it would be 11.15, with a step there).
+  EXPECT_LT(rec.times.back(), 11.1) << "the deadline is a second after the clock's start";
 }
 
 TEST(ThreadedExecutor, AClockThatNeverStartsHoldsPeriodicComponentsUntilStop) {
@@ -438,6 +481,9 @@ TEST(ExternalClock, MovesOnlyForward) {
   clock.advance_to(std::numeric_limits<double>::infinity());
   EXPECT_TRUE(clock.started());
   EXPECT_EQ(clock.now_s(), 2.0);
+  EXPECT_EQ(clock.start_s(), 2.0);
+  clock.advance_to(2.5);
+  EXPECT_EQ(clock.start_s(), 2.0) << "the start is the first advance's time";
   std::atomic<bool> cancel{false};
   EXPECT_TRUE(clock.wait_until(2.0, cancel));
   std::thread waiter([&] { EXPECT_FALSE(clock.wait_until(5.0, cancel)); });

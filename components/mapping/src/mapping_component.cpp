@@ -13,7 +13,7 @@ bool MappingComponent::step(runtime::Context& context) {
   if (!frames.try_pop(frame) || !frame) {
     if (published_initial_) return false;
     published_initial_ = true;
-    (void)snapshot.try_push(std::make_shared<const MapSnapshot>(map_.snapshot()));
+    (void)snapshot.try_push(make_snapshot());
     ++stats_.snapshots_published;
     context.report_duration_s(0.0);  // publishing the carve is not a mapping iteration
     return true;
@@ -33,7 +33,7 @@ bool MappingComponent::step(runtime::Context& context) {
   }
   ++stats_.frames_integrated;
   published_initial_ = true;
-  (void)snapshot.try_push(std::make_shared<const MapSnapshot>(map_.snapshot()));
+  (void)snapshot.try_push(make_snapshot());
   ++stats_.snapshots_published;
   return true;
 }

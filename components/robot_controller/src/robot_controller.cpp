@@ -165,7 +165,7 @@ ControllerOutcome run_controller(const RunConfig& config, std::ostream& log,
   };
   runtime::GraphBuilder b;
   b.add<robot_io::RobotInputComponent>("robot_input", schedule("robot_input"), link);
-  b.add<mapping::MappingComponent>("mapping", schedule("mapping"), mc);
+  auto& mapper = b.add<mapping::MappingComponent>("mapping", schedule("mapping"), mc);
   auto& vsel = b.add<view_selection::ViewSelectionComponent>(
       "view_selection", schedule("view_selection"), vs, robot, std::move(valuation), start);
   auto& exec = b.add<execution::ExecutionComponent>(
@@ -219,7 +219,8 @@ ControllerOutcome run_controller(const RunConfig& config, std::ostream& log,
   out.run = result;
   out.runtime_s = result.elapsed_s;
   out.runtime_wall_s = std::chrono::duration<double>(Clock::now() - wall_start).count();
-  out.final_map = monitor.snapshot();
+  // Every thread has joined: the mapper's map is safe to read.
+  out.final_map = mapper.make_snapshot();
   out.iterations = out.final_map ? out.final_map->integration_count() : 0;
   out.distance_traveled_me = exec.follower().distance_traveled_me();
   const view_selection::ViewSelectionStats& st = vsel.selector().stats();

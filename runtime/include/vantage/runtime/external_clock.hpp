@@ -27,7 +27,11 @@ class ExternalClock {
       if (now_s_.compare_exchange_weak(now, t_s, std::memory_order_release)) {
         advanced_at_ns_.store(std::chrono::steady_clock::now().time_since_epoch().count(),
                               std::memory_order_release);
-        started_.store(true, std::memory_order_release);
+        // Only the first advance replaces -inf: it alone sets the start and publishes it.
+        if (now == -std::numeric_limits<double>::infinity()) {
+          start_s_.store(t_s, std::memory_order_relaxed);
+          started_.store(true, std::memory_order_release);
+        }
         wake_all();
         return;
       }
@@ -36,6 +40,11 @@ class ExternalClock {
   // The current time (s); 0 until started().
   double now_s() const noexcept { return started() ? now_s_.load(std::memory_order_acquire) : 0.0; }
   bool started() const noexcept { return started_.load(std::memory_order_acquire); }
+  // The time (s) of the first advance: periodic activations and the run's deadline count from
+  // it, whenever a thread first looks. 0 until started().
+  double start_s() const noexcept {
+    return started() ? start_s_.load(std::memory_order_relaxed) : 0.0;
+  }
   // Steady-clock time of the last advance (the tick's arrival).
   std::chrono::steady_clock::time_point advanced_at() const noexcept {
     return std::chrono::steady_clock::time_point(
@@ -60,6 +69,7 @@ class ExternalClock {
 
  private:
   std::atomic<double> now_s_{-std::numeric_limits<double>::infinity()};
+  std::atomic<double> start_s_{0.0};  // published by started_'s release store
   std::atomic<bool> started_{false};
   std::atomic<std::chrono::steady_clock::rep> advanced_at_ns_{0};
   mutable std::atomic<std::uint32_t> generation_{0};

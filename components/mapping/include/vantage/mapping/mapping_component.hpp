@@ -52,6 +52,9 @@ class MappingComponent final : public runtime::Component {
   const MappingStats& stats() const { return stats_; }
   std::string_view last_error() const { return last_error_; }
   const TsdfMap& map() const { return map_; }
+  // A snapshot of the map as it is now, every integrated frame included: what step() publishes,
+  // and what the owner takes once the run has ended (never while a thread steps the component).
+  MapSnapshotPtr make_snapshot() { return std::make_shared<const MapSnapshot>(map_.snapshot()); }
 
   runtime::InputPort<DepthFramePtr>& frames =
       add_input<DepthFramePtr>("frames", runtime::kRequired);

@@ -52,6 +52,8 @@ struct ControllerOutcome {
   robot_io::RobotLinkStats link;
   std::vector<ControllerRow> series;
   mapping::LabeledMesh final_mesh;
+  // The mapper's map when the run ended, every frame it integrated included: present even when
+  // a fault ends the run before the monitor saw a snapshot.
   std::shared_ptr<const mapping::MapSnapshot> final_map;
 };
 
