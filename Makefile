@@ -59,7 +59,8 @@ run: build
 bench: build
 	@for b in $(BUILD_DIR)/bin/bench_*; do echo "== $$b"; $$b || exit 1; done
 
-# The runtime's concurrency tests under ThreadSanitizer (.ci/run calls this after `make test`).
+# The concurrency tests under ThreadSanitizer (.ci/run calls this after `make test`): the runtime's,
+# the map snapshots', and short threaded closed loops of every component (no DDS in this build).
 tsan: deps
 	cmake --preset tsan
 	cmake --build --preset tsan -j $(JOBS)

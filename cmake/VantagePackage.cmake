@@ -15,7 +15,6 @@ install(TARGETS ${vantage_targets}
 set(vantage_cmake_dir ${CMAKE_INSTALL_LIBDIR}/cmake/vantage)
 install(EXPORT vantageTargets NAMESPACE vantage:: DESTINATION ${vantage_cmake_dir})
 
-set(VANTAGE_PACKAGE_CONCURRENCY_ONLY ${VANTAGE_CONCURRENCY_TESTS_ONLY})
 set(VANTAGE_PACKAGE_WITH_DDS ${VANTAGE_WITH_DDS})
 configure_package_config_file(${PROJECT_SOURCE_DIR}/cmake/vantageConfig.cmake.in
                               ${PROJECT_BINARY_DIR}/vantageConfig.cmake

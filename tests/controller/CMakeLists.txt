@@ -1,3 +1,14 @@
+# The tsan job's closed loop: one test of closed_loop_test, run as a concurrency test.
+if(VANTAGE_CONCURRENCY_TESTS_ONLY)
+  vantage_add_executable(closed_loop_test SOURCES closed_loop_test.cpp
+                         DEPS vantage::controller GTest::gtest GTest::gtest_main)
+  add_test(NAME ClosedLoopTest.ShortThreadedRunsOfEveryComponent
+           COMMAND closed_loop_test --gtest_filter=ClosedLoopTest.ShortThreadedRunsOfEveryComponent
+           WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  set_tests_properties(ClosedLoopTest.ShortThreadedRunsOfEveryComponent
+                       PROPERTIES LABELS concurrency TIMEOUT 900)
+  return()
+endif()
 vantage_add_test(run_config_test SOURCES run_config_test.cpp DEPS vantage::controller)
 # One closed loop at a time (the other core runs the rest of the suite): two threaded loops side
 # by side on 2 cores starve each other's real-time steps (an object loop next to the arm's found

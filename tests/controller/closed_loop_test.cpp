@@ -2,6 +2,7 @@
 #include "vantage/controller/closed_loop.hpp"
 
 #include <gtest/gtest.h>
+#include <oneapi/tbb/global_control.h>
 #include <unistd.h>
 
 #include <chrono>
@@ -376,6 +377,43 @@ TEST_F(ObjectLoopTest, CombinedFinishesTheObjectsBeforeDistanceToCam) {
   EXPECT_LT(stopped.metrics.iterations, combined.metrics.iterations);
   EXPECT_LE(stopped.metrics.near_changed_frontier_last_iteration,
             static_cast<std::int64_t>(stopped.metrics.iterations));
+}
+
+// Short threaded runs of every component the closed loop has: the free-flyer loop, then object
+// modeling with change detection against a short stepped SIMENV0 run's map. CI runs this test in
+// the ThreadSanitizer build (make tsan), where a step takes about ten times as long: T_map is 0.1 s
+// and the runs end by their iteration limit, so the test checks that they ran and ended cleanly
+// and leaves coverage to the tests above.
+TEST(ClosedLoopTest, ShortThreadedRunsOfEveryComponent) {
+  // TBB's tasks run on the thread that asks for them: Debian's TBB is not built for TSan, which
+  // would see every parallel_for's hand-over and join as a race (and spend minutes matching them
+  // against suppressions). The components' own threads, queues and snapshots are what is tested.
+  const tbb::global_control serial_tbb(tbb::global_control::max_allowed_parallelism, 1);
+  const std::vector<std::string> threaded = {"executor=threaded", "timing.t_map_s=0.1",
+                                             "limits.max_iterations=30",
+                                             "limits.max_virtual_time_s=120"};
+  const RunOutcome flyer = run_closed_loop(load_run_config(kReduced, threaded));
+  ASSERT_TRUE(flyer.run.ok()) << flyer.run.error;
+  EXPECT_EQ(flyer.metrics.terminated_because, "iteration limit");
+  EXPECT_GE(flyer.metrics.iterations, 30u);
+  EXPECT_GT(flyer.metrics.distance_traveled_m, 0.0);
+
+  const auto dir = std::filesystem::temp_directory_path() /
+                   ("vantage_threaded_runs_" + std::to_string(::getpid()));
+  const RunOutcome background =
+      run_closed_loop(load_run_config(kReducedEnv0, {"limits.max_iterations=30"}));
+  ASSERT_TRUE(background.run.ok()) << background.run.error;
+  write_results(dir, background);
+  std::vector<std::string> objects = threaded;
+  objects.push_back("object_modeling.background_map=" + (dir / "map.vmap").string());
+  objects.push_back("valuation=combined-chdet-camdist");
+  const RunOutcome o = run_closed_loop(load_run_config(kReducedObjects, objects));
+  std::filesystem::remove_all(dir);
+  ASSERT_TRUE(o.run.ok()) << o.run.error;
+  EXPECT_EQ(o.metrics.terminated_because, "iteration limit");
+  EXPECT_GE(o.metrics.iterations, 30u);
+  ASSERT_NE(o.objects, nullptr);
+  EXPECT_TRUE(o.metrics.object_modeling);
 }
 
 TEST_F(ObjectLoopTest, ABackgroundMapOfAnotherGridIsAOneLineError) {
