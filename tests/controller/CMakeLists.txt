@@ -2,6 +2,7 @@
 if(VANTAGE_CONCURRENCY_TESTS_ONLY)
   vantage_add_executable(closed_loop_test SOURCES closed_loop_test.cpp
                          DEPS vantage::controller GTest::gtest GTest::gtest_main)
+  target_include_directories(closed_loop_test PRIVATE ${PROJECT_SOURCE_DIR}/tests/testing)
   add_test(NAME ClosedLoopTest.ShortThreadedRunsOfEveryComponent
            COMMAND closed_loop_test --gtest_filter=ClosedLoopTest.ShortThreadedRunsOfEveryComponent
            WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
@@ -13,8 +14,14 @@ vantage_add_test(run_config_test SOURCES run_config_test.cpp DEPS vantage::contr
 # One closed loop at a time (the other core runs the rest of the suite): two threaded loops side
 # by side on 2 cores starve each other's real-time steps (an object loop next to the arm's found
 # a spurious object in a clean-clone run at 39e165c).
+# A sanitized build runs them about 8 times slower (kSanitizerSlowdown, tests/testing/sanitizers.hpp).
+if(CMAKE_CXX_FLAGS MATCHES "-fsanitize=(address|thread)")
+  set(closed_loop_timeout_s 7200)
+else()
+  set(closed_loop_timeout_s 900)
+endif()
 vantage_add_test(closed_loop_test SOURCES closed_loop_test.cpp DEPS vantage::controller
-                 PROPERTIES RESOURCE_LOCK closed_loop TIMEOUT 900)
+                 PROPERTIES RESOURCE_LOCK closed_loop TIMEOUT ${closed_loop_timeout_s})
 vantage_add_test(experiment_suite_test SOURCES experiment_suite_test.cpp DEPS vantage::controller)
 vantage_add_test(experiment_report_test SOURCES experiment_report_test.cpp
                  DEPS vantage::controller)

@@ -10,6 +10,7 @@
 #include <limits>
 #include <thread>
 
+#include "sanitizers.hpp"
 #include "vantage/common/file_io.hpp"
 #include "vantage/controller/results.hpp"
 #include "vantage/mapping/completeness.hpp"
@@ -238,11 +239,22 @@ TEST(ClosedLoopTest, ArmCompletesSimenv1Stepped) {
 // Real time with T_map of 30 ms keeps the run short, but 5 cm per 30 ms is faster than the WAM's
 // joints follow (the plant lags by centimetres): here the camera is where execution commands it.
 // The plant's tracking is checked by the stepped run above.
+// A sanitized build, about 8 times slower, cannot complete this run in real time (under ASan it
+// reached a coverage of 0.38 in the 400 s): there it runs 300 iterations at 8 times T_map, which
+// exercise the same threaded code paths for ASan and UBSan, and checks the run, not completion.
 TEST(ClosedLoopTest, ArmCompletesSimenv1Threaded) {
-  const RunOutcome o = run_closed_loop(
-      load_run_config(kReducedArm, {"executor=threaded", "timing.t_map_s=0.03",
-                                    "limits.max_virtual_time_s=400", "arm.dynamics=false"}));
-  expect_completed(o, 0.9);
+  const RunOutcome o = run_closed_loop(load_run_config(
+      kReducedArm,
+      {"executor=threaded", "arm.dynamics=false",
+       "timing.t_map_s=" + std::to_string(0.03 * vantage::testing::kSanitizerSlowdown),
+       VANTAGE_SANITIZED ? "limits.max_iterations=300" : "limits.max_virtual_time_s=400"}));
+  if (VANTAGE_SANITIZED) {
+    EXPECT_TRUE(o.run.ok()) << o.run.error;
+    EXPECT_EQ(o.metrics.terminated_because, "iteration limit");
+    EXPECT_GT(o.metrics.distance_traveled_m, 0.1);
+  } else {
+    expect_completed(o, 0.9);
+  }
   EXPECT_EQ(o.metrics.collisions, 0u);
   EXPECT_EQ(o.metrics.max_camera_tracking_error_m, 0.0);
   EXPECT_GT(o.metrics.self_filtered_pixels, 0u);
@@ -352,10 +364,14 @@ TEST_F(ObjectLoopTest, FindsSimenv2sGroupsStepped) {
 // view, and in about one run in four a few triangles beside one read as new (0.005-0.016 m^2,
 // 2-7 cm from a leg or edge in the runs seen). The full-scale suite at 2 cm finds none
 // (docs/results.md). So here such specks pass; the groups, and nothing in free space, are exact.
+// A sanitized build stretches T_map and the time limit by its slowdown, so that mapping and
+// object modeling keep the release build's pace relative to each other.
 TEST_F(ObjectLoopTest, FindsSimenv2sGroupsThreaded) {
-  const RunOutcome o = run_closed_loop(
-      load_run_config(kReducedObjects, with_background({"executor=threaded", "timing.t_map_s=0.03",
-                                                        "limits.max_virtual_time_s=300"})));
+  const double slowdown = vantage::testing::kSanitizerSlowdown;
+  const RunOutcome o = run_closed_loop(load_run_config(
+      kReducedObjects,
+      with_background({"executor=threaded", "timing.t_map_s=" + std::to_string(0.03 * slowdown),
+                       "limits.max_virtual_time_s=" + std::to_string(300 * slowdown)})));
   EXPECT_TRUE(o.run.ok()) << o.run.error;
   expect_groups_found(o, /*tolerate_static_specks=*/true);
 }

@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "child_process.hpp"
+#include "sanitizers.hpp"
 #include "vantage/controller/closed_loop.hpp"
 #include "vantage/controller/run_config.hpp"
 #include "vantage/mapping/map_file.hpp"
@@ -34,7 +35,9 @@ const std::string kVantage = VANTAGE_BINARY;
 const std::string kController = VANTAGE_CONTROLLER_BINARY;
 const std::string kConfig =
     std::string(VANTAGE_SOURCE_DIR) + "/tests/integration/data/reduced_simenv1_robot.yaml";
-constexpr double kFastSpeed = 10.0;  // sim seconds per wall second: the completion run
+// Sim seconds per wall second: the completion run (slower in a sanitized build, whose
+// controller runs several times slower), and the fault tests.
+constexpr double kFastSpeed = 10.0 / testing::kSanitizerSlowdown;
 constexpr double kFaultSpeed = 5.0;
 
 // The robot's newest pose and sim time as a bystander on the domain sees them.
@@ -146,7 +149,7 @@ TEST_F(ControllerTest, TwoProcessesCompleteReducedSimenv1LikeTheInProcessRun) {
   ChildProcess sim, controller;
   ASSERT_TRUE(start_sim_robot(sim, "sim_robot", kFastSpeed));
   ASSERT_TRUE(start_controller(controller));
-  const std::optional<int> code = controller.wait(400.0);
+  const std::optional<int> code = controller.wait(400.0 * testing::kSanitizerSlowdown);
   sim.signal(SIGINT);
   ASSERT_TRUE(code.has_value()) << "the controller did not finish: " << controller.log();
   ASSERT_EQ(*code, 0) << controller.log();
@@ -326,9 +329,10 @@ TEST_F(ControllerTest, DrivesTheArmWithJointTrajectories) {
     ctl.push_back(s);
   }
   ChildProcess sim, controller;
-  ASSERT_TRUE(start_sim_robot(sim, "sim_robot_arm", 2.0, common, arm));
+  ASSERT_TRUE(
+      start_sim_robot(sim, "sim_robot_arm", 2.0 / testing::kSanitizerSlowdown, common, arm));
   ASSERT_TRUE(start_controller(controller, ctl, arm));
-  const std::optional<int> code = controller.wait(120.0);
+  const std::optional<int> code = controller.wait(120.0 * testing::kSanitizerSlowdown);
   sim.signal(SIGINT);
   ASSERT_TRUE(code.has_value()) << controller.log();
   ASSERT_EQ(*code, 0) << controller.log();

@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "child_process.hpp"
+#include "sanitizers.hpp"
 #include "vantage/robot_io/dds_io.hpp"
 #include "vantage/robot_io/ros2_messages.hpp"
 
@@ -93,8 +94,10 @@ class DdsSecurityTest : public ::testing::Test {
 
 TEST_F(DdsSecurityTest, TheAuthorisedPairCompletesAndAStrangerIsLockedOut) {
   ChildProcess sim, controller;
-  ASSERT_TRUE(start(sim, "sim_robot",
-                    {kVantage, "sim_robot", kConfig, "--speed", "10", "--set", domain_set()}));
+  ASSERT_TRUE(
+      start(sim, "sim_robot",
+            {kVantage, "sim_robot", kConfig, "--speed",
+             std::to_string(10.0 / vantage::testing::kSanitizerSlowdown), "--set", domain_set()}));
   ASSERT_TRUE(start(controller, "controller",
                     {kController, kConfig, "--quiet", "--out", (dir_ / "results").string(), "--set",
                      domain_set()}));
@@ -122,7 +125,8 @@ TEST_F(DdsSecurityTest, TheAuthorisedPairCompletesAndAStrangerIsLockedOut) {
   std::size_t stolen = 0;
   const auto start = std::chrono::steady_clock::now();
   while (controller.running() &&
-         std::chrono::steady_clock::now() - start < std::chrono::seconds(400)) {
+         std::chrono::steady_clock::now() - start <
+             std::chrono::duration<double>(400.0 * vantage::testing::kSanitizerSlowdown)) {
     image.header.stamp = to_ros_time(
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
     ASSERT_GE(dds_write(images, &image), 0);

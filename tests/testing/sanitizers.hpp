@@ -1,6 +1,7 @@
 // VANTAGE_SANITIZED: 1 in a build with AddressSanitizer or ThreadSanitizer (GCC defines
 // __SANITIZE_*__; clang, the asan and fuzz presets' compiler, answers __has_feature), else 0.
-// Tests that interpose malloc or time tight loops check it.
+// Tests that interpose malloc or time tight loops check it; kSanitizerSlowdown scales the tests
+// whose simulated robot runs against the wall clock.
 #pragma once
 
 #if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
@@ -13,3 +14,13 @@
 #ifndef VANTAGE_SANITIZED
 #define VANTAGE_SANITIZED 0
 #endif
+
+namespace vantage::testing {
+
+// How many times longer the same work takes in a sanitized build (the reduced stepped closed
+// loops: 55 s under ASan against 7 s in release). A test whose simulated robot runs against the
+// wall clock slows the robot's world by it and waits as many times longer, so that the
+// controller sees the world at the pace it does in release.
+inline constexpr double kSanitizerSlowdown = VANTAGE_SANITIZED ? 8.0 : 1.0;
+
+}  // namespace vantage::testing
