@@ -254,10 +254,10 @@ TEST(ClosedLoopTest, ArmCompletesSimenv1Threaded) {
     EXPECT_GT(o.metrics.distance_traveled_m, 0.1);
   } else {
     expect_completed(o, 0.9);
+    EXPECT_GT(o.metrics.self_filtered_pixels, 0u);  // a whole run looks at the arm somewhere
   }
   EXPECT_EQ(o.metrics.collisions, 0u);
   EXPECT_EQ(o.metrics.max_camera_tracking_error_m, 0.0);
-  EXPECT_GT(o.metrics.self_filtered_pixels, 0u);
 }
 
 TEST(ClosedLoopTest, ArmReplayWithModeledTimingIsBitIdentical) {

@@ -39,6 +39,11 @@ const std::string kConfig =
 // controller runs several times slower), and the fault tests.
 constexpr double kFastSpeed = 10.0 / testing::kSanitizerSlowdown;
 constexpr double kFaultSpeed = 5.0;
+// The controller's stale timeout counts wall-clock seconds: where a sanitized build slows the
+// world, its frames come that many times further apart, so the timeout (the configs' 0.5 s)
+// stretches with it.
+const std::vector<std::string> kSlowedWorld = {
+    "--set", "robot_io.stale_timeout_s=" + std::to_string(0.5 * testing::kSanitizerSlowdown)};
 
 // The robot's newest pose and sim time as a bystander on the domain sees them.
 class Observer {
@@ -148,7 +153,7 @@ class ControllerTest : public ::testing::Test {
 TEST_F(ControllerTest, TwoProcessesCompleteReducedSimenv1LikeTheInProcessRun) {
   ChildProcess sim, controller;
   ASSERT_TRUE(start_sim_robot(sim, "sim_robot", kFastSpeed));
-  ASSERT_TRUE(start_controller(controller));
+  ASSERT_TRUE(start_controller(controller, kSlowedWorld));
   const std::optional<int> code = controller.wait(400.0 * testing::kSanitizerSlowdown);
   sim.signal(SIGINT);
   ASSERT_TRUE(code.has_value()) << "the controller did not finish: " << controller.log();
@@ -323,6 +328,7 @@ TEST_F(ControllerTest, DrivesTheArmWithJointTrajectories) {
   // The arm config moves 5 cm per iteration: the start tolerance leaves room for a step or two.
   const std::vector<std::string> common = {"--set", "robot_io.start_tolerance_me=0.12"};
   std::vector<std::string> ctl = common;
+  ctl.insert(ctl.end(), kSlowedWorld.begin(), kSlowedWorld.end());
   for (const char* s : {"robot_io.use_sim_time=true", "map.bounds_min_m=[-1,-1,0]",
                         "map.bounds_max_m=[1,1,2]", "limits.max_iterations=100"}) {
     ctl.push_back("--set");
