@@ -70,8 +70,9 @@ tsan: deps
 soak: build
 	ctest --preset soak
 
-# The whole suite under AddressSanitizer + UndefinedBehaviorSanitizer (about an hour here: the
-# end-to-end runs take 7 x longer than in release).
+# The whole suite under AddressSanitizer + UndefinedBehaviorSanitizer (well over an hour here: the
+# end-to-end runs take about 8 x longer than in release, and the tests whose simulated robot runs
+# against the wall clock slow it by as much: kSanitizerSlowdown, tests/testing/sanitizers.hpp).
 asan: fuzz-deps
 	cmake --preset asan
 	cmake --build --preset asan -j $(JOBS)
