@@ -39,11 +39,8 @@ const std::string kConfig =
 // controller runs several times slower), and the fault tests.
 constexpr double kFastSpeed = 10.0 / testing::kSanitizerSlowdown;
 constexpr double kFaultSpeed = 5.0;
-// The controller's stale timeout counts wall-clock seconds: where a sanitized build slows the
-// world, its frames come that many times further apart, so the timeout (the configs' 0.5 s)
-// stretches with it.
-const std::vector<std::string> kSlowedWorld = {
-    "--set", "robot_io.stale_timeout_s=" + std::to_string(0.5 * testing::kSanitizerSlowdown)};
+// The controller's overrides where the world is slowed by kSanitizerSlowdown.
+const std::vector<std::string> kSlowedWorld = {"--set", testing::stretched_stale_timeout_set()};
 
 // The robot's newest pose and sim time as a bystander on the domain sees them.
 class Observer {

@@ -98,12 +98,9 @@ TEST_F(DdsSecurityTest, TheAuthorisedPairCompletesAndAStrangerIsLockedOut) {
       start(sim, "sim_robot",
             {kVantage, "sim_robot", kConfig, "--speed",
              std::to_string(10.0 / vantage::testing::kSanitizerSlowdown), "--set", domain_set()}));
-  ASSERT_TRUE(start(
-      controller, "controller",
-      {kController, kConfig, "--quiet", "--out", (dir_ / "results").string(), "--set", domain_set(),
-       "--set",
-       // wall-clock seconds: a slowed world's frames come further apart
-       "robot_io.stale_timeout_s=" + std::to_string(0.5 * vantage::testing::kSanitizerSlowdown)}));
+  ASSERT_TRUE(start(controller, "controller",
+                    {kController, kConfig, "--quiet", "--out", (dir_ / "results").string(), "--set",
+                     domain_set(), "--set", vantage::testing::stretched_stale_timeout_set()}));
 
   // The stranger: no certificate, on the same domain, listening for trajectories and sending
   // depth images the controller would reject (rgb8, one log line each) if any reached it.

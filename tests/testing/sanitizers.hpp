@@ -4,6 +4,8 @@
 // whose simulated robot runs against the wall clock.
 #pragma once
 
+#include <string>
+
 #if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
 #define VANTAGE_SANITIZED 1
 #elif defined(__has_feature)
@@ -22,5 +24,12 @@ namespace vantage::testing {
 // wall clock slows the robot's world by it and waits as many times longer, so that the
 // controller sees the world at the pace it does in release.
 inline constexpr double kSanitizerSlowdown = VANTAGE_SANITIZED ? 8.0 : 1.0;
+
+// The controller's `--set` value for its stale timeout, which counts wall-clock seconds: where a
+// test slows the world by kSanitizerSlowdown, frames come that many times further apart, so the
+// timeout (the configs' 0.5 s) stretches with it.
+inline std::string stretched_stale_timeout_set() {
+  return "robot_io.stale_timeout_s=" + std::to_string(0.5 * kSanitizerSlowdown);
+}
 
 }  // namespace vantage::testing
