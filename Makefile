@@ -87,7 +87,8 @@ asan-ci: fuzz-deps
 	cmake --build --preset asan -j $(JOBS)
 	ctest --preset asan -E '$(ASAN_LONG_TESTS)'
 
-# Every libFuzzer target for FUZZ_SECONDS each (CI: 15 s, FUZZ_SEED=1). docs/fuzzing.md.
+# Every libFuzzer target for FUZZ_SECONDS each, one per core at a time (CI: 15 s, FUZZ_SEED=1).
+# docs/fuzzing.md.
 fuzz: fuzz-deps
 	cmake --preset asan
 	cmake --build --preset fuzz -j $(JOBS)

@@ -49,6 +49,7 @@ function(vantage_add_test name)
   target_link_libraries(${name} PRIVATE ${ARG_DEPS} GTest::gtest GTest::gmock GTest::gtest_main)
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests/testing)
   target_compile_options(${name} PRIVATE ${VANTAGE_WARNINGS})
+  target_precompile_headers(${name} REUSE_FROM vantage_test_pch)  # tests/CMakeLists.txt
   # An empty LABELS value would shift the name/value pairs after it.
   set(properties ${ARG_PROPERTIES})
   if(ARG_LABELS)

@@ -11,17 +11,15 @@ if(VANTAGE_CONCURRENCY_TESTS_ONLY)
   return()
 endif()
 vantage_add_test(run_config_test SOURCES run_config_test.cpp DEPS vantage::controller)
-# One closed loop at a time (the other core runs the rest of the suite): two threaded loops side
-# by side on 2 cores starve each other's real-time steps (an object loop next to the arm's found
-# a spurious object in a clean-clone run at 39e165c).
-# A sanitized build runs them about 8 times slower (kSanitizerSlowdown, tests/testing/sanitizers.hpp).
+# One threaded closed loop at a time: RESOURCE_LOCK in tests/test_scheduling.cmake. A sanitized
+# build runs them about 8 times slower (kSanitizerSlowdown, tests/testing/sanitizers.hpp).
 if(CMAKE_CXX_FLAGS MATCHES "-fsanitize=(address|thread)")
   set(closed_loop_timeout_s 7200)
 else()
   set(closed_loop_timeout_s 900)
 endif()
 vantage_add_test(closed_loop_test SOURCES closed_loop_test.cpp DEPS vantage::controller
-                 PROPERTIES RESOURCE_LOCK closed_loop TIMEOUT ${closed_loop_timeout_s})
+                 PROPERTIES TIMEOUT ${closed_loop_timeout_s})
 vantage_add_test(experiment_suite_test SOURCES experiment_suite_test.cpp DEPS vantage::controller)
 vantage_add_test(experiment_report_test SOURCES experiment_report_test.cpp
                  DEPS vantage::controller)
@@ -33,6 +31,7 @@ add_test(NAME experiment_smoke_suite
                  -DOUT=${CMAKE_CURRENT_BINARY_DIR}/experiment_smoke
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/experiment_smoke.cmake
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(experiment_smoke_suite PROPERTIES COST 93)  # tests/test_scheduling.cmake
 vantage_add_executable(results_writer SOURCES results_writer.cpp DEPS vantage::controller)
 vantage_add_test(results_test SOURCES results_test.cpp DEPS vantage::controller)
 target_compile_definitions(results_test PRIVATE

@@ -27,7 +27,7 @@ add_executable(soak_test soak_test.cpp)
 target_link_libraries(soak_test PRIVATE vantage::controller GTest::gtest GTest::gtest_main)
 target_compile_options(soak_test PRIVATE ${VANTAGE_WARNINGS})
 add_test(NAME soak_short COMMAND soak_test WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
-set_tests_properties(soak_short PROPERTIES ENVIRONMENT VANTAGE_SOAK_RUNS=30)
+set_tests_properties(soak_short PROPERTIES ENVIRONMENT VANTAGE_SOAK_RUNS=30 COST 60)  # test_scheduling.cmake
 add_test(NAME soak COMMAND soak_test WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 set_tests_properties(soak PROPERTIES ENVIRONMENT VANTAGE_SOAK_RUNS=200 LABELS soak TIMEOUT 3600)
 if(VANTAGE_WITH_DDS)

@@ -10,10 +10,12 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cstdlib>
 #include <fstream>
 #include <iostream>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "vantage/controller/closed_loop.hpp"
@@ -28,6 +30,19 @@ const std::filesystem::path kReduced = "tests/controller/data/reduced_simenv1.ya
 std::size_t entries_in(const char* dir) {
   std::size_t n = 0;
   for ([[maybe_unused]] const auto& e : std::filesystem::directory_iterator(dir)) ++n;
+  return n;
+}
+
+// The process's threads once those that are exiting are gone: pthread_join returns when the
+// kernel clears the thread's id, a moment before its /proc/self/task entry goes (seen as one
+// thread too many after a run, now and then, on a loaded machine). Waits up to 1 s for the count
+// to come down to `at_most`; a leaked thread stays.
+std::size_t settled_threads(std::size_t at_most) {
+  std::size_t n = entries_in("/proc/self/task");
+  for (int i = 0; i < 100 && n > at_most; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    n = std::min(n, entries_in("/proc/self/task"));
+  }
   return n;
 }
 
@@ -85,10 +100,10 @@ TEST(SoakTest, BackToBackClosedLoopsLeakNothing) {
     if (i % 10 == 9) std::cout << "run " << i + 1 << ": resident " << resident.back() << " MiB\n";
     if (i == 10) {
       baseline_fds = entries_in("/proc/self/fd");
-      baseline_threads = entries_in("/proc/self/task");
+      baseline_threads = settled_threads(1);  // the fewest seen within 1 s
     } else {
       EXPECT_LE(entries_in("/proc/self/fd"), baseline_fds) << "file descriptors leak, run " << i;
-      EXPECT_LE(entries_in("/proc/self/task"), baseline_threads) << "threads leak, run " << i;
+      EXPECT_LE(settled_threads(baseline_threads), baseline_threads) << "threads leak, run " << i;
     }
   }
   // The lowest of ten runs each: a run's resident size swings with what it mapped and with the

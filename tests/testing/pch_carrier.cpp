@@ -1,0 +1,4 @@
+// The target that carries the tests' precompiled headers (tests/CMakeLists.txt); it does nothing.
+int main() {
+  return 0;
+}
