@@ -1,7 +1,3 @@
-# One folder per tested library; runtime always (its concurrency tests are the TSan CI job), the
-# others only when they exist and the build is not the concurrency-only one. The concurrency-only
-# build also adds mapping, for the snapshot test whose reader thread runs while mapping goes on,
-# and controller, for short threaded closed loops of every component.
 # The headers nearly every test file parses (GoogleTest, Eigen, yaml-cpp, the standard library),
 # precompiled once and reused by every vantage_add_test() target: they are most of a test file's
 # compile time. The carrier is an executable so that its flags are a test's (-fPIE, warnings).
@@ -14,6 +10,10 @@ target_precompile_headers(vantage_test_pch PRIVATE
   <iostream> <limits> <map> <memory> <mutex> <optional> <random> <set> <sstream> <string>
   <thread> <unordered_map> <variant> <vector>)
 
+# One folder per tested library; runtime always (its concurrency tests are the TSan CI job), the
+# others only when they exist and the build is not the concurrency-only one. The concurrency-only
+# build also adds mapping, for the snapshot test whose reader thread runs while mapping goes on,
+# and controller, for short threaded closed loops of every component.
 add_subdirectory(runtime)
 if(VANTAGE_CONCURRENCY_TESTS_ONLY)
   add_subdirectory(mapping)
