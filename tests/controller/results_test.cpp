@@ -7,7 +7,6 @@
 #include <sstream>
 
 #include "child_process.hpp"
-#include "sanitizers.hpp"
 #include "vantage/common/file_io.hpp"
 #include "vantage/controller/run_command.hpp"
 
@@ -59,16 +58,12 @@ TEST(ResultsTest, KilledWritersLeaveOnlyCompleteFiles) {
   std::uniform_int_distribution<int> delay_us(0, 250000);
   int kills_mid_write = 0, kills_before_metrics = 0;
   constexpr int kKills = 16;
-  // Each writer maps before it writes: under the sanitizers a shorter run (the same files, less
-  // in them) keeps the test at about a minute instead of two and a half.
-  const std::string iterations =
-      VANTAGE_SANITIZED ? "limits.max_iterations=10" : "limits.max_iterations=40";
   for (int k = 0; k < kKills; ++k) {
     std::filesystem::remove_all(victim);
     testing::ChildProcess child;
-    ASSERT_TRUE(child.start(
-        {VANTAGE_RESULTS_WRITER, kReduced.string(), ref.string(), victim.string(), iterations},
-        fresh_dir("vantage_results_writer") += ".log"));
+    ASSERT_TRUE(child.start({VANTAGE_RESULTS_WRITER, kReduced.string(), ref.string(),
+                             victim.string(), "limits.max_iterations=40"},
+                            fresh_dir("vantage_results_writer") += ".log"));
     ASSERT_TRUE(testing::eventually(
         [&] { return child.log().find("ready") != std::string::npos || !child.running(); }, 120))
         << child.log();

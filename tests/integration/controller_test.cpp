@@ -345,8 +345,8 @@ TEST_F(ControllerTest, DrivesTheArmWithJointTrajectories) {
   EXPECT_GE(m["frames_paired"].as<int>(), 95);
   EXPECT_EQ(m["restarts"].as<int>(), 0) << controller.log();
   // It moved through several views. How far depends on how long view selection takes against the
-  // robot's clock: 0.55 m idle, 0.24 m while another closed loop loaded both cores (one 4 s
-  // selection step in which the arm stood), 0.036 m under ASan (steps of 3.7 s on average).
+  // robot's clock (the arm stands while a step runs), so the bounds leave room for a loaded
+  // machine and for the sanitizers (docs/results.md).
   EXPECT_GE(m["view_targets"].as<int>(), VANTAGE_SANITIZED ? 3 : 8);
   EXPECT_GT(m["distance_traveled_m"].as<double>(), VANTAGE_SANITIZED ? 0.02 : 0.12);
   EXPECT_NE(sim.log().find(" 0 refused"), std::string::npos) << sim.log();

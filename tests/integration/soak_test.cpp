@@ -34,9 +34,8 @@ std::size_t entries_in(const char* dir) {
 }
 
 // The process's threads once those that are exiting are gone: pthread_join returns when the
-// kernel clears the thread's id, a moment before its /proc/self/task entry goes (seen as one
-// thread too many after a run, now and then, on a loaded machine). Waits up to 1 s for the count
-// to come down to `at_most`; a leaked thread stays.
+// kernel clears the thread's id, a moment before its /proc/self/task entry goes. Waits up to 1 s
+// for the count to come down to `at_most`; a leaked thread stays.
 std::size_t settled_threads(std::size_t at_most) {
   std::size_t n = entries_in("/proc/self/task");
   for (int i = 0; i < 100 && n > at_most; ++i) {
