@@ -7,13 +7,15 @@ PRESET ?= release
 BUILD_DIR := build/$(PRESET)
 JOBS ?= 2
 
-# Core libraries, test/bench tools, benchmark peers (perf/ only) and openssl (vantage security
-# init). See DEPENDENCIES.md.
+# Core libraries, test/bench tools, benchmark peers (perf/ only), openssl (vantage security
+# init) and three.js (report.html's viewer). See DEPENDENCIES.md.
 PACKAGES := cmake ninja-build g++ pkg-config libeigen3-dev libsimbody-dev libembree-dev libtbb-dev \
   libsuitesparse-dev cyclonedds-dev cyclonedds-tools libyaml-cpp-dev libcli11-dev libpng-dev \
   libtinyobjloader-dev liburdfdom-dev liborocos-kdl-dev libgtest-dev libgmock-dev libbenchmark-dev \
   libboost-dev liboctomap-dev libompl-dev libboost-serialization-dev libboost-filesystem-dev \
-  libboost-system-dev zlib1g-dev openssl
+  libboost-system-dev zlib1g-dev openssl libjs-three
+# The browser test of report.html (make test): headless Chromium driven over WebDriver.
+TEST_PACKAGES := chromium chromium-driver
 # The fuzz build (make fuzz): clang with libFuzzer and the sanitizer runtimes.
 FUZZ_PACKAGES := clang libclang-rt-14-dev
 FUZZ_SECONDS ?= 60
@@ -22,10 +24,12 @@ FUZZ_SEED ?=
 RUN_CONFIG ?= config/simenv1_free_flyer.yaml
 export CYCLONEDDS_URI ?= file://$(CURDIR)/config/dds/loopback.xml
 
-.PHONY: deps fuzz-deps configure build test run bench tsan asan asan-ci fuzz soak format clean
+.PHONY: deps test-deps fuzz-deps configure build test run bench tsan asan asan-ci fuzz soak format clean
 
 deps:
 	@$(MAKE) --no-print-directory install-packages WANTED="$(PACKAGES)"
+test-deps: deps
+	@$(MAKE) --no-print-directory install-packages WANTED="$(TEST_PACKAGES)"
 fuzz-deps: deps
 	@$(MAKE) --no-print-directory install-packages WANTED="$(FUZZ_PACKAGES)"
 
@@ -50,7 +54,7 @@ configure: deps $(BUILD_DIR)/build.ninja
 build: configure
 	cmake --build --preset $(PRESET) -j $(JOBS)
 
-test: build
+test: build test-deps
 	ctest --preset $(PRESET)
 
 run: build
@@ -73,7 +77,7 @@ soak: build
 # The whole suite under AddressSanitizer + UndefinedBehaviorSanitizer (well over an hour here: the
 # end-to-end runs take about 8 x longer than in release, and the tests whose simulated robot runs
 # against the wall clock slow it by as much: kSanitizerSlowdown, tests/testing/sanitizers.hpp).
-asan: fuzz-deps
+asan: fuzz-deps test-deps
 	cmake --preset asan
 	cmake --build --preset asan -j $(JOBS)
 	ctest --preset asan
@@ -82,7 +86,7 @@ asan: fuzz-deps
 # ASan; soak_short runs in `make test`). Their code paths run under ASan in CI all the same, in
 # shorter runs: results_test's writers, the injected-fault loops, the controller's fault tests.
 ASAN_LONG_TESTS := ClosedLoopTest\.(DistanceToCam|RandomFrontier)CompletesSimenv1|ClosedLoopTest\.Arm|ObjectLoopTest\.|TelemetryRunTest\.ObjectStats|experiment_smoke_suite|ExperimentCommandTest\.Smoke|ControllerTest\.(TwoProcesses|DrivesTheArm)|DdsSecurityTest\.TheAuthorisedPair|soak_short
-asan-ci: fuzz-deps
+asan-ci: fuzz-deps test-deps
 	cmake --preset asan
 	cmake --build --preset asan -j $(JOBS)
 	ctest --preset asan -E '$(ASAN_LONG_TESTS)'

@@ -10,11 +10,24 @@ if(VANTAGE_WITH_DDS)
   target_compile_definitions(vantage_run_config PRIVATE VANTAGE_WITH_DDS=1)  # telemetry.enabled
 endif()
 
+# report.html and the plots (controller/report.hpp, plot_svg.hpp): no sim/ code, for
+# vantage_controller's results too. The viewer and the style sheet are compiled in
+# (report_assets.hpp.in); editing them reruns the configure step.
+vantage_add_library(report SOURCES src/report.cpp src/plot_svg.cpp PUBLIC_DEPS vantage::common)
+set(report_assets ${CMAKE_CURRENT_SOURCE_DIR}/report/viewer.js
+                  ${CMAKE_CURRENT_SOURCE_DIR}/report/report.css)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${report_assets})
+file(READ report/viewer.js VANTAGE_REPORT_VIEWER_JS)
+file(READ report/report.css VANTAGE_REPORT_CSS)
+configure_file(src/report_assets.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/report_assets.hpp
+               @ONLY)
+target_include_directories(vantage_report PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
+
 vantage_add_library(controller
   SOURCES src/closed_loop.cpp src/results.cpp src/run_command.cpp
           src/experiment_suite.cpp src/experiment_report.cpp src/experiment_command.cpp
           src/robot_setup.cpp src/object_evaluation.cpp
-  PUBLIC_DEPS vantage::run_config vantage::runtime vantage::sim vantage::sim_plant vantage::robot vantage::mapping
+  PUBLIC_DEPS vantage::report vantage::run_config vantage::runtime vantage::sim vantage::sim_plant vantage::robot vantage::mapping
               vantage::object_modeling vantage::view_selection
               vantage::execution vantage::telemetry_config vantage::robot_io_config)
 if(VANTAGE_WITH_DDS)

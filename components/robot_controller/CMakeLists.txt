@@ -7,7 +7,7 @@ endif()
 vantage_add_library(robot_controller SOURCES src/robot_controller.cpp
   PUBLIC_DEPS vantage::run_config vantage::runtime vantage::robot vantage::mapping
               vantage::object_modeling vantage::view_selection vantage::execution
-              vantage::robot_io)
+              vantage::robot_io vantage::report)
 # The binary is vantage_controller (the target name vantage_controller is the `vantage` CLI's
 # library, components/controller).
 vantage_add_executable(vantage_controller_bin SOURCES src/main.cpp

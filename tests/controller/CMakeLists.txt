@@ -37,3 +37,9 @@ vantage_add_test(results_test SOURCES results_test.cpp DEPS vantage::controller)
 target_compile_definitions(results_test PRIVATE
                            VANTAGE_RESULTS_WRITER="$<TARGET_FILE:results_writer>")
 add_dependencies(results_test results_writer)
+vantage_add_test(report_test SOURCES report_test.cpp DEPS vantage::controller)
+# report.html in headless Chromium (make test installs chromium and chromium-driver).
+vantage_add_test(report_browser_test SOURCES report_browser_test.cpp DEPS vantage::controller
+                 LABELS browser)
+target_compile_definitions(report_browser_test PRIVATE
+                           VANTAGE_BROWSER_OUTPUT="${CMAKE_CURRENT_BINARY_DIR}/browser")

@@ -81,9 +81,14 @@ TEST(ExperimentCommandTest, SmokeSuiteWritesTableCsvAndPlotMatchingEachRun) {
   const int rc = experiment_command({suite, dir, 1}, out, err);
   ASSERT_EQ(rc, 0) << err.str() << out.str();
   EXPECT_EQ(err.str(), "");
-  // One progress line per run, then the summary.
+  // One progress line per run, then the summary and the report's path.
   const std::vector<std::string> printed = lines_of(out.str());
-  ASSERT_EQ(printed.size(), 5u) << out.str();
+  ASSERT_EQ(printed.size(), 6u) << out.str();
+  EXPECT_EQ(printed[5], "  report: " + (dir / "report.html").string());
+  EXPECT_TRUE(std::filesystem::exists(dir / "runs/smoke_simenv1-distance-to-cam-s1/report.html"));
+  const std::string report = read_file(dir / "report.html");
+  EXPECT_NE(report.find("<a href=\"runs/smoke_simenv1-random-frontier-s2/report.html\">"),
+            std::string::npos);
   EXPECT_EQ(printed[1].rfind("[1/3] smoke_simenv1-random-frontier-s1: done (", 0), 0u)
       << printed[1];
   EXPECT_EQ(printed[3].rfind("[3/3] smoke_simenv1-distance-to-cam-s1: done (", 0), 0u)

@@ -293,6 +293,10 @@ TEST_F(ControllerTest, AStalledComponentEndsTheRunNamingIt) {
   EXPECT_EQ(why.rfind("failed: component 'mapping' failed in step(): stalled", 0), 0u) << why;
   EXPECT_NE(controller.log().find("stalled"), std::string::npos) << controller.log();
   EXPECT_NO_THROW(mapping::read_map_file(dir_ / "results/map.vmap"));
+  // The report of the controller's results, the failure's reason in its table.
+  const std::string report = read_file(dir_ / "results/report.html");
+  EXPECT_NE(report.find("stalled"), std::string::npos);
+  EXPECT_NE(report.find("data-key=\"components[0].name\""), std::string::npos);
   ASSERT_TRUE(sim.wait(10.0).has_value());
 }
 

@@ -174,6 +174,12 @@ class MonitorComponent final : public runtime::Component {
       last_report_stamp_ = report_.stamp_s;
       SeriesRow row = make_row(context.now_s());
       series_.push_back(row);
+      if (report_.stats.view_targets > recorded_view_targets_ && report_.target_W &&
+          report_.T_W_C_view) {
+        recorded_view_targets_ = report_.stats.view_targets;
+        view_target_rows_.push_back({row.iteration, row.virtual_time_s, report_.stats.view_targets,
+                                     *report_.target_W, *report_.T_W_C_view});
+      }
       if (progress_) progress_(row);
       if (telemetry_) telemetry_.update(row, report_);
     }
@@ -229,6 +235,7 @@ class MonitorComponent final : public runtime::Component {
       add_latest_input<object_modeling::ObjectSnapshotPtr>("objects", runtime::kOptional);
 
   const std::vector<SeriesRow>& series() const { return series_; }
+  const std::vector<ViewTargetRow>& view_target_rows() const { return view_target_rows_; }
   const std::string& limit_reason() const { return limit_reason_; }
   const SnapshotPtr& snapshot() const { return snapshot_; }
   const execution::RobotState& state() const { return state_; }
@@ -250,6 +257,8 @@ class MonitorComponent final : public runtime::Component {
   double coverage_ = 0.0;
   double completeness_ = 0.0;
   std::vector<SeriesRow> series_;
+  std::uint64_t recorded_view_targets_ = 0;
+  std::vector<ViewTargetRow> view_target_rows_;
   std::string limit_reason_;
   TelemetrySink telemetry_;
 };
@@ -495,6 +504,8 @@ RunOutcome run_closed_loop(const RunConfig& config, const ProgressCallback& prog
       m.terminated_because = runtime::to_string(result.status);
     }
     out.series = monitor.series();
+    out.view_target_rows = monitor.view_target_rows();
+    out.config_yaml = config.effective_yaml;
     if (objects) {
       m.object_modeling = true;
       out.objects = objects->latest();

@@ -16,6 +16,7 @@
 
 #include "vantage/common/file_io.hpp"
 #include "vantage/controller/experiment_report.hpp"
+#include "vantage/controller/report.hpp"
 #include "vantage/controller/results.hpp"
 #include "vantage/runtime/stop_signal.hpp"
 
@@ -191,6 +192,7 @@ int experiment_command(const ExperimentOptions& options, std::ostream& out, std:
   }
   try {
     write_experiment_report(dir, suite, records, provenance(options, dir, seconds_since(start)));
+    write_experiment_html_report(dir);
   } catch (const std::exception& e) {
     err << "vantage experiment: cannot write the report: " << e.what() << "\n";
     return 1;
@@ -199,7 +201,7 @@ int experiment_command(const ExperimentOptions& options, std::ostream& out, std:
   for (const RunRecord& r : records) done += r.status == RunRecordStatus::kDone ? 1 : 0;
   out << "suite " << suite.name << ": " << done << " of " << total << " runs done in " << std::fixed
       << std::setprecision(1) << seconds_since(start) << " s; " << (dir / "table.md").string()
-      << ", runs.csv, completeness.svg\n";
+      << ", runs.csv, completeness.svg\n  report: " << (dir / "report.html").string() << "\n";
   if (interrupted) {
     const int sig = runtime::stop_signal_received();
     return 128 + (sig != 0 ? sig : 2);

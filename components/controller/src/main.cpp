@@ -2,6 +2,7 @@
 //   vantage run CONFIG.yaml [--set key=value]... [--out DIR] [--quiet | --jsonl]
 //   vantage experiment SUITE.yaml [--out DIR] [--jobs N]
 //   vantage evaluate CONFIG.yaml MAP.vmap [--set key=value]...
+//   vantage report DIR
 //   vantage render --scene FILE --pose x,y,z,roll,pitch,yaw --out DIR
 //   vantage telemetry [--topic T]... [--format text|jsonl] [--count N] [--timeout S]
 //   vantage sim_robot CONFIG.yaml [--set key=value]... [--speed X] [--duration S]
@@ -13,6 +14,7 @@
 
 #include "vantage/controller/closed_loop.hpp"
 #include "vantage/controller/experiment_command.hpp"
+#include "vantage/controller/report.hpp"
 #include "vantage/controller/run_command.hpp"
 #include "vantage/sim/render_tool.hpp"
 #ifdef VANTAGE_WITH_DDS
@@ -53,6 +55,11 @@ int main(int argc, char** argv) {
   eval_cmd->add_option("config", eval_config, "run configuration (YAML)")->required();
   eval_cmd->add_option("map", eval_map, "map file (map.vmap)")->required();
   eval_cmd->add_option("--set", eval_overrides, "override a config key: key=value (repeatable)");
+
+  std::string report_dir;
+  auto* report_cmd = app.add_subcommand(
+      "report", "rebuild report.html of a results folder (a run's or an experiment's)");
+  report_cmd->add_option("dir", report_dir, "results folder")->required();
 
   std::string scene, pose, render_out;
   auto* render_cmd = app.add_subcommand("render", "render a scene from a pose: depth, color, PNGs");
@@ -123,6 +130,7 @@ int main(int argc, char** argv) {
   if (*eval_cmd)
     return vantage::controller::evaluate_command(eval_config, eval_overrides, eval_map, std::cout,
                                                  std::cerr);
+  if (*report_cmd) return vantage::controller::report_command(report_dir, std::cout, std::cerr);
   if (*render_cmd) return vantage::sim::render_command(scene, pose, render_out, std::cerr);
 #ifdef VANTAGE_WITH_DDS
   if (*tele_cmd) return vantage::telemetry::telemetry_command(tele, std::cout, std::cerr);

@@ -15,61 +15,8 @@
 
 namespace vantage::controller {
 
-namespace {
-
-std::string json_string(const std::string& s) {
-  std::string out = "\"";
-  for (char c : s) {
-    if (c == '"' || c == '\\') {
-      out += '\\';
-      out += c;
-    } else if (static_cast<unsigned char>(c) < 0x20) {
-      char buf[8];
-      std::snprintf(buf, sizeof(buf), "\\u%04x", c);
-      out += buf;
-    } else {
-      out += c;
-    }
-  }
-  return out + "\"";
-}
-
-// Shortest round-trip representation of a double (finite values only reach here).
-std::string num(double v) {
-  if (!std::isfinite(v)) return "null";
-  std::ostringstream os;
-  os << std::setprecision(17) << v;
-  return os.str();
-}
-
-// Text for an SVG element: the XML special characters escaped.
-std::string xml_text(const std::string& s) {
-  std::string out;
-  for (char c : s) {
-    switch (c) {
-      case '&':
-        out += "&amp;";
-        break;
-      case '<':
-        out += "&lt;";
-        break;
-      case '>':
-        out += "&gt;";
-        break;
-      case '"':
-        out += "&quot;";
-        break;
-      default:
-        out += c;
-    }
-  }
-  return out;
-}
-
-}  // namespace
-
 std::vector<MetricField> metric_fields(const Metrics& m) {
-  auto n = [](const char* key, double v) { return MetricField{key, num(v), false}; };
+  auto n = [](const char* key, double v) { return MetricField{key, json_number(v), false}; };
   auto u = [](const char* key, std::uint64_t v) {
     return MetricField{key, std::to_string(v), false};
   };
@@ -145,11 +92,12 @@ std::string metrics_json(const Metrics& m) {
   std::ostringstream os;
   os << "{\n";
   for (const MetricField& f : metric_fields(m)) {
-    os << "  \"" << f.key << "\": " << (f.text ? json_string(f.value) : f.value) << ",\n";
+    os << "  \"" << f.key << "\": " << (f.text ? json_quoted(f.value) : f.value) << ",\n";
   }
   std::string by_object = "{";
   for (const auto& [name, coverage] : m.coverage_by_object) {
-    by_object += (by_object.size() > 1 ? ", " : "") + json_string(name) + ": " + num(coverage);
+    by_object +=
+        (by_object.size() > 1 ? ", " : "") + json_quoted(name) + ": " + json_number(coverage);
   }
   os << "  \"coverage_by_object\": " << by_object << "}\n}\n";
   return os.str();
@@ -162,86 +110,47 @@ std::string series_csv(const std::vector<SeriesRow>& rows) {
         "planning_success_rate,update_time_s,updates,x_m,y_m,z_m,qw,qx,qy,qz,"
         "likely_changed_triangles,near_changed_frontier\n";
   for (const SeriesRow& r : rows) {
-    os << r.iteration << ',' << num(r.virtual_time_s) << ',' << num(r.wall_time_s) << ','
-       << num(r.surface_coverage) << ',' << num(r.free_space_completeness) << ','
-       << r.frontier_triangles << ',' << num(r.distance_traveled_m) << ','
-       << num(r.distance_traveled_me) << ',' << r.view_targets << ','
-       << num(r.planning_success_rate) << ',' << num(r.update_time_s) << ',' << r.updates << ','
-       << num(r.camera_position_m.x()) << ',' << num(r.camera_position_m.y()) << ','
-       << num(r.camera_position_m.z()) << ',' << num(r.camera_orientation.w()) << ','
-       << num(r.camera_orientation.x()) << ',' << num(r.camera_orientation.y()) << ','
-       << num(r.camera_orientation.z()) << ',' << r.likely_changed_triangles << ','
+    os << r.iteration << ',' << json_number(r.virtual_time_s) << ',' << json_number(r.wall_time_s)
+       << ',' << json_number(r.surface_coverage) << ',' << json_number(r.free_space_completeness)
+       << ',' << r.frontier_triangles << ',' << json_number(r.distance_traveled_m) << ','
+       << json_number(r.distance_traveled_me) << ',' << r.view_targets << ','
+       << json_number(r.planning_success_rate) << ',' << json_number(r.update_time_s) << ','
+       << r.updates << ',' << json_number(r.camera_position_m.x()) << ','
+       << json_number(r.camera_position_m.y()) << ',' << json_number(r.camera_position_m.z()) << ','
+       << json_number(r.camera_orientation.w()) << ',' << json_number(r.camera_orientation.x())
+       << ',' << json_number(r.camera_orientation.y()) << ','
+       << json_number(r.camera_orientation.z()) << ',' << r.likely_changed_triangles << ','
        << r.near_changed_frontier << '\n';
+  }
+  return os.str();
+}
+
+std::string view_targets_csv(const std::vector<ViewTargetRow>& rows) {
+  std::ostringstream os;
+  os << "view_target,iteration,virtual_time_s,target_x_m,target_y_m,target_z_m,camera_x_m,"
+        "camera_y_m,camera_z_m,qw,qx,qy,qz\n";
+  for (const ViewTargetRow& r : rows) {
+    const Quat q(r.T_W_C.linear());
+    os << r.view_targets << ',' << r.iteration << ',' << json_number(r.virtual_time_s);
+    for (int i = 0; i < 3; ++i) os << ',' << json_number(r.target_W[i]);
+    for (int i = 0; i < 3; ++i) os << ',' << json_number(r.T_W_C.translation()[i]);
+    os << ',' << json_number(q.w()) << ',' << json_number(q.x()) << ',' << json_number(q.y()) << ','
+       << json_number(q.z()) << '\n';
   }
   return os.str();
 }
 
 std::string row_json(const SeriesRow& r) {
   std::ostringstream os;
-  os << "{\"iteration\":" << r.iteration << ",\"virtual_time_s\":" << num(r.virtual_time_s)
-     << ",\"wall_time_s\":" << num(r.wall_time_s)
-     << ",\"surface_coverage\":" << num(r.surface_coverage)
-     << ",\"free_space_completeness\":" << num(r.free_space_completeness)
+  os << "{\"iteration\":" << r.iteration << ",\"virtual_time_s\":" << json_number(r.virtual_time_s)
+     << ",\"wall_time_s\":" << json_number(r.wall_time_s)
+     << ",\"surface_coverage\":" << json_number(r.surface_coverage)
+     << ",\"free_space_completeness\":" << json_number(r.free_space_completeness)
      << ",\"frontier_triangles\":" << r.frontier_triangles
-     << ",\"distance_traveled_m\":" << num(r.distance_traveled_m)
+     << ",\"distance_traveled_m\":" << json_number(r.distance_traveled_m)
      << ",\"view_targets\":" << r.view_targets
-     << ",\"planning_success_rate\":" << num(r.planning_success_rate)
-     << ",\"update_time_s\":" << num(r.update_time_s) << "}";
-  return os.str();
-}
-
-std::string fraction_plot_svg(const std::vector<PlotCurve>& curves, const std::string& title,
-                              const std::string& x_label, double y_max) {
-  // Matplotlib's default cycle: distinct, readable on white.
-  static constexpr const char* kColors[] = {"#1f77b4", "#d62728", "#2ca02c", "#ff7f0e", "#9467bd",
-                                            "#8c564b", "#e377c2", "#7f7f7f", "#bcbd22", "#17becf"};
-  const double w = 640, h = 400, left = 60, right = 20, top = 40, bottom = 50;
-  double max_x = 1.0;
-  for (const PlotCurve& c : curves) {
-    for (const auto& [x, y] : c.points_xy) max_x = std::max(max_x, x);
-  }
-  auto x_of = [&](double x) { return left + (w - left - right) * x / max_x; };
-  y_max = std::max(y_max, 1e-9);
-  auto y_of = [&](double f) { return top + (h - top - bottom) * (1.0 - f); };
-  std::ostringstream os;
-  os << std::fixed << std::setprecision(2);
-  os << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << w << "\" height=\"" << h
-     << "\" font-family=\"sans-serif\" font-size=\"12\">\n"
-     << "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n"
-     << "<text x=\"" << w / 2 << "\" y=\"22\" text-anchor=\"middle\" font-size=\"14\">"
-     << xml_text(title) << "</text>\n";
-  for (int i = 0; i <= 10; ++i) {
-    const double f = i / 10.0;
-    os << "<line x1=\"" << left << "\" x2=\"" << w - right << "\" y1=\"" << y_of(f) << "\" y2=\""
-       << y_of(f) << "\" stroke=\"#ddd\"/>\n"
-       << "<text x=\"" << left - 6 << "\" y=\"" << y_of(f) + 4 << "\" text-anchor=\"end\">"
-       << std::setprecision(y_max > 1.0 ? 0 : 2) << f * y_max << std::setprecision(2)
-       << "</text>\n";
-  }
-  for (int i = 0; i <= 5; ++i) {
-    const double x = max_x * i / 5.0;
-    os << "<text x=\"" << x_of(x) << "\" y=\"" << h - bottom + 18 << "\" text-anchor=\"middle\">"
-       << std::setprecision(0) << x << std::setprecision(2) << "</text>\n";
-  }
-  os << "<text x=\"" << (left + w - right) / 2 << "\" y=\"" << h - 12
-     << "\" text-anchor=\"middle\">" << xml_text(x_label) << "</text>\n";
-  const std::size_t n_colors = std::size(kColors);
-  for (std::size_t i = 0; i < curves.size(); ++i) {
-    os << "<polyline fill=\"none\" stroke=\"" << kColors[i % n_colors]
-       << "\" stroke-width=\"2\" points=\"";
-    for (const auto& [x, y] : curves[i].points_xy) os << x_of(x) << ',' << y_of(y / y_max) << ' ';
-    os << "\"/>\n";
-  }
-  // The legend, bottom right (completeness curves rise from the left, that corner stays clear);
-  // top right for counts, which fall toward the end.
-  for (std::size_t i = 0; i < curves.size(); ++i) {
-    const double y = y_max > 1.0
-                         ? top + 16.0 + 16.0 * static_cast<double>(i)
-                         : h - bottom - 14 - 16.0 * static_cast<double>(curves.size() - 1 - i);
-    os << "<text x=\"" << w - right - 10 << "\" y=\"" << y << "\" text-anchor=\"end\" fill=\""
-       << kColors[i % n_colors] << "\">" << xml_text(curves[i].label) << "</text>\n";
-  }
-  os << "</svg>\n";
+     << ",\"planning_success_rate\":" << json_number(r.planning_success_rate)
+     << ",\"update_time_s\":" << json_number(r.update_time_s) << "}";
   return os.str();
 }
 
@@ -339,7 +248,8 @@ std::string objects_json(const RunOutcome& outcome) {
   std::ostringstream os;
   auto vec = [](const Vec3& v) {
     std::ostringstream o;  // (not "[" + ...: GCC 12 warns falsely on it, -Wrestrict)
-    o << '[' << num(v.x()) << ", " << num(v.y()) << ", " << num(v.z()) << ']';
+    o << '[' << json_number(v.x()) << ", " << json_number(v.y()) << ", " << json_number(v.z())
+      << ']';
     return o.str();
   };
   os << "{\n  \"objects\": [";
@@ -349,19 +259,19 @@ std::string objects_json(const RunOutcome& outcome) {
     const object_modeling::MeshRegion& r = o.region;
     os << (i ? "," : "") << "\n    {\"id\": " << o.id << ", \"centroid_m\": " << vec(r.centroid_m)
        << ", \"bounds_min_m\": " << vec(r.bounds_m.min_m)
-       << ", \"bounds_max_m\": " << vec(r.bounds_m.max_m) << ", \"area_m2\": " << num(r.area_m2)
-       << ", \"triangles\": " << r.triangles.size()
+       << ", \"bounds_max_m\": " << vec(r.bounds_m.max_m)
+       << ", \"area_m2\": " << json_number(r.area_m2) << ", \"triangles\": " << r.triangles.size()
        << ", \"frontier_triangles\": " << o.frontier_triangles
        << ", \"complete\": " << (o.complete() ? "true" : "false")
-       << ", \"mesh\": " << json_string("objects/object_" + std::to_string(o.id) + ".ply") << "}";
+       << ", \"mesh\": " << json_quoted("objects/object_" + std::to_string(o.id) + ".ply") << "}";
   }
   os << (objects.empty() ? "" : "\n  ") << "],\n  \"removed_regions\": [";
   for (std::size_t i = 0; i < outcome.removed_regions.size(); ++i) {
     const object_modeling::MeshRegion& r = outcome.removed_regions[i];
     os << (i ? "," : "") << "\n    {\"centroid_m\": " << vec(r.centroid_m)
        << ", \"bounds_min_m\": " << vec(r.bounds_m.min_m)
-       << ", \"bounds_max_m\": " << vec(r.bounds_m.max_m) << ", \"area_m2\": " << num(r.area_m2)
-       << "}";
+       << ", \"bounds_max_m\": " << vec(r.bounds_m.max_m)
+       << ", \"area_m2\": " << json_number(r.area_m2) << "}";
   }
   os << (outcome.removed_regions.empty() ? "" : "\n  ") << "]\n}\n";
   return os.str();
@@ -389,6 +299,8 @@ void write_results(const std::filesystem::path& dir, const RunOutcome& outcome) 
   // An earlier run's metrics.json would vouch for the files this write replaces; it goes first.
   std::filesystem::remove(dir / "metrics.json");
   write_file_atomically(dir / "series.csv", series_csv(outcome.series));
+  write_file_atomically(dir / "view_targets.csv", view_targets_csv(outcome.view_target_rows));
+  if (!outcome.config_yaml.empty()) write_file_atomically(dir / "config.yaml", outcome.config_yaml);
   mapping::write_ply(dir / "final_map.ply", outcome.final_mesh);
   // The map itself, for a later run to load (object_modeling.background_map).
   if (outcome.final_map) mapping::write_map_file(dir / mapping::kMapFileName, *outcome.final_map);
@@ -398,8 +310,11 @@ void write_results(const std::filesystem::path& dir, const RunOutcome& outcome) 
   write_file_atomically(dir / "completeness.svg",
                         completeness_svg(outcome.series, outcome.metrics.config + " (" +
                                                              outcome.metrics.valuation + ")"));
-  // Last: a metrics.json present means the run's results are complete.
-  write_file_atomically(dir / "metrics.json", metrics_json(outcome.metrics));
+  // The report is built from the files (vantage report rebuilds it). Last: a metrics.json present
+  // means the run's results are complete.
+  const std::string metrics = metrics_json(outcome.metrics);
+  write_run_report(dir, metrics);
+  write_file_atomically(dir / "metrics.json", metrics);
 }
 
 std::filesystem::path timestamped_results_dir(const std::string& name) {

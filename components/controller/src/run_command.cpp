@@ -70,7 +70,7 @@ int run_command(const RunCommandOptions& options, std::ostream& out, std::ostrea
         << m.distance_traveled_m << " m, view targets " << m.view_targets << ", planning success "
         << std::setprecision(1) << 100.0 * m.planning_success_rate << " %, avg update "
         << std::setprecision(2) << 1000.0 * m.avg_update_time_s << " ms\n  results in "
-        << dir.string() << "\n";
+        << dir.string() << "\n  report: " << (dir / "report.html").string() << "\n";
   }
   if (outcome.run.status == runtime::RunStatus::kFailed) {
     err << "vantage run: " << outcome.run.error << "\n";

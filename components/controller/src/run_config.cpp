@@ -159,6 +159,11 @@ RunConfig load_run_config(const std::filesystem::path& file,
   RunConfig c;
   c.file = file;
   c.name = file.stem().string();
+  c.effective_yaml = "# " + file.string();
+  for (const std::string& o : overrides) c.effective_yaml += " --set " + o;
+  c.effective_yaml += '\n';
+  c.effective_yaml += YAML::Dump(doc);
+  c.effective_yaml += '\n';
   std::string scene;
   r.read("scene", scene);  // vantage_controller has none: the real world is its scene
   if (!scene.empty()) c.scene = r.resolve_path(scene);

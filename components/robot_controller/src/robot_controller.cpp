@@ -12,6 +12,7 @@
 
 #include "vantage/common/file_io.hpp"
 #include "vantage/controller/component_configs.hpp"
+#include "vantage/controller/report.hpp"
 #include "vantage/controller/robot_from_config.hpp"
 #include "vantage/execution/execution.hpp"
 #include "vantage/mapping/map_file.hpp"
@@ -319,8 +320,11 @@ void write_controller_results(const std::filesystem::path& dir, const RunConfig&
   write_file_atomically(dir / "series.csv", csv.str());
   mapping::write_ply(dir / "final_map.ply", o.final_mesh);
   if (o.final_map) mapping::write_map_file(dir / mapping::kMapFileName, *o.final_map);
-  // Last: a metrics.json present means the results are complete.
-  write_file_atomically(dir / "metrics.json", controller_metrics_json(config, o));
+  // The report is built from the files, before metrics.json, which vouches for them all: a
+  // metrics.json present means the results are complete.
+  const std::string metrics = controller_metrics_json(config, o);
+  controller::write_run_report(dir, metrics);
+  write_file_atomically(dir / "metrics.json", metrics);
 }
 
 int controller_command(const ControllerCommandOptions& options, std::ostream& out,

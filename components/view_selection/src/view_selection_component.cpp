@@ -126,6 +126,7 @@ bool ViewSelectionComponent::step(runtime::Context& context) {
   rep.view_target_candidates = result.view_target_count;
   if (selector_.current_target() && !selector_.current_target()->to_start) {
     rep.target_W = selector_.current_target()->target.position_W;
+    rep.T_W_C_view = robot_->camera_pose(selector_.current_target()->goal);
   }
   rep.plan_length_limit_me = d_planmax;
   rep.likely_changed_triangles = changed_.likely_changed_triangles();

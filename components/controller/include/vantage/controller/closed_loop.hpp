@@ -50,6 +50,16 @@ struct SeriesRow {
   std::int64_t near_changed_frontier = -1;
 };
 
+// One row of view_targets.csv: a view target as the monitor saw it selected (the latest report
+// of each update: under the threaded executor a target replaced within one update is missed).
+struct ViewTargetRow {
+  std::uint64_t iteration = 0;  // mapping iterations when it was selected
+  double virtual_time_s = 0.0;
+  std::uint64_t view_targets = 0;           // targets selected so far, this one included
+  Vec3 target_W = Vec3::Zero();             // the frontier point to observe, world frame (m)
+  Isometry3 T_W_C = Isometry3::Identity();  // the camera's optical pose at the chosen view
+};
+
 // metrics.json.
 struct Metrics {
   std::string config;
@@ -131,6 +141,9 @@ struct RunOutcome {
   runtime::RunResult run;
   Metrics metrics;
   std::vector<SeriesRow> series;
+  std::vector<ViewTargetRow> view_target_rows;
+  // The run config that produced it, as loaded (--set values applied): config.yaml.
+  std::string config_yaml;
   mapping::LabeledMesh final_mesh;
   // The map the run ended with (the monitor's last snapshot; null if no frame was integrated)
   // and the robot's configuration then: where benchmarks and tests pick up a run.

@@ -1,4 +1,5 @@
 // The results of a run, written atomically into one directory: metrics.json, series.csv,
+// view_targets.csv, config.yaml (the run config as loaded), report.html (report.hpp),
 // final_map.ply (labeled mesh), map.vmap (the map itself, mapping/map_file.hpp), render.png (the
 // map from a fixed viewpoint, frontiers green and unseen space black, like the paper's figs. 8-9)
 // and completeness.svg (free-space completeness and surface coverage over iterations, fig. 7).
@@ -11,6 +12,8 @@
 #include <vector>
 
 #include "vantage/controller/closed_loop.hpp"
+#include "vantage/controller/plot_svg.hpp"
+#include "vantage/controller/report.hpp"
 #include "vantage/sim/scene.hpp"
 
 namespace vantage::controller {
@@ -26,16 +29,9 @@ struct MetricField {
 std::vector<MetricField> metric_fields(const Metrics& m);
 std::string metrics_json(const Metrics& m);
 std::string series_csv(const std::vector<SeriesRow>& rows);
+// view_targets.csv: each view target the run selected, with the camera's view of it.
+std::string view_targets_csv(const std::vector<ViewTargetRow>& rows);
 
-// A line plot of fractions in [0, 1] (y) over x >= 0: one colored polyline per curve, a legend
-// with the labels, x from 0 to the largest x of any curve. With y_max > 1, y runs from 0 to
-// y_max instead (counts), with the legend top right.
-struct PlotCurve {
-  std::string label;
-  std::vector<std::pair<double, double>> points_xy;
-};
-std::string fraction_plot_svg(const std::vector<PlotCurve>& curves, const std::string& title,
-                              const std::string& x_label, double y_max = 1.0);
 // Free-space completeness and surface coverage over mapping iterations (one run).
 std::string completeness_svg(const std::vector<SeriesRow>& rows, const std::string& title);
 // unobserved.ply: a binary point cloud of the samples (position, outward normal, object index).
@@ -49,7 +45,8 @@ void write_map_render(const std::filesystem::path& path, const mapping::LabeledM
                       const Aabb& bounds, int width_px = 960, int height_px = 720);
 
 // metrics.json is removed first and written last: present, it vouches that every file in `dir`
-// is this run's and complete. Each file is written atomically (file_io.hpp).
+// is this run's and complete, report.html (built from the others, report.hpp) included. Each
+// file is written atomically (file_io.hpp).
 void write_results(const std::filesystem::path& dir, const RunOutcome& outcome);
 
 // results/<name>-<UTC date>-<UTC time>/, the default results folder of a command.

@@ -97,8 +97,11 @@ struct RealtimeConfig {
 const std::vector<std::string>& realtime_component_names();
 
 struct RunConfig {
-  std::filesystem::path file;        // the config file it came from
-  std::string name;                  // file stem, e.g. simenv1_free_flyer
+  std::filesystem::path file;  // the config file it came from
+  std::string name;            // file stem, e.g. simenv1_free_flyer
+  // The YAML it was read from, --set values applied, under a comment naming the file and the
+  // values (config.yaml in the results).
+  std::string effective_yaml;
   std::filesystem::path scene;       // resolved relative to the config file; empty: none given
   std::string robot = "free_flyer";  // free_flyer | arm
   double robot_radius_m = 0.1;       // free-flyer collision sphere

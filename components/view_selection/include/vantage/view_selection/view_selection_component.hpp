@@ -70,6 +70,8 @@ struct ViewSelectionReport {
   std::size_t frontier_triangles = 0;
   std::size_t view_target_candidates = 0;
   std::optional<Vec3> target_W;
+  // The camera's optical pose T_W_C at the chosen view of target_W (its goal configuration).
+  std::optional<Isometry3> T_W_C_view;
   double plan_length_limit_me = 0.0;
   // With an objects input: likely-changed triangles of the mesh, the frontier triangles within
   // near_changed_distance_m (geodesic) of them (the paper's §7.3 score; -1 without objects), and
