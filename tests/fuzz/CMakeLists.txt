@@ -44,6 +44,7 @@ vantage_add_fuzz_target(ply DEPS vantage::common)
 vantage_add_fuzz_target(urdf DEPS vantage::robot)
 find_package(ZLIB REQUIRED)  # map_file builds files with valid checksums
 vantage_add_fuzz_target(map_file DEPS vantage::mapping ZLIB::ZLIB)
+vantage_add_fuzz_target(report DEPS vantage::report)
 if(VANTAGE_WITH_DDS)
   vantage_add_fuzz_target(depth_image DEPS vantage::robot_io)
   vantage_add_fuzz_target(robot_state DEPS vantage::robot_io)

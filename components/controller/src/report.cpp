@@ -152,7 +152,7 @@ std::string cell_text(const YAML::Node& value) {
 void metric_rows(const std::string& key, const YAML::Node& value, std::ostringstream& os) {
   if (value.IsMap()) {
     os << "<tr class=\"group\"><th colspan=\"2\">" << xml_escaped(key) << "</th></tr>\n";
-    for (const auto& kv : value) metric_rows(key + "." + kv.first.as<std::string>(), kv.second, os);
+    for (const auto& kv : value) metric_rows(key + "." + kv.first.Scalar(), kv.second, os);
   } else if (value.IsSequence()) {
     for (std::size_t i = 0; i < value.size(); ++i)
       metric_rows(key + "[" + std::to_string(i) + "]", value[i], os);
@@ -165,7 +165,7 @@ void metric_rows(const std::string& key, const YAML::Node& value, std::ostringst
 std::string metrics_table_html(const YAML::Node& metrics) {
   std::ostringstream os;
   os << "<table id=\"metrics\" class=\"metrics\">\n";
-  for (const auto& kv : metrics) metric_rows(kv.first.as<std::string>(), kv.second, os);
+  for (const auto& kv : metrics) metric_rows(kv.first.Scalar(), kv.second, os);
   os << "</table>\n";
   return os.str();
 }
