@@ -1,7 +1,9 @@
 // Fuzz target: a results folder as `vantage report DIR` reads it. The input's parts are
 // metrics.json, series.csv, view_targets.csv and (the rest) objects.json; an empty part leaves
 // that file out. Contract: report.html written, or std::runtime_error with one line naming a
-// file of the folder; no yaml-cpp exception escapes.
+// file of the folder; no yaml-cpp exception escapes. three.js comes from a stand-in folder of
+// small files (VANTAGE_THREE_JS_DIR): copying the real one would take most of each input's time.
+#include <stdlib.h>
 #include <unistd.h>
 #include <yaml-cpp/yaml.h>
 
@@ -14,6 +16,14 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   static const std::filesystem::path dir =
       std::filesystem::temp_directory_path() /
       ("vantage_fuzz_report_" + std::to_string(static_cast<long>(::getpid())));
+  static const bool three_js = [] {
+    const std::filesystem::path three = dir.string() + "_three";
+    std::filesystem::create_directories(three / "examples/js/controls");
+    write_file_atomically(three / "three.min.js", "var THREE = {};\n");
+    write_file_atomically(three / "examples/js/controls/OrbitControls.js", "\n");
+    return ::setenv("VANTAGE_THREE_JS_DIR", three.c_str(), 1) == 0;
+  }();
+  if (!three_js) fuzz::violated("report: cannot set VANTAGE_THREE_JS_DIR");
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
   fuzz::InputSplitter in(data, size);

@@ -20,8 +20,19 @@ namespace {
 
 namespace fs = std::filesystem;
 
+// The error, one line: control characters (a parser may quote the input's) as \xNN.
 [[noreturn]] void fail(const fs::path& file, const std::string& what) {
-  throw std::runtime_error(file.string() + ": " + what);
+  std::string line = file.string() + ": ";
+  for (const char c : what) {
+    if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) {
+      char buf[8];
+      std::snprintf(buf, sizeof buf, "\\x%02x", static_cast<unsigned char>(c));
+      line += buf;
+    } else {
+      line += c;
+    }
+  }
+  throw std::runtime_error(line);
 }
 
 // A JSON file's text (metrics.json, objects.json) as a YAML node: JSON is YAML's flow style.
