@@ -174,7 +174,7 @@ TEST(ReportTest, ExperimentReportLinksEachRunsReport) {
                         "objects-s1,objects,done,,0.8123456789,objects complete\n"
                         "failed-s1,objects,failed,\"bad, worse\",0,\n");
   write_file_atomically(dir / "table.md",
-                        "# suite: map completion\n\nthe command\n\n| Algorithm | Coverage |\n"
+                        "# suite: map completion\n\nthe command\n##\n| Algorithm | Coverage |\n"
                         "|---|---:|\n| DISTANCE-TO-CAM | 0.99 |\n");
   std::ostringstream out, err;
   ASSERT_EQ(report_command(dir, out, err), 0) << err.str();

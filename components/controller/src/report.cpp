@@ -395,8 +395,9 @@ std::string markdown_html(const std::string& markdown) {
       const auto level = std::min<std::size_t>(line.find_first_not_of('#'), 4);
       std::string tag = "h";
       tag += std::to_string(level + 1);
-      os << "<" << tag << ">" << xml_escaped(line.substr(line.find_first_not_of("# "))) << "</"
-         << tag << ">\n";
+      const std::size_t text = line.find_first_not_of("# ");
+      os << "<" << tag << ">" << xml_escaped(text == std::string::npos ? "" : line.substr(text))
+         << "</" << tag << ">\n";
     } else if (!line.empty()) {
       os << "<p>" << xml_escaped(line) << "</p>\n";
     }
