@@ -119,6 +119,20 @@ TEST(ReportTest, WriteResultsEndsWithTheReport) {
     EXPECT_GT(to_target.dot(r.T_W_C.linear().col(2)), 0.5);
   }
   EXPECT_LE(last, outcome.metrics.view_targets);
+
+  // Without three.js the report fails, after metrics.json: the run's results are kept.
+  const fs::path no_three = fresh_dir("vantage_report_run_no_three");
+  ::setenv("VANTAGE_THREE_JS_DIR", "/nonexistent/three", 1);
+  try {
+    write_results(no_three, outcome);
+    ADD_FAILURE() << "no error without three.js";
+  } catch (const std::runtime_error& e) {
+    EXPECT_EQ(std::string(e.what()).rfind("report.html: /nonexistent/three/three.min.js", 0), 0u)
+        << e.what();
+  }
+  ::unsetenv("VANTAGE_THREE_JS_DIR");
+  EXPECT_EQ(read_file(no_three / "metrics.json"), read_file(dir / "metrics.json"));
+  EXPECT_FALSE(fs::exists(no_three / "report.html"));
 }
 
 TEST(ReportTest, BadFilesAreOneLineErrorsNamingThem) {

@@ -7,6 +7,7 @@
 #include <iomanip>
 #include <iterator>
 #include <sstream>
+#include <stdexcept>
 
 #include "vantage/common/file_io.hpp"
 #include "vantage/common/ray_caster.hpp"
@@ -312,9 +313,17 @@ void write_results(const std::filesystem::path& dir, const RunOutcome& outcome) 
                                                              outcome.metrics.valuation + ")"));
   // The report is built from the files (vantage report rebuilds it). Last: a metrics.json present
   // means the run's results are complete.
+  // A report that cannot be built (three.js missing) must not cost the run its results: the
+  // error comes after metrics.json.
   const std::string metrics = metrics_json(outcome.metrics);
-  write_run_report(dir, metrics);
+  std::string report_error;
+  try {
+    write_run_report(dir, metrics);
+  } catch (const std::exception& e) {
+    report_error = e.what();
+  }
   write_file_atomically(dir / "metrics.json", metrics);
+  if (!report_error.empty()) throw std::runtime_error("report.html: " + report_error);
 }
 
 std::filesystem::path timestamped_results_dir(const std::string& name) {

@@ -322,9 +322,16 @@ void write_controller_results(const std::filesystem::path& dir, const RunConfig&
   if (o.final_map) mapping::write_map_file(dir / mapping::kMapFileName, *o.final_map);
   // The report is built from the files, before metrics.json, which vouches for them all: a
   // metrics.json present means the results are complete.
+  // A report that cannot be built (three.js missing) must not cost the run its results.
   const std::string metrics = controller_metrics_json(config, o);
-  controller::write_run_report(dir, metrics);
+  std::string report_error;
+  try {
+    controller::write_run_report(dir, metrics);
+  } catch (const std::exception& e) {
+    report_error = e.what();
+  }
   write_file_atomically(dir / "metrics.json", metrics);
+  if (!report_error.empty()) throw std::runtime_error("report.html: " + report_error);
 }
 
 int controller_command(const ControllerCommandOptions& options, std::ostream& out,
