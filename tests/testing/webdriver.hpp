@@ -20,28 +20,12 @@
 #include <vector>
 
 #include "child_process.hpp"
+#include "vantage/controller/plot_svg.hpp"
 
 namespace vantage::testing {
 
 inline constexpr const char* kChromium = "/usr/bin/chromium";
 inline constexpr const char* kChromedriver = "/usr/bin/chromedriver";
-
-inline std::string json_text(const std::string& s) {
-  std::string out = "\"";
-  for (char c : s) {
-    if (c == '"' || c == '\\') {
-      out += '\\';
-      out += c;
-    } else if (c == '\n') {
-      out += "\\n";
-    } else if (static_cast<unsigned char>(c) < 0x20) {
-      out += ' ';
-    } else {
-      out += c;
-    }
-  }
-  return out + "\"";
-}
 
 inline std::string base64_decoded(const std::string& text) {
   std::string out;
@@ -99,7 +83,7 @@ class WebDriver {
     const YAML::Node reply =
         request("POST", "/session",
                 "{\"capabilities\":{\"alwaysMatch\":{\"goog:chromeOptions\":{\"binary\":" +
-                    json_text(kChromium) + ",\"args\":" + args +
+                    controller::json_quoted(kChromium) + ",\"args\":" + args +
                     "},\"goog:loggingPrefs\":{\"browser\":\"ALL\"}}}}");
     session_ = reply["value"]["sessionId"].as<std::string>();
   }
@@ -115,15 +99,17 @@ class WebDriver {
   }
 
   void navigate(const std::string& url) {
-    command("POST", "/url", "{\"url\":" + json_text(url) + "}");
+    command("POST", "/url", "{\"url\":" + controller::json_quoted(url) + "}");
   }
   // Runs a script's body in the page (`return` gives the value) and returns its value.
   YAML::Node execute(const std::string& script) {
-    return command("POST", "/execute/sync", "{\"script\":" + json_text(script) + ",\"args\":[]}");
+    return command("POST", "/execute/sync",
+                   "{\"script\":" + controller::json_quoted(script) + ",\"args\":[]}");
   }
   std::string find(const std::string& css) {
-    const YAML::Node e = command("POST", "/element",
-                                 "{\"using\":\"css selector\",\"value\":" + json_text(css) + "}");
+    const YAML::Node e =
+        command("POST", "/element",
+                "{\"using\":\"css selector\",\"value\":" + controller::json_quoted(css) + "}");
     return e.begin()->second.as<std::string>();
   }
   void click(const std::string& element) {

@@ -511,6 +511,17 @@ void write_run_report(const fs::path& dir, const std::string& metrics_json) {
   write_file_atomically(dir / "report.html", os.str());
 }
 
+void write_report_then_metrics(const fs::path& dir, const std::string& metrics_json) {
+  std::string report_error;
+  try {
+    write_run_report(dir, metrics_json);
+  } catch (const std::exception& e) {
+    report_error = e.what();
+  }
+  write_file_atomically(dir / "metrics.json", metrics_json);
+  if (!report_error.empty()) throw std::runtime_error("report.html: " + report_error);
+}
+
 void write_experiment_html_report(const fs::path& dir) {
   const fs::path runs_file = dir / "runs.csv";
   const CsvTable runs = read_csv(runs_file);

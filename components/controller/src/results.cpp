@@ -7,7 +7,6 @@
 #include <iomanip>
 #include <iterator>
 #include <sstream>
-#include <stdexcept>
 
 #include "vantage/common/file_io.hpp"
 #include "vantage/common/ray_caster.hpp"
@@ -311,19 +310,9 @@ void write_results(const std::filesystem::path& dir, const RunOutcome& outcome) 
   write_file_atomically(dir / "completeness.svg",
                         completeness_svg(outcome.series, outcome.metrics.config + " (" +
                                                              outcome.metrics.valuation + ")"));
-  // The report is built from the files (vantage report rebuilds it). Last: a metrics.json present
-  // means the run's results are complete.
-  // A report that cannot be built (three.js missing) must not cost the run its results: the
-  // error comes after metrics.json.
-  const std::string metrics = metrics_json(outcome.metrics);
-  std::string report_error;
-  try {
-    write_run_report(dir, metrics);
-  } catch (const std::exception& e) {
-    report_error = e.what();
-  }
-  write_file_atomically(dir / "metrics.json", metrics);
-  if (!report_error.empty()) throw std::runtime_error("report.html: " + report_error);
+  // Last, the report (built from the files; vantage report rebuilds it) and metrics.json: present,
+  // it means the run's results are complete (report.hpp).
+  write_report_then_metrics(dir, metrics_json(outcome.metrics));
 }
 
 std::filesystem::path timestamped_results_dir(const std::string& name) {

@@ -320,18 +320,8 @@ void write_controller_results(const std::filesystem::path& dir, const RunConfig&
   write_file_atomically(dir / "series.csv", csv.str());
   mapping::write_ply(dir / "final_map.ply", o.final_mesh);
   if (o.final_map) mapping::write_map_file(dir / mapping::kMapFileName, *o.final_map);
-  // The report is built from the files, before metrics.json, which vouches for them all: a
-  // metrics.json present means the results are complete.
-  // A report that cannot be built (three.js missing) must not cost the run its results.
-  const std::string metrics = controller_metrics_json(config, o);
-  std::string report_error;
-  try {
-    controller::write_run_report(dir, metrics);
-  } catch (const std::exception& e) {
-    report_error = e.what();
-  }
-  write_file_atomically(dir / "metrics.json", metrics);
-  if (!report_error.empty()) throw std::runtime_error("report.html: " + report_error);
+  // Last, the report and metrics.json, which vouches for them all (report.hpp).
+  controller::write_report_then_metrics(dir, controller_metrics_json(config, o));
 }
 
 int controller_command(const ControllerCommandOptions& options, std::ostream& out,

@@ -23,6 +23,10 @@ void write_run_report(const std::filesystem::path& dir);
 // The same with metrics.json's text given: write_results() writes the report before
 // metrics.json, which vouches for every file of the folder, the report's too.
 void write_run_report(const std::filesystem::path& dir, const std::string& metrics_json);
+// The end of a run's results: the report, then metrics.json (written even when the report
+// fails: three.js missing must not cost the run its results), then the report's error if any,
+// as std::runtime_error "report.html: <why>".
+void write_report_then_metrics(const std::filesystem::path& dir, const std::string& metrics_json);
 // An experiment's folder: table.md's tables, one row per run of runs.csv with a link to its
 // runs/<name>/report.html (where it exists), completeness.svg and objects_frontier.svg.
 void write_experiment_html_report(const std::filesystem::path& dir);
