@@ -136,7 +136,8 @@ TEST(ClosedLoopTest, SameSeedAndModeledTimingGiveIdenticalMetrics) {
   const RunConfig c = load_run_config(kReduced, {"limits.max_iterations=150"});
   RunOutcome a = run_closed_loop(c);
   RunOutcome b = run_closed_loop(c);
-  a.metrics.runtime_wall_s = b.metrics.runtime_wall_s = 0.0;
+  clear_machine_figures(a.metrics);
+  clear_machine_figures(b.metrics);
   EXPECT_EQ(metrics_json(a.metrics), metrics_json(b.metrics));
   ASSERT_EQ(a.series.size(), b.series.size());
   for (auto& r : a.series) r.wall_time_s = 0;
@@ -265,7 +266,8 @@ TEST(ClosedLoopTest, ArmReplayWithModeledTimingIsBitIdentical) {
   RunOutcome a = run_closed_loop(c);
   RunOutcome b = run_closed_loop(c);
   EXPECT_GT(a.metrics.view_targets, 0u);
-  a.metrics.runtime_wall_s = b.metrics.runtime_wall_s = 0.0;
+  clear_machine_figures(a.metrics);
+  clear_machine_figures(b.metrics);
   EXPECT_EQ(metrics_json(a.metrics), metrics_json(b.metrics));
   for (auto& r : a.series) r.wall_time_s = 0;
   for (auto& r : b.series) r.wall_time_s = 0;

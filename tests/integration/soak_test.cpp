@@ -57,7 +57,7 @@ double resident_mib() {
 
 // The results that the stepped executor makes deterministic (wall times aside).
 std::string deterministic_results(RunOutcome o) {
-  o.metrics.runtime_wall_s = 0.0;
+  clear_machine_figures(o.metrics);
   for (SeriesRow& r : o.series) r.wall_time_s = 0.0;
   return metrics_json(o.metrics) + series_csv(o.series);
 }

@@ -53,10 +53,14 @@ class TelemetryRunTest : public ::testing::Test {
         " " + extra + " --out " + (dir_ / out).string() + " --quiet";
     return std::system(cmd.c_str());
   }
-  std::string metrics_without_wall(const std::string& out) {
+  std::string metrics_without_machine_figures(const std::string& out) {
     std::string m = vantage::read_file(dir_ / out / "metrics.json");
-    const auto at = m.find("\"runtime_wall_s\"");
-    return m.erase(at, m.find('\n', at) - at);
+    for (const char* key : {"\"runtime_wall_s\"", "\"peak_rss_mib\"",
+                            "\"ground_truth_eval_wall_s\"", "\"ground_truth_eval_fraction\""}) {
+      const auto at = m.find(key);
+      m.erase(at, m.find('\n', at) - at);
+    }
+    return m;
   }
 
   int domain_ = 0;
@@ -194,7 +198,7 @@ TEST_F(TelemetryRunTest, ObjectStatsArriveFromARunWithObjectModeling) {
 TEST_F(TelemetryRunTest, PublishingWithoutSubscriberChangesNoResult) {
   ASSERT_EQ(run("on", "--set telemetry.enabled=true"), 0);
   ASSERT_EQ(run("off", "--set telemetry.enabled=false"), 0);
-  EXPECT_EQ(metrics_without_wall("on"), metrics_without_wall("off"));
+  EXPECT_EQ(metrics_without_machine_figures("on"), metrics_without_machine_figures("off"));
 }
 
 TEST_F(TelemetryRunTest, BadProfileIsAOneLineErrorAtStart) {

@@ -198,8 +198,10 @@ class MonitorComponent final : public runtime::Component {
   }
 
   void evaluate_figures(const mapping::MapSnapshot& s) {
+    const Clock::time_point begin = Clock::now();
     coverage_ = truth_->surface_coverage(mapping::make_observed_predicate(s));
     completeness_ = truth_->free_space_completeness(mapping::make_known_free_predicate(s));
+    evaluation_wall_s_ += std::chrono::duration<double>(Clock::now() - begin).count();
   }
 
   SeriesRow make_row(double now_s) const {
@@ -241,6 +243,7 @@ class MonitorComponent final : public runtime::Component {
   const execution::RobotState& state() const { return state_; }
   double coverage() const { return coverage_; }
   double completeness() const { return completeness_; }
+  double evaluation_wall_s() const { return evaluation_wall_s_; }
 
  private:
   const RunConfig& config_;
@@ -256,6 +259,7 @@ class MonitorComponent final : public runtime::Component {
   std::uint64_t evaluated_iteration_ = 0;
   double coverage_ = 0.0;
   double completeness_ = 0.0;
+  double evaluation_wall_s_ = 0.0;  // evaluate_figures(), summed
   std::vector<SeriesRow> series_;
   std::uint64_t recorded_view_targets_ = 0;
   std::vector<ViewTargetRow> view_target_rows_;
@@ -428,6 +432,9 @@ RunOutcome run_closed_loop(const RunConfig& config, const ProgressCallback& prog
     m.iterations = final_map ? final_map->integration_count() : 0;
     m.runtime_virtual_s = virtual_s;
     m.runtime_wall_s = std::chrono::duration<double>(Clock::now() - wall_start).count();
+    m.ground_truth_eval_wall_s = monitor.evaluation_wall_s();
+    m.ground_truth_eval_fraction =
+        m.runtime_wall_s > 0.0 ? m.ground_truth_eval_wall_s / m.runtime_wall_s : 0.0;
     const execution::PlanFollower& follower = exec.follower();
     m.distance_traveled_m = follower.distance_traveled_m();
     m.distance_traveled_me = follower.distance_traveled_me();
@@ -484,6 +491,7 @@ RunOutcome run_closed_loop(const RunConfig& config, const ProgressCallback& prog
                                           static_cast<double>(seen[i]) / total[i]);
       }
     }
+    m.peak_rss_mib = peak_resident_memory_mib();
     out.final_mesh = vsel.mesh();
     out.final_map = final_map;
     out.final_configuration = monitor.state().configuration;

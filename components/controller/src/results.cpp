@@ -8,6 +8,8 @@
 #include <iterator>
 #include <sstream>
 
+#include <sys/resource.h>
+
 #include "vantage/common/file_io.hpp"
 #include "vantage/common/ray_caster.hpp"
 #include "vantage/mapping/map_file.hpp"
@@ -45,6 +47,9 @@ std::vector<MetricField> metric_fields(const Metrics& m) {
       n("planning_success_rate", m.planning_success_rate),
       n("avg_update_time_s", m.avg_update_time_s),
       n("p99_update_time_s", m.p99_update_time_s),
+      n("peak_rss_mib", m.peak_rss_mib),
+      n("ground_truth_eval_wall_s", m.ground_truth_eval_wall_s),
+      n("ground_truth_eval_fraction", m.ground_truth_eval_fraction),
       n("surface_coverage", m.surface_coverage),
       n("free_space_completeness", m.free_space_completeness),
       u("frontier_triangles_remaining", m.frontier_triangles_remaining),
@@ -86,6 +91,19 @@ std::vector<MetricField> metric_fields(const Metrics& m) {
     fields.push_back(std::move(f));
   fields.push_back(t("terminated_because", m.terminated_because));
   return fields;
+}
+
+void clear_machine_figures(Metrics& m) {
+  m.runtime_wall_s = 0.0;
+  m.peak_rss_mib = 0.0;
+  m.ground_truth_eval_wall_s = 0.0;
+  m.ground_truth_eval_fraction = 0.0;
+}
+
+double peak_resident_memory_mib() {
+  rusage usage{};
+  if (getrusage(RUSAGE_SELF, &usage) != 0) return 0.0;
+  return static_cast<double>(usage.ru_maxrss) / 1024.0;  // Linux: KiB
 }
 
 std::string metrics_json(const Metrics& m) {

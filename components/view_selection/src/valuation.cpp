@@ -7,6 +7,7 @@
 #include <numeric>
 #include <stdexcept>
 
+#include "vantage/view_selection/global_tour_valuation.hpp"
 #include "vantage/view_selection/info_gain_valuation.hpp"
 #include "vantage/view_selection/info_traversal_valuation.hpp"
 #include "vantage/view_selection/planner.hpp"
@@ -60,6 +61,15 @@ void ValuationOptions::read(YamlReader& r) {
     cc->read("distance_unit_m", combined_distance_unit_m, Range{1e-3, 10.0});
     cc->finish();
   }
+  if (auto gt = r.optional_child("global_tour")) {
+    gt->read("cluster_cell_m", global_tour.cluster_cell_m, Range{0.05, 5.0});
+    gt->read("cluster_max_extent_m", global_tour.cluster_max_extent_m, Range{0.05, 100.0});
+    gt->read("grid_cell_m", global_tour.grid_cell_m, Range{0.02, 1.0});
+    gt->read("rotation_weight", global_tour.rotation_weight, Range::non_negative());
+    gt->read("max_searches_per_update", global_tour.max_searches_per_update, Range{0, 1000});
+    gt->read("viewpoint_targets", global_tour.viewpoint_targets, Range{1, 1000});
+    gt->finish();
+  }
   r.finish();
 }
 
@@ -83,6 +93,19 @@ void ValuationOptions::validate() const {
         "a weight in [0, 1]");
   check(combined_distance_unit_m >= 1e-3 && combined_distance_unit_m <= 10.0,
         "combined_chdet_camdist.distance_unit_m", "a length in [0.001, 10] m");
+  const GlobalTourOptions& g = global_tour;
+  check(g.cluster_cell_m >= 0.05 && g.cluster_cell_m <= 5.0, "global_tour.cluster_cell_m",
+        "a cell size in [0.05, 5] m");
+  check(g.cluster_max_extent_m >= 0.05 && g.cluster_max_extent_m <= 100.0,
+        "global_tour.cluster_max_extent_m", "a length in [0.05, 100] m");
+  check(g.grid_cell_m >= 0.02 && g.grid_cell_m <= 1.0, "global_tour.grid_cell_m",
+        "a cell size in [0.02, 1] m");
+  check(std::isfinite(g.rotation_weight) && g.rotation_weight >= 0, "global_tour.rotation_weight",
+        "a weight >= 0 m per rad");
+  check(g.max_searches_per_update >= 0 && g.max_searches_per_update <= 1000,
+        "global_tour.max_searches_per_update", "an integer in [0, 1000]");
+  check(g.viewpoint_targets >= 1 && g.viewpoint_targets <= 1000, "global_tour.viewpoint_targets",
+        "an integer in [1, 1000]");
 }
 
 bool candidate_feasible(const ValuationInput& input, std::uint32_t c,
@@ -178,6 +201,9 @@ ValuationRegistry::ValuationRegistry() {
   });
   add("info-traversal", [](const ValuationSetup& setup) {
     return std::make_unique<InfoTraversalValuation>(setup.camera, setup.options);
+  });
+  add("global-tour", [](const ValuationSetup& setup) {
+    return std::make_unique<GlobalTourValuation>(setup.options.global_tour);
   });
 }
 

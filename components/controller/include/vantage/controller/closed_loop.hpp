@@ -82,6 +82,12 @@ struct Metrics {
   double planning_success_rate = 1.0;
   double avg_update_time_s = 0.0;
   double p99_update_time_s = 0.0;
+  // The process's peak resident memory at the end of the run (MiB; getrusage ru_maxrss), and the
+  // wall time the monitor spent evaluating the ground-truth figures (s) and its share of
+  // runtime_wall_s: the cost of measuring the run, not of running it.
+  double peak_rss_mib = 0.0;
+  double ground_truth_eval_wall_s = 0.0;
+  double ground_truth_eval_fraction = 0.0;
   double surface_coverage = 0.0;
   double free_space_completeness = 0.0;
   std::uint64_t frontier_triangles_remaining = 0;

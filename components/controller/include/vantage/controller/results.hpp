@@ -36,6 +36,12 @@ std::string view_targets_csv(const std::vector<ViewTargetRow>& rows);
 std::string completeness_svg(const std::vector<SeriesRow>& rows, const std::string& title);
 // unobserved.ply: a binary point cloud of the samples (position, outward normal, object index).
 std::string unobserved_ply(const std::vector<sim::SurfaceSample>& samples);
+// Zeroes the figures that measure the machine rather than the run (wall times, memory), which
+// differ between two otherwise bit-identical stepped runs.
+void clear_machine_figures(Metrics& m);
+// The process's peak resident memory so far (MiB, getrusage's ru_maxrss): over the whole process,
+// so in an experiment it is the largest of the runs so far.
+double peak_resident_memory_mib();
 // The JSON object of one progress row (--jsonl).
 std::string row_json(const SeriesRow& row);
 

@@ -3,9 +3,11 @@
 // targets, each target's suggested camera poses, the camera pose at the start of planning and
 // the robot model, and returns one value per target;
 // targets are tried in decreasing order of value. Built in: "random-frontier", "distance-to-cam"
-// (eq. 1), "info-gain" (eq. 2), "traversal-cost" (eq. 3) and "info-traversal" (eq. 4); see
-// info_gain_valuation.hpp and traversal_cost_valuation.hpp. Users register their own with
-// ValuationRegistry::add() before the run starts (docs/architecture.md shows how).
+// (eq. 1), "info-gain" (eq. 2), "traversal-cost" (eq. 3), "info-traversal" (eq. 4),
+// "combined-chdet-camdist" (eq. 5) and "global-tour" (a tour over frontier clusters); see
+// info_gain_valuation.hpp, traversal_cost_valuation.hpp and global_tour_valuation.hpp. Users
+// register their own with ValuationRegistry::add() before the run starts (docs/architecture.md
+// shows how).
 //
 // Thread safety: a valuation instance is used by the view-selection thread only; the registry is
 // safe to read concurrently once registration is over (register at start-up).
@@ -118,16 +120,29 @@ struct TraversalCostOptions {
   double grid_cell_m = 0.1;      // cell of the coarse free-space grid (map voxels are finer)
   double rotation_weight = 0.5;  // meter-equivalents per radian of rotation (eq. 1)
 };
+struct GlobalTourOptions {
+  double cluster_cell_m = 0.4;        // frontier clustering cell (FrontierClustersConfig)
+  double cluster_max_extent_m = 2.0;  // a cluster longer than this is cut in two
+  double grid_cell_m = 0.2;           // free-space grid of the path costs between clusters
+  double rotation_weight = 0.5;       // meter-equivalents per radian (eq. 1)
+  // Grid searches from cluster viewpoints per update: new or moved clusters first, then the
+  // oldest rows again; the pairs still without a search cost their straight-line distance.
+  int max_searches_per_update = 4;
+  int viewpoint_targets = 3;  // a cluster's targets (nearest its centroid) tried for a viewpoint
+};
 struct ValuationOptions {
   InfoGainOptions info_gain;
   TraversalCostOptions traversal_cost;
+  GlobalTourOptions global_tour;
   double info_traversal_alpha = 0.4;  // eq. 4: alpha * U_ig + (1 - alpha) * U_tr
   // Eq. 5's unit of D_m, m (the paper does not state it): D_m / unit enters the exponent.
   double combined_distance_unit_m = 1.0;
   // Reads the `valuation_options.*` keys (info_gain.{width_px, height_px, feasible_only,
   // max_renders},
   // traversal_cost.{grid_cell_m, rotation_weight}, info_traversal.alpha,
-  // combined_chdet_camdist.distance_unit_m); throws ConfigError.
+  // combined_chdet_camdist.distance_unit_m, global_tour.{cluster_cell_m, cluster_max_extent_m,
+  // grid_cell_m, rotation_weight, max_searches_per_update, viewpoint_targets}); throws
+  // ConfigError.
   void read(YamlReader& reader);
   // Throws std::invalid_argument naming the field when a value is out of range.
   void validate() const;

@@ -1,0 +1,205 @@
+#include "vantage/view_selection/global_tour_valuation.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+namespace vantage::view_selection {
+
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+bool lexicographically_less(const Vec3& a, const Vec3& b) {
+  return std::lexicographical_compare(a.data(), a.data() + 3, b.data(), b.data() + 3);
+}
+
+}  // namespace
+
+GlobalTourValuation::GlobalTourValuation(GlobalTourOptions options)
+    : options_(options),
+      clusters_(FrontierClustersConfig{options.cluster_cell_m, options.cluster_max_extent_m}) {
+  ValuationOptions all;
+  all.global_tour = options_;
+  all.validate();
+}
+
+void GlobalTourValuation::prepare_grid(const ValuationInput& input) {
+  // Clearance: the robot's largest collision sphere, as for traversal-cost.
+  input.robot.collision_spheres(*input.plan_start, spheres_);
+  double clearance = 0.5 * input.map.voxel_size_m();
+  for (const robot::CollisionSphere& s : spheres_) clearance = std::max(clearance, s.radius_m);
+  if (!grid_ || grid_->config().clearance_m != clearance) {
+    grid_.emplace(FreeSpaceGridConfig{options_.grid_cell_m, clearance});
+    rows_.clear();
+  }
+}
+
+void GlobalTourValuation::evaluate(const ValuationInput& input, std::span<double> values) {
+  if (input.plan_start == nullptr) {
+    throw std::invalid_argument("global-tour: the planning start configuration is required");
+  }
+  ++evaluations_;
+  stats_ = {};
+  prepare_grid(input);
+  clusters_.update(input.targets);
+  const std::vector<FrontierCluster>& clusters = clusters_.clusters();
+  const std::span<const std::uint32_t> cluster_of = clusters_.cluster_of_target();
+  const std::size_t K = clusters.size();
+  stats_.clusters = K;
+
+  // Each cluster's targets, nearest its centroid first (ties by position: order-independent).
+  std::vector<std::vector<std::uint32_t>> members(K);
+  for (std::uint32_t t = 0; t < input.targets.size(); ++t) members[cluster_of[t]].push_back(t);
+  for (std::size_t k = 0; k < K; ++k) {
+    const Vec3& c = clusters[k].centroid_W;
+    std::sort(members[k].begin(), members[k].end(), [&](std::uint32_t a, std::uint32_t b) {
+      const Vec3 &pa = input.targets[a].position_W, &pb = input.targets[b].position_W;
+      const double da = (pa - c).squaredNorm(), db = (pb - c).squaredNorm();
+      return da != db ? da < db : lexicographically_less(pa, pb);
+    });
+  }
+
+  // 2. Viewpoints: the shortest feasible path from the start among the first targets' candidates.
+  grid_->compute_distances(input.map, input.T_W_C_start.translation());
+  std::vector<std::optional<std::uint32_t>> viewpoint(K);
+  std::vector<double> start_length(K, kInf);
+  std::size_t scored = 0;
+  for (std::size_t k = 0; k < K; ++k) {
+    const std::size_t n = std::min<std::size_t>(members[k].size(), options_.viewpoint_targets);
+    std::vector<std::pair<double, std::uint32_t>> by_length;
+    for (std::size_t m = 0; m < n; ++m) {
+      const std::uint32_t t = members[k][m];
+      for (std::uint32_t c = input.candidate_begin[t]; c < input.candidate_begin[t + 1]; ++c) {
+        const double length = grid_->path_length_to(input.candidates[c].T_W_C.translation());
+        if (std::isfinite(length)) by_length.emplace_back(length, c);
+      }
+    }
+    scored += by_length.size();
+    std::stable_sort(by_length.begin(), by_length.end(),
+                     [](const auto& a, const auto& b) { return a.first < b.first; });
+    for (const auto& [length, c] : by_length) {
+      if (candidate_feasible(input, c, spheres_)) {
+        viewpoint[k] = c;
+        start_length[k] = length;
+        break;
+      }
+    }
+  }
+
+  // 3. Rows of path lengths between viewpoints: new or moved viewpoints first, then the oldest.
+  std::vector<std::uint32_t> in_tour;  // cluster indices with a viewpoint
+  for (std::uint32_t k = 0; k < K; ++k)
+    if (viewpoint[k]) in_tour.push_back(k);
+  stats_.clusters_in_tour = in_tour.size();
+  const auto vp_position = [&](std::uint32_t k) -> Vec3 {
+    return input.candidates[*viewpoint[k]].T_W_C.translation();
+  };
+  {
+    std::unordered_map<std::uint64_t, Row> kept;
+    for (std::uint32_t k : in_tour) {
+      const auto it = rows_.find(clusters[k].id);
+      if (it != rows_.end() && (it->second.source_W - vp_position(k)).norm() <= options_.grid_cell_m)
+        kept.emplace(it->first, std::move(it->second));
+    }
+    rows_ = std::move(kept);
+  }
+  std::vector<std::uint32_t> to_search;
+  for (std::uint32_t k : in_tour)
+    if (!rows_.contains(clusters[k].id)) to_search.push_back(k);
+  std::vector<std::uint32_t> stale;
+  for (std::uint32_t k : in_tour)
+    if (rows_.contains(clusters[k].id)) stale.push_back(k);
+  std::stable_sort(stale.begin(), stale.end(), [&](std::uint32_t a, std::uint32_t b) {
+    return rows_.at(clusters[a].id).searched_at < rows_.at(clusters[b].id).searched_at;
+  });
+  to_search.insert(to_search.end(), stale.begin(), stale.end());
+  const std::size_t budget = std::min<std::size_t>(to_search.size(), options_.max_searches_per_update);
+  for (std::size_t s = 0; s < budget; ++s) {
+    const std::uint32_t k = to_search[s];
+    grid_->compute_distances(input.map, vp_position(k));
+    Row row;
+    row.source_W = vp_position(k);
+    row.searched_at = evaluations_;
+    for (std::uint32_t j : in_tour) {
+      if (j != k) row.length_m[clusters[j].id] = grid_->path_length_to(vp_position(j));
+    }
+    rows_[clusters[k].id] = std::move(row);
+  }
+  stats_.searches = budget;
+
+  // The cost matrix: node 0 the start, node i + 1 the cluster in_tour[i].
+  const std::size_t n = in_tour.size() + 1;
+  TourCosts costs{n, std::vector<double>(n * n, 0.0)};
+  const double w = options_.rotation_weight;
+  const auto R = [&](std::uint32_t k) -> Mat3 {
+    return input.candidates[*viewpoint[k]].T_W_C.linear();
+  };
+  const auto between = [&](std::uint32_t a, std::uint32_t b) {
+    const auto ra = rows_.find(clusters[a].id), rb = rows_.find(clusters[b].id);
+    double length = kInf;
+    bool searched = false;
+    if (ra != rows_.end()) {
+      if (const auto it = ra->second.length_m.find(clusters[b].id); it != ra->second.length_m.end()) {
+        length = it->second;
+        searched = true;
+      }
+    }
+    if (!searched && rb != rows_.end()) {
+      if (const auto it = rb->second.length_m.find(clusters[a].id); it != rb->second.length_m.end()) {
+        length = it->second;
+        searched = true;
+      }
+    }
+    if (!searched) {
+      ++stats_.straight_line_pairs;
+      length = (vp_position(a) - vp_position(b)).norm();
+    }
+    // Both are reachable from the start: never dearer than going through it.
+    return std::min(length, start_length[a] + start_length[b]);
+  };
+  for (std::size_t i = 0; i < in_tour.size(); ++i) {
+    const std::uint32_t a = in_tour[i];
+    costs.cost[i + 1] = start_length[a] + w * rotation_angle_rad(input.T_W_C_start.linear(), R(a));
+    costs.cost[(i + 1) * n] = 0.0;  // the tour is open: nothing returns to the start
+    for (std::size_t j = 0; j < in_tour.size(); ++j) {
+      if (i == j) continue;
+      const std::uint32_t b = in_tour[j];
+      costs.cost[(i + 1) * n + j + 1] = between(a, b) + w * rotation_angle_rad(R(a), R(b));
+    }
+  }
+
+  // 4. The previous tour refined.
+  std::unordered_map<std::uint64_t, std::uint32_t> node_of_id;
+  for (std::size_t i = 0; i < in_tour.size(); ++i) node_of_id[clusters[in_tour[i]].id] = i + 1;
+  std::vector<std::uint32_t> previous;
+  for (std::uint64_t id : tour_ids_)
+    if (const auto it = node_of_id.find(id); it != node_of_id.end()) previous.push_back(it->second);
+  const std::vector<std::uint32_t> order = plan_tour(costs, previous);
+  stats_.tour_cost_me = tour_cost(costs, order);
+  tour_ids_.clear();
+  tour_viewpoints_.clear();
+  std::vector<std::size_t> rank(K, in_tour.size());  // unreachable clusters last
+  for (std::size_t r = 0; r < order.size(); ++r) {
+    const std::uint32_t k = in_tour[order[r] - 1];
+    rank[k] = r;
+    tour_ids_.push_back(clusters[k].id);
+    tour_viewpoints_.push_back(input.candidates[*viewpoint[k]].T_W_C);
+  }
+
+  // 5. Values: by tour position, then by pose distance.
+  const double tiers = static_cast<double>(in_tour.size() + 1);
+  for (std::uint32_t t = 0; t < input.targets.size(); ++t) {
+    double best = kInf;
+    for (std::uint32_t c = input.candidate_begin[t]; c < input.candidate_begin[t + 1]; ++c) {
+      best = std::min(best, pose_distance_me(input.T_W_C_start, input.candidates[c].T_W_C, w));
+    }
+    const double within = std::isfinite(best) ? std::exp(-best) : 0.0;
+    const double r = static_cast<double>(rank[cluster_of[t]]);
+    values[t] = (tiers - 1.0 - r + within) / tiers;
+  }
+  count_evaluation(input.candidates.size(), scored);
+}
+
+}  // namespace vantage::view_selection

@@ -1,0 +1,138 @@
+#include "vantage/view_selection/global_tour_valuation.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <set>
+
+#include "analytic_map.hpp"
+#include "small_world.hpp"
+
+namespace vantage::view_selection {
+namespace {
+
+using testing::small_world;
+
+// A 10 m x 2 m free hall; targets on the floor in groups (clusters) at the given x, each seen
+// from 0.6 m above; the camera starts at x = 0, 0.6 m up, looking down.
+struct Hall {
+  testing::AnalyticMap map;
+  robot::FreeFlyer robot{robot::FreeFlyerConfig{Aabb{Vec3(-4, -1, 0), Vec3(6, 1, 2)}, 0.1}};
+  std::vector<ViewTarget> targets;
+  std::vector<CandidatePose> candidates;
+  std::vector<std::uint32_t> candidate_begin{0};
+  robot::Configuration start;
+  Isometry3 T_W_C_start = Isometry3::Identity();
+
+  explicit Hall(const std::vector<double>& cluster_x) {
+    map.known = Aabb{Vec3(-4, -1, 0), Vec3(6, 1, 2)};
+    const Mat3 down = look_rotation_optical(-Vec3::UnitZ());
+    for (double x : cluster_x) {
+      for (double dx : {-0.05, 0.05}) {
+        ViewTarget t;
+        t.position_W = Vec3(x + dx, 0.0, 0.05);
+        t.normal_W = Vec3::UnitZ();
+        t.id = static_cast<std::uint32_t>(targets.size());
+        targets.push_back(t);
+        CandidatePose c;
+        c.T_W_C.linear() = down;
+        c.T_W_C.translation() = t.position_W + Vec3(0, 0, 0.6);
+        c.target = t.id;
+        candidates.push_back(c);
+        candidate_begin.push_back(static_cast<std::uint32_t>(candidates.size()));
+      }
+    }
+    T_W_C_start.linear() = down;
+    T_W_C_start.translation() = Vec3(0, 0, 0.65);
+    start = robot.configuration_for_camera_pose(T_W_C_start, testing::at(Vec3(0, 0, 0.65))).value();
+  }
+  ValuationInput input() const {
+    return {map, targets, candidates, candidate_begin, T_W_C_start, robot, nullptr, &start};
+  }
+};
+
+std::vector<double> evaluate(Valuation& v, const ValuationInput& in) {
+  std::vector<double> values(in.targets.size(), -1.0);
+  v.evaluate(in, values);
+  return values;
+}
+
+std::size_t best(const std::vector<double>& values) {
+  return static_cast<std::size_t>(std::max_element(values.begin(), values.end()) - values.begin());
+}
+
+TEST(GlobalTourValuationTest, TakesTheFrontierBehindFirstWhereNearestFirstWouldLeaveIt) {
+  // Clusters at 1, -1.1, 2, 3, 4 m: distance-to-cam picks the one at 1 m; the tour the one behind.
+  const Hall hall({1.0, -1.1, 2.0, 3.0, 4.0});
+  GlobalTourValuation tour;
+  const std::vector<double> values = evaluate(tour, hall.input());
+  EXPECT_NEAR(hall.targets[best(values)].position_W.x(), -1.1, 0.06);
+  EXPECT_EQ(tour.last_stats().clusters, 5u);
+  EXPECT_EQ(tour.last_stats().clusters_in_tour, 5u);
+  ASSERT_EQ(tour.tour_viewpoints().size(), 5u);
+  std::vector<double> visit_x;
+  for (const Isometry3& T : tour.tour_viewpoints()) visit_x.push_back(T.translation().x());
+  for (std::size_t i = 2; i < visit_x.size(); ++i) EXPECT_GT(visit_x[i], visit_x[i - 1]);
+
+  DistanceToCamValuation nearest;
+  EXPECT_NEAR(hall.targets[best(evaluate(nearest, hall.input()))].position_W.x(), 1.0, 0.06);
+}
+
+TEST(GlobalTourValuationTest, TheFirstClusterOfTheTourOutranksEveryOtherTarget) {
+  const testing::SmallWorld& w = small_world();
+  GlobalTourValuation tour;
+  const std::vector<double> values = evaluate(tour, w.input());
+  ASSERT_FALSE(tour.tour().empty());
+  const std::uint64_t first = tour.tour().front();
+  const FrontierClusters& clusters = tour.clusters();
+  double lowest_first = 2.0, highest_other = -1.0;
+  for (std::size_t t = 0; t < values.size(); ++t) {
+    const bool in_first = clusters.clusters()[clusters.cluster_of_target()[t]].id == first;
+    (in_first ? lowest_first : highest_other) =
+        in_first ? std::min(lowest_first, values[t]) : std::max(highest_other, values[t]);
+  }
+  EXPECT_GT(lowest_first, highest_other);
+  // Every cluster with a viewpoint is in the tour once.
+  const std::set<std::uint64_t> ids(tour.tour().begin(), tour.tour().end());
+  EXPECT_EQ(ids.size(), tour.tour().size());
+  EXPECT_EQ(ids.size(), tour.last_stats().clusters_in_tour);
+  EXPECT_GT(tour.last_stats().clusters, 1u);
+}
+
+TEST(GlobalTourValuationTest, PathCostsBetweenClustersComeFromGridSearchesWithinTheBudget) {
+  const Hall hall({1.0, -1.1, 2.0, 3.0, 4.0});
+  GlobalTourOptions options;
+  options.max_searches_per_update = 2;
+  GlobalTourValuation tour(options);
+  (void)evaluate(tour, hall.input());
+  EXPECT_EQ(tour.last_stats().searches, 2u);
+  EXPECT_GT(tour.last_stats().straight_line_pairs, 0u);
+  for (int update = 0; update < 3; ++update) (void)evaluate(tour, hall.input());
+  // After enough updates every viewpoint has been searched from: no straight-line pair left.
+  EXPECT_EQ(tour.last_stats().straight_line_pairs, 0u);
+}
+
+TEST(GlobalTourValuationTest, ClustersWithoutAReachableViewpointComeLast) {
+  Hall hall({1.0, 2.0});
+  // A wall across the hall at x = 1.5 cuts the second cluster off.
+  hall.map.obstacles.push_back(Aabb{Vec3(1.45, -1, 0), Vec3(1.55, 1, 2)});
+  GlobalTourValuation tour;
+  const std::vector<double> values = evaluate(tour, hall.input());
+  EXPECT_EQ(tour.last_stats().clusters_in_tour, 1u);
+  EXPECT_GT(std::min(values[0], values[1]), std::max(values[2], values[3]));
+}
+
+TEST(GlobalTourValuationTest, RequiresThePlanningStart) {
+  const Hall hall({1.0});
+  ValuationInput in = hall.input();
+  in.plan_start = nullptr;
+  GlobalTourValuation tour;
+  std::vector<double> values(hall.targets.size());
+  EXPECT_THROW(tour.evaluate(in, values), std::invalid_argument);
+  GlobalTourOptions bad;
+  bad.grid_cell_m = 0.0;
+  EXPECT_THROW(GlobalTourValuation{bad}, std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace vantage::view_selection
