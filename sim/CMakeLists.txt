@@ -1,6 +1,7 @@
 # sim/: what only a simulation has: scenes and their loader, the Embree depth camera, ground truth.
 vantage_add_library(sim
   SOURCES src/scene.cpp src/depth_camera.cpp src/ground_truth.cpp src/render_tool.cpp
+          src/scene_generator.cpp
   PUBLIC_DEPS vantage::common vantage::robot embree TBB::tbb)
 
 vantage_add_executable(vantage_render SOURCES tools/vantage_render.cpp DEPS vantage::sim)

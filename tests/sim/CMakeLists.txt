@@ -1,5 +1,5 @@
 # sim/ unit tests; run from the repository root (scene files are read from config/scenes/).
-foreach(unit scene depth_camera ground_truth render_tool)
+foreach(unit scene depth_camera ground_truth render_tool scene_generator)
   vantage_add_test(sim_${unit}_test SOURCES ${unit}_test.cpp DEPS vantage::sim LABELS sim)
   target_compile_definitions(sim_${unit}_test PRIVATE
                              VANTAGE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -31,7 +31,8 @@ ViewTarget target_at(const Vec3& p) {
 // Targets at the centres of the given cells (cell edge 1 m).
 std::vector<ViewTarget> targets_in(const std::vector<ClusterCell>& cells) {
   std::vector<ViewTarget> out;
-  for (const ClusterCell& c : cells) out.push_back(target_at(Vec3(c.x + 0.5, c.y + 0.5, c.z + 0.5)));
+  for (const ClusterCell& c : cells)
+    out.push_back(target_at(Vec3(c.x + 0.5, c.y + 0.5, c.z + 0.5)));
   return out;
 }
 
@@ -53,9 +54,9 @@ TEST(FrontierClustersTest, ALongComponentIsCutBelowTheMaximumExtent) {
   clusters.update(targets_in(line));
   EXPECT_GE(clusters.clusters().size(), 4u);
   for (const FrontierCluster& k : clusters.clusters()) {
-    const auto [lo, hi] = std::minmax_element(
-        k.cells.begin(), k.cells.end(),
-        [](const ClusterCell& a, const ClusterCell& b) { return a.x < b.x; });
+    const auto [lo, hi] =
+        std::minmax_element(k.cells.begin(), k.cells.end(),
+                            [](const ClusterCell& a, const ClusterCell& b) { return a.x < b.x; });
     EXPECT_LE(hi->x - lo->x + 1, 3);
   }
 }

@@ -15,7 +15,8 @@ double brute_force(const TourCosts& c) {
   std::vector<std::uint32_t> order(c.n - 1);
   std::iota(order.begin(), order.end(), 1u);
   double best = tour_cost(c, order);
-  while (std::next_permutation(order.begin(), order.end())) best = std::min(best, tour_cost(c, order));
+  while (std::next_permutation(order.begin(), order.end()))
+    best = std::min(best, tour_cost(c, order));
   return best;
 }
 

@@ -4,6 +4,7 @@
 //   vantage evaluate CONFIG.yaml MAP.vmap [--set key=value]...
 //   vantage report DIR
 //   vantage render --scene FILE --pose x,y,z,roll,pitch,yaw --out DIR
+//   vantage scene generate --rooms N --seed S --out FILE
 //   vantage telemetry [--topic T]... [--format text|jsonl] [--count N] [--timeout S]
 //   vantage sim_robot CONFIG.yaml [--set key=value]... [--speed X] [--duration S]
 //                     [--start-time S] [--start Q,...]
@@ -17,6 +18,7 @@
 #include "vantage/controller/report.hpp"
 #include "vantage/controller/run_command.hpp"
 #include "vantage/sim/render_tool.hpp"
+#include "vantage/sim/scene_generator.hpp"
 #ifdef VANTAGE_WITH_DDS
 #include "vantage/controller/run_config.hpp"
 #include "vantage/controller/sim_robot.hpp"
@@ -67,6 +69,17 @@ int main(int argc, char** argv) {
   render_cmd->add_option("--pose", pose, "camera body pose x,y,z,roll,pitch,yaw (m, rad)")
       ->required();
   render_cmd->add_option("--out", render_out, "output directory")->required();
+
+  int gen_rooms = 4;
+  std::uint64_t gen_seed = 1;
+  std::string gen_out;
+  auto* scene_cmd = app.add_subcommand("scene", "scene files");
+  auto* scene_generate = scene_cmd->add_subcommand(
+      "generate", "write a random valid multi-room scene (doorways connected, objects supported)");
+  scene_generate->add_option("--rooms", gen_rooms, "number of rooms (1 .. 64)")->required();
+  scene_generate->add_option("--seed", gen_seed, "random seed (same seed, same scene)");
+  scene_generate->add_option("--out", gen_out, "scene file to write (YAML)")->required();
+  scene_cmd->require_subcommand(1);
 
 #ifdef VANTAGE_WITH_DDS
   vantage::telemetry::TelemetryCommandOptions tele;
@@ -132,6 +145,8 @@ int main(int argc, char** argv) {
                                                  std::cerr);
   if (*report_cmd) return vantage::controller::report_command(report_dir, std::cout, std::cerr);
   if (*render_cmd) return vantage::sim::render_command(scene, pose, render_out, std::cerr);
+  if (*scene_cmd)
+    return vantage::sim::scene_generate_command(gen_rooms, gen_seed, gen_out, std::cout, std::cerr);
 #ifdef VANTAGE_WITH_DDS
   if (*tele_cmd) return vantage::telemetry::telemetry_command(tele, std::cout, std::cerr);
   if (*sim_cmd)

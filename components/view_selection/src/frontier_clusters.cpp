@@ -24,7 +24,9 @@ std::size_t FrontierClusters::CellHash::operator()(const ClusterCell& c) const {
 }
 
 ClusterCell FrontierClusters::cell_of(const Vec3& p_W) const {
-  const auto f = [&](double v) { return static_cast<std::int32_t>(std::floor(v / config_.cell_m)); };
+  const auto f = [&](double v) {
+    return static_cast<std::int32_t>(std::floor(v / config_.cell_m));
+  };
   return {f(p_W.x()), f(p_W.y()), f(p_W.z())};
 }
 
@@ -138,7 +140,9 @@ void FrontierClusters::cut(std::vector<ClusterCell> cells, std::uint64_t compone
   int axis = 0;
   for (int a = 1; a < 3; ++a)
     if (span[a] > span[axis]) axis = a;
-  const auto coord = [axis](const ClusterCell& c) { return axis == 0 ? c.x : axis == 1 ? c.y : c.z; };
+  const auto coord = [axis](const ClusterCell& c) {
+    return axis == 0 ? c.x : axis == 1 ? c.y : c.z;
+  };
   if (span[axis] > 0 && (span[axis] + 1) * config_.cell_m > config_.max_extent_m) {
     // Median cell along the axis (cells are sorted, so the choice depends on the set alone).
     std::vector<std::int32_t> values;

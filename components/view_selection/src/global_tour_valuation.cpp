@@ -100,7 +100,8 @@ void GlobalTourValuation::evaluate(const ValuationInput& input, std::span<double
     std::unordered_map<std::uint64_t, Row> kept;
     for (std::uint32_t k : in_tour) {
       const auto it = rows_.find(clusters[k].id);
-      if (it != rows_.end() && (it->second.source_W - vp_position(k)).norm() <= options_.grid_cell_m)
+      if (it != rows_.end() &&
+          (it->second.source_W - vp_position(k)).norm() <= options_.grid_cell_m)
         kept.emplace(it->first, std::move(it->second));
     }
     rows_ = std::move(kept);
@@ -115,7 +116,8 @@ void GlobalTourValuation::evaluate(const ValuationInput& input, std::span<double
     return rows_.at(clusters[a].id).searched_at < rows_.at(clusters[b].id).searched_at;
   });
   to_search.insert(to_search.end(), stale.begin(), stale.end());
-  const std::size_t budget = std::min<std::size_t>(to_search.size(), options_.max_searches_per_update);
+  const std::size_t budget =
+      std::min<std::size_t>(to_search.size(), options_.max_searches_per_update);
   for (std::size_t s = 0; s < budget; ++s) {
     const std::uint32_t k = to_search[s];
     grid_->compute_distances(input.map, vp_position(k));
@@ -141,13 +143,15 @@ void GlobalTourValuation::evaluate(const ValuationInput& input, std::span<double
     double length = kInf;
     bool searched = false;
     if (ra != rows_.end()) {
-      if (const auto it = ra->second.length_m.find(clusters[b].id); it != ra->second.length_m.end()) {
+      if (const auto it = ra->second.length_m.find(clusters[b].id);
+          it != ra->second.length_m.end()) {
         length = it->second;
         searched = true;
       }
     }
     if (!searched && rb != rows_.end()) {
-      if (const auto it = rb->second.length_m.find(clusters[a].id); it != rb->second.length_m.end()) {
+      if (const auto it = rb->second.length_m.find(clusters[a].id);
+          it != rb->second.length_m.end()) {
         length = it->second;
         searched = true;
       }

@@ -59,8 +59,8 @@ class GlobalTourValuation final : public Valuation {
 
  private:
   struct Row {
-    Vec3 source_W = Vec3::Zero();                         // the viewpoint searched from
-    std::uint64_t searched_at = 0;                        // evaluation count of the search
+    Vec3 source_W = Vec3::Zero();                        // the viewpoint searched from
+    std::uint64_t searched_at = 0;                       // evaluation count of the search
     std::unordered_map<std::uint64_t, double> length_m;  // to other clusters' viewpoints
   };
   void prepare_grid(const ValuationInput& input);
