@@ -59,7 +59,7 @@ void BM_GroundTruthSimenv1(benchmark::State& state) {
   std::size_t free = 0, observable = 0;
   for (auto _ : state) {
     const sim::GroundTruth gt(scene, p);
-    free = gt.free_voxels().size();
+    free = gt.free_voxel_count();
     observable = gt.observable_count();
   }
   state.counters["free_voxels"] = static_cast<double>(free);

@@ -9,7 +9,8 @@
 // it is cheap). The start configuration is where the closed loop left the robot.
 //
 // The same fresh update on the arm's map (config/simenv1_arm.yaml after kIterations):
-// update_arm_distance_to_cam_ms.
+// update_arm_distance_to_cam_ms; on the apartment's (config/apartment_free_flyer.yaml after
+// kApartmentIterations), with distance-to-cam and global-tour, and its ratio to SIMENV1's.
 //
 // COMBINED-CHDET-CAMDIST (paper §7.3, eq. 5) on SIMENV2 with object modeling: the closed loop of
 // config/simenv0_free_flyer.yaml mapped to its end is the background (its map file), then
@@ -154,6 +155,13 @@ Fixture& arm_fixture() {
   static Fixture f("config/simenv1_arm.yaml");
   return f;
 }
+// The apartment (10 x 10 x 3 m, 40 x SIMENV1's volume) at 2 cm after kApartmentIterations: about
+// a quarter of the surface observed, the frontier at its largest.
+constexpr std::uint64_t kApartmentIterations = 1000;
+Fixture& apartment_fixture() {
+  static Fixture f("config/apartment_free_flyer.yaml", {}, kApartmentIterations);
+  return f;
+}
 
 // SIMENV2 with object modeling after kIterations - 1 and kIterations (the same run: modeled
 // timing is deterministic), against a completed SIMENV0 background.
@@ -233,9 +241,10 @@ CombinedUpdate combined_updates(const ObjectsCase& c) {
   return out;
 }
 
-// Median total (ms) of kUpdateRepeats fresh selections on a warm selector.
-double median_fresh_update_ms(const Fixture& f) {
-  const auto selector = f.make_selector();
+// Median total (ms) of kUpdateRepeats fresh selections on a warm selector (the config's
+// valuation unless one is named).
+double median_fresh_update_ms(const Fixture& f, const std::string& valuation = "") {
+  const auto selector = f.make_selector(valuation);
   (void)f.update(*selector);
   std::vector<double> total;
   for (int i = 0; i < kUpdateRepeats; ++i) {
@@ -706,6 +715,21 @@ void print_summary() {
   }
   std::printf("summary: update_arm_distance_to_cam_ms = %.3f\n",
               median_fresh_update_ms(arm_fixture()));
+  {
+    // The apartment against SIMENV1: the same update on a map 40 x larger.
+    const Fixture& a = apartment_fixture();
+    const double simenv1_ms = median_fresh_update_ms(f);
+    const double apartment_ms = median_fresh_update_ms(a);
+    std::printf("apartment after %llu iterations: coverage %.3f, %zu triangles, %zu frontier\n",
+                static_cast<unsigned long long>(kApartmentIterations),
+                a.outcome.metrics.surface_coverage, a.mesh.size(), a.frontier.size());
+    std::printf("summary: update_apartment_distance_to_cam_ms = %.3f\n", apartment_ms);
+    std::printf("summary: update_apartment_global_tour_ms = %.3f\n",
+                median_fresh_update_ms(a, "global-tour"));
+    std::printf("summary: update_global_tour_ms = %.3f\n",
+                median_fresh_update_ms(f, "global-tour"));
+    std::printf("summary: apartment_over_simenv1_update_ratio = %.2f\n", apartment_ms / simenv1_ms);
+  }
   for (ValuationUpdate& v : expensive)
     std::printf("summary: %s = %.3f\n", v.key, median(v.total_ms));
   std::printf("summary: info_gain_views_per_s = %.0f\n", median(expensive[0].views_per_s));
@@ -754,6 +778,7 @@ int main(int argc, char** argv) {
   ompl::RNG::setSeed(1);  // before any planner exists: the same RRTConnect runs every time
   (void)fixture();        // the closed loops run before the benchmark table
   (void)arm_fixture();
+  (void)apartment_fixture();
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();
   print_summary();

@@ -4,6 +4,7 @@
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <limits>
 #include <numbers>
@@ -142,6 +143,7 @@ GroundTruth::GroundTruth(const Scene& scene, GroundTruthParams params)
     if (s.observable) observable_.push_back(s);
   }
   observable_count_ = observable_.size();
+  if (!params_.keep_all_samples) std::vector<SurfaceSample>().swap(samples_);
 
   if (!params_.compute_free_space) return;
   // Free space.
@@ -165,13 +167,20 @@ GroundTruth::GroundTruth(const Scene& scene, GroundTruthParams params)
   }
   // Surfaces at exactly the clearance count as within it; 1 um absorbs float rounding in Embree.
   constexpr double kEps = 1e-6;
-  std::vector<std::vector<Vec3>> slices(static_cast<std::size_t>(std::max(nz, 0)));
-  tbb::parallel_for(0, std::max(nz, 0), [&](int k) {
-    std::vector<Vec3>& slice = slices[static_cast<std::size_t>(k)];
-    slice.reserve(static_cast<std::size_t>(nx) * static_cast<std::size_t>(ny));
+  free_n_ = {std::max(nx, 0), std::max(ny, 0), std::max(nz, 0)};
+  free_origin_ = bounds.min_m;
+  const std::size_t cells = static_cast<std::size_t>(free_n_[0]) * free_n_[1] * free_n_[2];
+  free_bits_.assign((cells + 63) / 64, 0);
+  // One slice per z, its bits collected apart (a slice starts on a word boundary only when
+  // nx * ny is a multiple of 64), then merged in order.
+  const std::size_t per_slice = static_cast<std::size_t>(free_n_[0]) * free_n_[1];
+  std::vector<std::vector<std::uint64_t>> slices(static_cast<std::size_t>(free_n_[2]));
+  tbb::parallel_for(0, free_n_[2], [&](int k) {
+    std::vector<std::uint64_t>& slice = slices[static_cast<std::size_t>(k)];
+    slice.assign((per_slice + 63) / 64, 0);
     for (int j = 0; j < ny; ++j) {
       for (int i = 0; i < nx; ++i) {
-        const Vec3 p = bounds.min_m + v * Vec3(i + 0.5, j + 0.5, k + 0.5);
+        const Vec3 p = free_cell_center(i, j, k);
         if (has_room && !room.contains(p, -(clearance + kEps))) continue;
         bool near_object = false, inside = false;
         for (const SceneObject* o : solids) {
@@ -184,15 +193,23 @@ GroundTruth::GroundTruth(const Scene& scene, GroundTruthParams params)
         }
         if (inside) continue;
         if (near_object && caster.any_within(p, clearance + kEps)) continue;
-        slice.push_back(p);
+        const std::size_t b = static_cast<std::size_t>(j) * nx + i;
+        slice[b >> 6] |= std::uint64_t{1} << (b & 63);
       }
     }
   });
-  std::size_t free_count = 0;
-  for (const auto& slice : slices) free_count += slice.size();
-  free_voxels_.reserve(free_count);
-  for (const auto& slice : slices)
-    free_voxels_.insert(free_voxels_.end(), slice.begin(), slice.end());
+  free_count_ = 0;
+  for (std::size_t k = 0; k < slices.size(); ++k) {
+    for (std::size_t w = 0; w < slices[k].size(); ++w) {
+      for (std::uint64_t bits = slices[k][w]; bits != 0; bits &= bits - 1) {
+        const std::size_t b =
+            k * per_slice + w * 64 + static_cast<std::size_t>(std::countr_zero(bits));
+        free_bits_[b >> 6] |= std::uint64_t{1} << (b & 63);
+        ++free_count_;
+      }
+    }
+    std::vector<std::uint64_t>().swap(slices[k]);
+  }
 }
 
 double GroundTruth::surface_coverage(
@@ -205,10 +222,10 @@ double GroundTruth::surface_coverage(
 
 double GroundTruth::free_space_completeness(
     const std::function<bool(const Vec3&)>& known_free) const {
-  if (free_voxels_.empty()) return 1.0;
+  if (free_count_ == 0) return 1.0;
   std::size_t count = 0;
-  for (const Vec3& p : free_voxels_) count += known_free(p) ? 1 : 0;
-  return static_cast<double>(count) / static_cast<double>(free_voxels_.size());
+  for_each_free_voxel([&](const Vec3& p) { count += known_free(p) ? 1 : 0; });
+  return static_cast<double>(count) / static_cast<double>(free_count_);
 }
 
 void GroundTruth::restrict_observable(const std::vector<char>& keep) {

@@ -26,8 +26,12 @@ constexpr double kFurnitureGap = 0.5;  // between two pieces (narrower gaps hide
 
 // Rounds to centimetres so that the file reads cleanly; sizes whose halves place something are
 // rounded to 2 cm, so that the halves are whole centimetres too and contacts stay exact.
-double cm(double v) { return std::round(v * 100.0) / 100.0; }
-double cm2(double v) { return 2.0 * std::round(v * 50.0) / 100.0; }
+double cm(double v) {
+  return std::round(v * 100.0) / 100.0;
+}
+double cm2(double v) {
+  return 2.0 * std::round(v * 50.0) / 100.0;
+}
 
 struct Rect {
   double x0, x1, y0, y1;
@@ -46,8 +50,8 @@ class Writer {
   void cylinder(const std::string& name, double r, double h, const Vec3& center,
                 const Vec3& color) {
     os_ << "  - {name: " << name << ", shape: cylinder, radius_m: " << cm(r)
-        << ", height_m: " << cm(h) << ", position_m: [" << v3(center) << "], color: ["
-        << v3(color) << "], moved: true}\n";
+        << ", height_m: " << cm(h) << ", position_m: [" << v3(center) << "], color: [" << v3(color)
+        << "], moved: true}\n";
   }
   void sphere(const std::string& name, double r, const Vec3& center, const Vec3& color) {
     os_ << "  - {name: " << name << ", shape: sphere, radius_m: " << cm(r) << ", position_m: ["
@@ -95,7 +99,9 @@ class Generator {
   }
 
  private:
-  double uniform(double lo, double hi) { return std::uniform_real_distribution<double>(lo, hi)(rng_); }
+  double uniform(double lo, double hi) {
+    return std::uniform_real_distribution<double>(lo, hi)(rng_);
+  }
   int pick(int n) { return std::uniform_int_distribution<int>(0, n - 1)(rng_); }
 
   void layout() {
@@ -239,8 +245,9 @@ class Generator {
     for (const Rect& p : placed)
       if (f.grown(kFurnitureGap - 1e-6).overlaps(p)) return false;
     for (const Door& d : doors_) {
-      const Rect zone = d.vertical_wall ? Rect{d.at - kDoorClear, d.at + kDoorClear, d.lo - 0.2, d.hi + 0.2}
-                                        : Rect{d.lo - 0.2, d.hi + 0.2, d.at - kDoorClear, d.at + kDoorClear};
+      const Rect zone = d.vertical_wall
+                            ? Rect{d.at - kDoorClear, d.at + kDoorClear, d.lo - 0.2, d.hi + 0.2}
+                            : Rect{d.lo - 0.2, d.hi + 0.2, d.at - kDoorClear, d.at + kDoorClear};
       if (f.overlaps(zone)) return false;
     }
     return true;
@@ -258,7 +265,8 @@ class Generator {
       const double x = cm(uniform(f.x0 + half + 0.05, f.x1 - half - 0.05));
       const double y = cm(uniform(f.y0 + half + 0.05, f.y1 - half - 0.05));
       const Rect foot{x - half, x + half, y - half, y + half};
-      if (std::any_of(used.begin(), used.end(), [&](const Rect& u) { return foot.grown(0.05).overlaps(u); }))
+      if (std::any_of(used.begin(), used.end(),
+                      [&](const Rect& u) { return foot.grown(0.05).overlaps(u); }))
         continue;
       used.push_back(foot);
       const Vec3 color(uniform(0.1, 0.95), uniform(0.1, 0.95), uniform(0.1, 0.95));
@@ -298,7 +306,9 @@ class Generator {
       if (!free_for_furniture(f, placed)) continue;
       placed.push_back(f);
       const std::string base = "room" + std::to_string(r) + "_" +
-                               (kind == 0 ? "table" : kind == 1 ? "cabinet" : "shelf") +
+                               (kind == 0   ? "table"
+                                : kind == 1 ? "cabinet"
+                                            : "shelf") +
                                std::to_string(p++);
       const Vec3 color(uniform(0.3, 0.8), uniform(0.2, 0.6), uniform(0.1, 0.4));
       const double cx = 0.5 * (f.x0 + f.x1), cy = 0.5 * (f.y0 + f.y1);
@@ -368,16 +378,17 @@ std::vector<std::string> scene_problems(const Scene& scene, std::span<const Aabb
     // On another object's top, or fastened to the side of one that stands on the floor (a shelf
     // board between its sides).
     const Aabb& b = o.bounds_W;
-    const bool rests = std::any_of(scene.objects.begin(), scene.objects.end(), [&](const SceneObject& s) {
-      if (&s == &o || s.is_room()) return false;
-      const Aabb& t = s.bounds_W;
-      const bool xy_overlap = b.min_m.x() < t.max_m.x() && t.min_m.x() < b.max_m.x() &&
-                              b.min_m.y() < t.max_m.y() && t.min_m.y() < b.max_m.y();
-      if (xy_overlap && std::abs(t.max_m.z() - bottom) < kTouch) return true;
-      const bool touches = ((b.min_m.array() - kTouch) <= t.max_m.array()).all() &&
-                           ((t.min_m.array() - kTouch) <= b.max_m.array()).all();
-      return touches && t.min_m.z() < kTouch && t.max_m.z() > bottom + kTouch;
-    });
+    const bool rests =
+        std::any_of(scene.objects.begin(), scene.objects.end(), [&](const SceneObject& s) {
+          if (&s == &o || s.is_room()) return false;
+          const Aabb& t = s.bounds_W;
+          const bool xy_overlap = b.min_m.x() < t.max_m.x() && t.min_m.x() < b.max_m.x() &&
+                                  b.min_m.y() < t.max_m.y() && t.min_m.y() < b.max_m.y();
+          if (xy_overlap && std::abs(t.max_m.z() - bottom) < kTouch) return true;
+          const bool touches = ((b.min_m.array() - kTouch) <= t.max_m.array()).all() &&
+                               ((t.min_m.array() - kTouch) <= b.max_m.array()).all();
+          return touches && t.min_m.z() < kTouch && t.max_m.z() > bottom + kTouch;
+        });
     if (!rests) problems.push_back("object '" + o.name + "' rests on nothing");
   }
   // Flood fill over cells whose centre keeps clearance_m from every solid and from the bounds.
@@ -388,7 +399,9 @@ std::vector<std::string> scene_problems(const Scene& scene, std::span<const Aabb
     return lo + Vec3((x + 0.5) * cell_m, (y + 0.5) * cell_m, (z + 0.5) * cell_m);
   };
   std::vector<std::uint8_t> state(static_cast<std::size_t>(nx) * ny * nz, 0);  // 1 free, 2 reached
-  const auto index = [&](int x, int y, int z) { return (static_cast<std::size_t>(z) * ny + y) * nx + x; };
+  const auto index = [&](int x, int y, int z) {
+    return (static_cast<std::size_t>(z) * ny + y) * nx + x;
+  };
   for (int z = 0; z < nz; ++z)
     for (int y = 0; y < ny; ++y)
       for (int x = 0; x < nx; ++x) {
@@ -396,16 +409,18 @@ std::vector<std::string> scene_problems(const Scene& scene, std::span<const Aabb
         if (!scene.bounds.contains(p - Vec3::Constant(clearance_m)) ||
             !scene.bounds.contains(p + Vec3::Constant(clearance_m)))
           continue;
-        const bool blocked = std::any_of(scene.objects.begin(), scene.objects.end(), [&](const SceneObject& o) {
-          return !o.is_room() && o.bounds_W.contains(p, clearance_m);
-        });
+        const bool blocked =
+            std::any_of(scene.objects.begin(), scene.objects.end(), [&](const SceneObject& o) {
+              return !o.is_room() && o.bounds_W.contains(p, clearance_m);
+            });
         if (!blocked) state[index(x, y, z)] = 1;
       }
   const Vec3 start = scene.start_pose.translation();
   const int sx = static_cast<int>((start.x() - lo.x()) / cell_m),
             sy = static_cast<int>((start.y() - lo.y()) / cell_m),
             sz = static_cast<int>((start.z() - lo.z()) / cell_m);
-  if (sx < 0 || sy < 0 || sz < 0 || sx >= nx || sy >= ny || sz >= nz || state[index(sx, sy, sz)] != 1) {
+  if (sx < 0 || sy < 0 || sz < 0 || sx >= nx || sy >= ny || sz >= nz ||
+      state[index(sx, sy, sz)] != 1) {
     problems.push_back("the start pose is not in free space");
     return problems;
   }
@@ -449,8 +464,8 @@ int scene_generate_command(int rooms, std::uint64_t seed, const std::filesystem:
   try {
     const GeneratedScene scene = generate_scene({rooms, seed});
     write_file_atomically(out, scene.yaml);
-    out_stream << "scene: " << out.string() << " (" << scene.rooms.size() << " rooms, seed "
-               << seed << ")\n";
+    out_stream << "scene: " << out.string() << " (" << scene.rooms.size() << " rooms, seed " << seed
+               << ")\n";
     return 0;
   } catch (const std::exception& e) {
     err << "vantage scene generate: " << e.what() << "\n";

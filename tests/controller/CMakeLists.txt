@@ -43,3 +43,5 @@ vantage_add_test(report_browser_test SOURCES report_browser_test.cpp DEPS vantag
                  LABELS browser)
 target_compile_definitions(report_browser_test PRIVATE
                            VANTAGE_BROWSER_OUTPUT="${CMAKE_CURRENT_BINARY_DIR}/browser")
+vantage_add_test(coverage_tracker_test SOURCES coverage_tracker_test.cpp DEPS vantage::controller)
+target_compile_definitions(coverage_tracker_test PRIVATE VANTAGE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

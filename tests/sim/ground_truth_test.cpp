@@ -15,6 +15,7 @@ GroundTruthParams coarse() {
   GroundTruthParams p;
   p.samples_per_m2 = 2500;  // one per 4 cm^2: keeps the test fast
   p.voxel_size_m = 0.05;
+  p.keep_all_samples = true;
   return p;
 }
 
@@ -185,7 +186,7 @@ TEST(GroundTruth, FreeSpaceMatchesABruteForceReference) {
   p.voxel_size_m = 0.1;
   const GroundTruth gt(s, p);
   const std::size_t reference = reference_free_count(s, 0.1, 0.05);
-  EXPECT_NEAR(static_cast<double>(gt.free_voxels().size()), static_cast<double>(reference),
+  EXPECT_NEAR(static_cast<double>(gt.free_voxel_count()), static_cast<double>(reference),
               0.002 * reference);
 }
 
@@ -203,12 +204,15 @@ TEST(GroundTruth, FreeSpaceIsPlausibleAndCompletenessFollowsThePredicate) {
     objects += e.prod();
   }
   const double interior = std::pow(2.0 - 2.0 * v, 3);
-  const double free_volume = gt.free_voxels().size() * v * v * v;
+  const double free_volume = gt.free_voxel_count() * v * v * v;
   EXPECT_LT(free_volume, interior);
   EXPECT_GT(free_volume, interior - objects);
-  for (const Vec3& c : gt.free_voxels()) {
+  std::size_t visited = 0;
+  gt.for_each_free_voxel([&](const Vec3& c) {
+    ++visited;
     for (const SceneObject& o : s.objects) ASSERT_FALSE(o.contains(c)) << o.name;
-  }
+  });
+  EXPECT_EQ(visited, gt.free_voxel_count());
   EXPECT_EQ(gt.free_space_completeness([](const Vec3&) { return true; }), 1.0);
   EXPECT_EQ(gt.free_space_completeness([](const Vec3&) { return false; }), 0.0);
   const double low = gt.free_space_completeness([](const Vec3& c) { return c.z() < 1.0; });

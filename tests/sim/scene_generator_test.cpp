@@ -57,16 +57,16 @@ start_pose: {position_m: [-1, 0.5, 1.3], rpy_rad: [0, 0, 0]}
 
 TEST(SceneGeneratorTest, TheApartmentIsValid) {
   const Scene scene = load_scene(VANTAGE_SOURCE_DIR "/config/scenes/apartment.yaml");
-  const std::vector<Aabb> rooms = {Aabb{Vec3(-5, -5, 0), Vec3(-0.05, 1.45, 3)},
-                                   Aabb{Vec3(-5, 1.55, 0), Vec3(-0.05, 5, 3)},
-                                   Aabb{Vec3(0.05, -5, 0), Vec3(5, -0.05, 3)},
-                                   Aabb{Vec3(0.05, 0.05, 0), Vec3(5, 5, 3)}};
+  const std::vector<Aabb> rooms = {
+      Aabb{Vec3(-5, -5, 0), Vec3(-0.05, 1.45, 3)}, Aabb{Vec3(-5, 1.55, 0), Vec3(-0.05, 5, 3)},
+      Aabb{Vec3(0.05, -5, 0), Vec3(5, -0.05, 3)}, Aabb{Vec3(0.05, 0.05, 0), Vec3(5, 5, 3)}};
   const std::vector<std::string> problems = scene_problems(scene, rooms);
   EXPECT_TRUE(problems.empty()) << problems.front();
 }
 
 TEST(SceneGeneratorTest, TheCommandWritesTheFileOrNamesTheBadArgument) {
-  const std::filesystem::path out = std::filesystem::temp_directory_path() / "vantage_gen_test.yaml";
+  const std::filesystem::path out =
+      std::filesystem::temp_directory_path() / "vantage_gen_test.yaml";
   std::ostringstream o, e;
   ASSERT_EQ(scene_generate_command(3, 2, out, o, e), 0) << e.str();
   EXPECT_EQ(read_file(out), generate_scene({3, 2}).yaml);

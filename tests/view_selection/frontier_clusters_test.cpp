@@ -6,10 +6,8 @@
 #include <random>
 #include <set>
 
+#include "room_walk.hpp"
 #include "vantage/mapping/mesh.hpp"
-#include "vantage/mapping/tsdf_map.hpp"
-#include "vantage/sim/depth_camera.hpp"
-#include "vantage/sim/scene.hpp"
 
 namespace vantage::view_selection {
 namespace {
@@ -121,26 +119,11 @@ TEST(FrontierClustersTest, IncrementalEqualsRebuiltOnRandomChanges) {
 // The frontier of a reduced run (SIMENV1 at 5 cm, the camera on a path through the room):
 // incremental = rebuilt after every frame.
 TEST(FrontierClustersTest, IncrementalEqualsRebuiltAfterEveryFrameOfAMappingRun) {
-  const sim::Scene scene = sim::load_scene(VANTAGE_SOURCE_DIR "/config/scenes/simenv1.yaml");
-  const CameraIntrinsics camera = CameraIntrinsics{}.scaled(0.25);
-  mapping::MapConfig mc;
-  mc.voxel_size_m = 0.05;
-  mc.truncation_voxels = 2;
-  mc.bounds_m = scene.bounds;
-  mapping::TsdfMap tsdf(mc);
-  tsdf.carve_free(mapping::FreeRegion::cube(scene.start_pose.translation(), 0.4));
-  const sim::DepthCamera sensor(scene, camera);
+  testing::RoomWalk walk(VANTAGE_SOURCE_DIR);
   FrontierClusters incremental, scratch;
-  DepthFrame frame;
   std::size_t changed = 0, relabeled = 0, cells = 0;
   for (int i = 0; i < 16; ++i) {
-    Isometry3 T_W_B = scene.start_pose;
-    const double yaw = 0.45 * i;
-    T_W_B.linear() = Eigen::AngleAxisd(yaw, Vec3::UnitZ()).toRotationMatrix() * T_W_B.linear();
-    T_W_B.translation() += Vec3(0.3 * std::sin(0.4 * i), 0.05 * i, 0.0);
-    sensor.render(optical_from_body(T_W_B), frame);
-    tsdf.integrate(frame);
-    const mapping::LabeledMesh mesh = mapping::mesh_whole_map(tsdf.snapshot());
+    const mapping::LabeledMesh mesh = mapping::mesh_whole_map(walk.step(i));
     std::vector<FrontierTriangle> frontier;
     extract_frontier_triangles(mesh, frontier);
     const std::vector<ViewTarget> targets = extract_view_targets(frontier, 0.1);

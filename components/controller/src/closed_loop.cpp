@@ -1,6 +1,7 @@
 #include "vantage/controller/closed_loop.hpp"
 
 #include "vantage/controller/component_configs.hpp"
+#include "vantage/controller/coverage_tracker.hpp"
 #include "vantage/controller/object_evaluation.hpp"
 #include "vantage/controller/results.hpp"
 
@@ -135,6 +136,7 @@ class MonitorComponent final : public runtime::Component {
                    TelemetrySink telemetry)
       : config_(config),
         truth_(std::move(truth)),
+        tracker_(truth_),
         robot_(std::move(robot)),
         progress_(std::move(progress)),
         start_(start),
@@ -199,8 +201,9 @@ class MonitorComponent final : public runtime::Component {
 
   void evaluate_figures(const mapping::MapSnapshot& s) {
     const Clock::time_point begin = Clock::now();
-    coverage_ = truth_->surface_coverage(mapping::make_observed_predicate(s));
-    completeness_ = truth_->free_space_completeness(mapping::make_known_free_predicate(s));
+    tracker_.update(s);  // the samples around what changed since the last evaluation
+    coverage_ = tracker_.coverage();
+    completeness_ = tracker_.completeness();
     evaluation_wall_s_ += std::chrono::duration<double>(Clock::now() - begin).count();
   }
 
@@ -248,6 +251,7 @@ class MonitorComponent final : public runtime::Component {
  private:
   const RunConfig& config_;
   std::shared_ptr<const sim::GroundTruth> truth_;
+  CoverageTracker tracker_;
   robot::RobotModelPtr robot_;
   ProgressCallback progress_;
   Clock::time_point start_;
@@ -471,9 +475,11 @@ RunOutcome run_closed_loop(const RunConfig& config, const ProgressCallback& prog
     m.collisions = cam.collisions();
     m.self_filtered_pixels = cam.self_filtered_pixels();
     if (final_map) {
-      monitor.evaluate_figures(*final_map);
-      m.surface_coverage = monitor.coverage();
-      m.free_space_completeness = monitor.completeness();
+      // Over every sample, not incrementally: metrics.json's figures do not rest on the
+      // tracker's bookkeeping (coverage_tracker_test checks that the two agree).
+      m.surface_coverage = truth->surface_coverage(mapping::make_observed_predicate(*final_map));
+      m.free_space_completeness =
+          truth->free_space_completeness(mapping::make_known_free_predicate(*final_map));
       const auto observed = mapping::make_observed_predicate(*final_map);
       std::vector<std::size_t> seen(scene.objects.size(), 0), total(scene.objects.size(), 0);
       for (const sim::SurfaceSample& sample : truth->observable_samples()) {

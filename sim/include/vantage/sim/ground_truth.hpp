@@ -38,6 +38,8 @@
 #include <span>
 #include <vector>
 
+#include <array>
+
 #include "vantage/common/camera.hpp"
 #include "vantage/common/geometry.hpp"
 #include "vantage/common/ray_caster.hpp"
@@ -57,6 +59,9 @@ struct GroundTruthParams {
   int incidence_rings = 3;         // rings of directions between the normal and the max angle
   int ring_directions = 12;        // directions on the outermost ring (fewer further in)
   bool compute_free_space = true;
+  // Keep every sample for samples() (tests); otherwise only the observable ones are kept (the
+  // others are half the memory of a large scene and nothing reads them).
+  bool keep_all_samples = false;
 };
 
 struct SurfaceSample {
@@ -73,12 +78,35 @@ class GroundTruth {
   GroundTruth(const Scene& scene, GroundTruthParams params = {});
 
   const GroundTruthParams& params() const { return params_; }
+  // Every sample, observable or not; empty unless params().keep_all_samples.
   const std::vector<SurfaceSample>& samples() const { return samples_; }
   std::size_t observable_count() const { return observable_count_; }
   // Observable samples only (the coverage denominator), compacted.
   const std::vector<SurfaceSample>& observable_samples() const { return observable_; }
-  // Centres of the true free voxels (world metres).
-  const std::vector<Vec3>& free_voxels() const { return free_voxels_; }
+  // The true free voxels: cells of a grid of edge params().voxel_size_m from the scene's bounds'
+  // minimum corner, one bit each (a 10 x 10 x 3 m space at 2 cm is 4.7 MB, where its centres
+  // would take 900 MB).
+  std::size_t free_voxel_count() const { return free_count_; }
+  const std::array<int, 3>& free_grid_size() const { return free_n_; }
+  const Vec3& free_grid_origin() const { return free_origin_; }
+  // Whether cell (i, j, k) is free (false outside the grid).
+  bool is_free_cell(int i, int j, int k) const {
+    if (i < 0 || j < 0 || k < 0 || i >= free_n_[0] || j >= free_n_[1] || k >= free_n_[2])
+      return false;
+    const std::size_t b = cell_bit(i, j, k);
+    return (free_bits_[b >> 6] >> (b & 63)) & 1u;
+  }
+  Vec3 free_cell_center(int i, int j, int k) const {
+    return free_origin_ + params_.voxel_size_m * Vec3(i + 0.5, j + 0.5, k + 0.5);
+  }
+  // Calls f(centre_W) for every free cell, in grid order (x fastest).
+  template <class F>
+  void for_each_free_voxel(F&& f) const {
+    for (int k = 0; k < free_n_[2]; ++k)
+      for (int j = 0; j < free_n_[1]; ++j)
+        for (int i = 0; i < free_n_[0]; ++i)
+          if (is_free_cell(i, j, k)) f(free_cell_center(i, j, k));
+  }
   // Total observable surface area estimate, m^2 (observable samples / density).
   double observable_area_m2() const { return observable_count_ / params_.samples_per_m2; }
 
@@ -100,7 +128,13 @@ class GroundTruth {
   std::vector<SurfaceSample> samples_;
   std::vector<SurfaceSample> observable_;
   std::size_t observable_count_ = 0;
-  std::vector<Vec3> free_voxels_;
+  std::size_t cell_bit(int i, int j, int k) const {
+    return (static_cast<std::size_t>(k) * free_n_[1] + j) * free_n_[0] + i;
+  }
+  std::vector<std::uint64_t> free_bits_;
+  std::array<int, 3> free_n_{0, 0, 0};
+  Vec3 free_origin_ = Vec3::Zero();
+  std::size_t free_count_ = 0;
 };
 
 // Which observable samples a camera at any of the optical poses T_W_C sees: in the image, the
