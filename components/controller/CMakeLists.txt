@@ -26,7 +26,7 @@ target_include_directories(vantage_report PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/ge
 vantage_add_library(controller
   SOURCES src/closed_loop.cpp src/results.cpp src/run_command.cpp
           src/experiment_suite.cpp src/experiment_report.cpp src/experiment_command.cpp
-          src/robot_setup.cpp src/object_evaluation.cpp src/coverage_tracker.cpp
+          src/robot_setup.cpp src/object_evaluation.cpp src/coverage_tracker.cpp src/oracle.cpp
   PUBLIC_DEPS vantage::report vantage::run_config vantage::runtime vantage::sim vantage::sim_plant vantage::robot vantage::mapping
               vantage::object_modeling vantage::view_selection
               vantage::execution vantage::telemetry_config vantage::robot_io_config)

@@ -45,3 +45,5 @@ target_compile_definitions(report_browser_test PRIVATE
                            VANTAGE_BROWSER_OUTPUT="${CMAKE_CURRENT_BINARY_DIR}/browser")
 vantage_add_test(coverage_tracker_test SOURCES coverage_tracker_test.cpp DEPS vantage::controller)
 target_compile_definitions(coverage_tracker_test PRIVATE VANTAGE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+vantage_add_test(oracle_test SOURCES oracle_test.cpp DEPS vantage::controller)
+target_compile_definitions(oracle_test PRIVATE VANTAGE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -27,7 +27,8 @@ TEST(CoverageTrackerTest, EqualsTheFullEvaluationAfterEveryFrameAndEvaluatesLess
     const mapping::MapSnapshot snapshot = walk.step(i);
     tracker.update(snapshot);
     EXPECT_EQ(tracker.last_stats().full, i == 0);
-    EXPECT_EQ(tracker.coverage(), truth->surface_coverage(mapping::make_observed_predicate(snapshot)))
+    EXPECT_EQ(tracker.coverage(),
+              truth->surface_coverage(mapping::make_observed_predicate(snapshot)))
         << "frame " << i;
     EXPECT_EQ(tracker.completeness(),
               truth->free_space_completeness(mapping::make_known_free_predicate(snapshot)))

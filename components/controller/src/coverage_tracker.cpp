@@ -17,7 +17,9 @@ namespace {
 constexpr int kObservedReachVoxels = 5;
 static_assert(kObservedReachVoxels < mapping::kBlockSide, "one ring of blocks must cover it");
 
-bool bit(const std::vector<std::uint64_t>& bits, std::size_t b) { return (bits[b >> 6] >> (b & 63)) & 1u; }
+bool bit(const std::vector<std::uint64_t>& bits, std::size_t b) {
+  return (bits[b >> 6] >> (b & 63)) & 1u;
+}
 void set_bit(std::vector<std::uint64_t>& bits, std::size_t b, bool value) {
   const std::uint64_t m = std::uint64_t{1} << (b & 63);
   bits[b >> 6] = value ? bits[b >> 6] | m : bits[b >> 6] & ~m;
@@ -71,7 +73,8 @@ void CoverageTracker::evaluate_free_in_block(const mapping::MapSnapshot& snapsho
   const std::int32_t b[3] = {block.x, block.y, block.z};
   for (int a = 0; a < 3; ++a) {
     lo[a] = std::max(0, static_cast<int>(std::floor((b[a] * side - o[a]) / v - 0.5)) - 1);
-    hi[a] = std::min(n[a] - 1, static_cast<int>(std::ceil(((b[a] + 1) * side - o[a]) / v - 0.5)) + 1);
+    hi[a] =
+        std::min(n[a] - 1, static_cast<int>(std::ceil(((b[a] + 1) * side - o[a]) / v - 0.5)) + 1);
   }
   for (int k = lo[2]; k <= hi[2]; ++k)
     for (int j = lo[1]; j <= hi[1]; ++j)
@@ -95,8 +98,8 @@ void CoverageTracker::update(const mapping::MapSnapshot& snapshot) {
   const auto observed = mapping::make_observed_predicate(snapshot);
   const auto known_free = mapping::make_known_free_predicate(snapshot);
   // voxel_size_m_ is 0 until the first update.
-  const bool full = voxel_size_m_ != snapshot.config().voxel_size_m ||
-                    snapshot.integration_count() < last_count_;
+  const bool full =
+      voxel_size_m_ != snapshot.config().voxel_size_m || snapshot.integration_count() < last_count_;
   if (full) {
     stats_.full = true;
     index_samples(snapshot);

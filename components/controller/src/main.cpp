@@ -5,6 +5,7 @@
 //   vantage report DIR
 //   vantage render --scene FILE --pose x,y,z,roll,pitch,yaw --out DIR
 //   vantage scene generate --rooms N --seed S --out FILE
+//   vantage oracle CONFIG.yaml [--set key=value]... [--out DIR]
 //   vantage telemetry [--topic T]... [--format text|jsonl] [--count N] [--timeout S]
 //   vantage sim_robot CONFIG.yaml [--set key=value]... [--speed X] [--duration S]
 //                     [--start-time S] [--start Q,...]
@@ -15,6 +16,7 @@
 
 #include "vantage/controller/closed_loop.hpp"
 #include "vantage/controller/experiment_command.hpp"
+#include "vantage/controller/oracle.hpp"
 #include "vantage/controller/report.hpp"
 #include "vantage/controller/run_command.hpp"
 #include "vantage/sim/render_tool.hpp"
@@ -69,6 +71,17 @@ int main(int argc, char** argv) {
   render_cmd->add_option("--pose", pose, "camera body pose x,y,z,roll,pitch,yaw (m, rad)")
       ->required();
   render_cmd->add_option("--out", render_out, "output directory")->required();
+
+  std::string oracle_config, oracle_out;
+  std::vector<std::string> oracle_overrides;
+  auto* oracle_cmd = app.add_subcommand(
+      "oracle", "the views and tour an omniscient robot would need (oracle.json)");
+  oracle_cmd->add_option("config", oracle_config, "run configuration (YAML)")->required();
+  oracle_cmd->add_option("--set", oracle_overrides, "override a config key: key=value");
+  oracle_cmd->add_option("--out", oracle_out, "output directory (default results/<config>-oracle)");
+  vantage::controller::OracleConfig oracle;
+  oracle_cmd->add_option("--step", oracle.position_step_m,
+                         "lattice step of the candidate camera positions, m (default 0.5)");
 
   int gen_rooms = 4;
   std::uint64_t gen_seed = 1;
@@ -145,6 +158,9 @@ int main(int argc, char** argv) {
                                                  std::cerr);
   if (*report_cmd) return vantage::controller::report_command(report_dir, std::cout, std::cerr);
   if (*render_cmd) return vantage::sim::render_command(scene, pose, render_out, std::cerr);
+  if (*oracle_cmd)
+    return vantage::controller::oracle_command(oracle_config, oracle_overrides, oracle_out, oracle,
+                                               std::cout, std::cerr);
   if (*scene_cmd)
     return vantage::sim::scene_generate_command(gen_rooms, gen_seed, gen_out, std::cout, std::cerr);
 #ifdef VANTAGE_WITH_DDS

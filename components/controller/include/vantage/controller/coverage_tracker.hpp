@@ -57,7 +57,7 @@ class CoverageTracker {
   std::unordered_map<mapping::BlockIndex, std::pair<std::uint32_t, std::uint32_t>,
                      mapping::Index3Hash>
       block_range_;
-  std::vector<std::uint8_t> observed_;         // per observable sample
+  std::vector<std::uint8_t> observed_;          // per observable sample
   std::vector<std::uint64_t> known_free_bits_;  // per cell of the ground truth's free grid
   std::size_t observed_count_ = 0;
   std::size_t known_free_count_ = 0;
