@@ -85,7 +85,7 @@ asan: fuzz-deps test-deps
 # CI's share of it (.ci/run): every test but these long end-to-end runs (1-15 min each under
 # ASan; soak_short runs in `make test`). Their code paths run under ASan in CI all the same, in
 # shorter runs: results_test's writers, the injected-fault loops, the controller's fault tests.
-ASAN_LONG_TESTS := ClosedLoopTest\.(DistanceToCam|RandomFrontier)CompletesSimenv1|ClosedLoopTest\.Arm|ObjectLoopTest\.|TelemetryRunTest\.ObjectStats|experiment_smoke_suite|ExperimentCommandTest\.Smoke|ControllerTest\.(TwoProcesses|DrivesTheArm)|DdsSecurityTest\.TheAuthorisedPair|soak_short
+ASAN_LONG_TESTS := ClosedLoopTest\.(DistanceToCam|RandomFrontier)CompletesSimenv1|ClosedLoopTest\.GlobalTourCompletesApartment|ClosedLoopTest\.Arm|ObjectLoopTest\.|TelemetryRunTest\.ObjectStats|experiment_smoke_suite|ExperimentCommandTest\.Smoke|ControllerTest\.(TwoProcesses|DrivesTheArm)|DdsSecurityTest\.TheAuthorisedPair|soak_short
 asan-ci: fuzz-deps test-deps
 	cmake --preset asan
 	cmake --build --preset asan -j $(JOBS)

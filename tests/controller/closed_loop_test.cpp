@@ -80,6 +80,28 @@ TEST(ClosedLoopTest, RandomFrontierCompletesSimenv1Threaded) {
                    kThreadedMinCoverage);
 }
 
+// The apartment (10 x 10 x 3 m, four rooms) at 5 cm with global-tour, to the end. Its 10 cm
+// interior walls are two voxels thick at 5 cm: the truncation bands of their two sides meet, so
+// parts of them never hold a measured zero crossing and coverage ends near 0.92 (stepped), not
+// at the 2 cm run's figure.
+const std::filesystem::path kReducedApartment = "tests/controller/data/reduced_apartment.yaml";
+constexpr double kApartmentMinCoverage = 0.88;
+constexpr double kApartmentThreadedMinCoverage = 0.85;  // 0.865 seen on a loaded machine
+
+TEST(ClosedLoopTest, GlobalTourCompletesApartmentStepped) {
+  const RunOutcome o = run_closed_loop(load_run_config(kReducedApartment));
+  expect_completed(o, kApartmentMinCoverage);
+  EXPECT_GE(o.metrics.free_space_completeness, 0.98);
+  EXPECT_GT(o.metrics.distance_traveled_m, 50.0);  // through every room
+}
+
+TEST(ClosedLoopTest, GlobalTourCompletesApartmentThreaded) {
+  expect_completed(run_closed_loop(load_run_config(kReducedApartment,
+                                                   {"executor=threaded", "timing.t_map_s=0.03",
+                                                    "limits.max_virtual_time_s=600"})),
+                   kApartmentThreadedMinCoverage);
+}
+
 // Injected faults under the threaded executor: a component that throws, mapping's own step
 // running past its stall_timeout_s (set by config), a component that overruns every period. Each
 // ends the run as failed with the component named in metrics.json, and the results are written.

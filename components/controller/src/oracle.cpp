@@ -34,7 +34,8 @@ class TrueSceneMap final : public view_selection::MapQueries {
   Aabb bounds_m() const override { return scene_.bounds; }
   bool is_unseen(const Vec3&) const override { return false; }
   bool is_ball_free(const Vec3& c, double r) const override {
-    if (!scene_.bounds.contains(c - Vec3::Constant(r)) || !scene_.bounds.contains(c + Vec3::Constant(r)))
+    if (!scene_.bounds.contains(c - Vec3::Constant(r)) ||
+        !scene_.bounds.contains(c + Vec3::Constant(r)))
       return false;
     if (caster_.any_within(c, r)) return false;
     return std::none_of(scene_.objects.begin(), scene_.objects.end(),
@@ -76,7 +77,8 @@ class Observer {
     for (int a = 0; a < 3; ++a)
       n_[a] = std::max(1, static_cast<int>(std::ceil(bounds.size_m()[a] / kBucket_m)));
     buckets_.resize(static_cast<std::size_t>(n_[0]) * n_[1] * n_[2]);
-    for (std::uint32_t i = 0; i < samples_.size(); ++i) buckets_[bucket_of(samples_[i].point_W)].push_back(i);
+    for (std::uint32_t i = 0; i < samples_.size(); ++i)
+      buckets_[bucket_of(samples_[i].point_W)].push_back(i);
     // Half the image diagonal's angle: a bucket outside this cone (widened by its own angular
     // radius) holds nothing the camera sees.
     const double hx = std::max(camera.cx_px, camera.width_px - camera.cx_px) / camera.fx_px;
@@ -94,7 +96,8 @@ class Observer {
     for (int k = 0; k < n_[2]; ++k)
       for (int j = 0; j < n_[1]; ++j)
         for (int i = 0; i < n_[0]; ++i) {
-          const std::vector<std::uint32_t>& bucket = buckets_[(static_cast<std::size_t>(k) * n_[1] + j) * n_[0] + i];
+          const std::vector<std::uint32_t>& bucket =
+              buckets_[(static_cast<std::size_t>(k) * n_[1] + j) * n_[0] + i];
           if (bucket.empty()) continue;
           const Vec3 c = origin_ + kBucket_m * Vec3(i + 0.5, j + 0.5, k + 0.5);
           const Vec3 d = c - cam;
@@ -114,7 +117,8 @@ class Observer {
   std::size_t bucket_of(const Vec3& p) const {
     int c[3];
     for (int a = 0; a < 3; ++a)
-      c[a] = std::clamp(static_cast<int>(std::floor((p[a] - origin_[a]) / kBucket_m)), 0, n_[a] - 1);
+      c[a] =
+          std::clamp(static_cast<int>(std::floor((p[a] - origin_[a]) / kBucket_m)), 0, n_[a] - 1);
     return (static_cast<std::size_t>(c[2]) * n_[1] + c[1]) * n_[0] + c[0];
   }
   bool observes(const Isometry3& T_C_W, const Vec3& cam, const sim::SurfaceSample& s) const {
@@ -165,7 +169,8 @@ OracleResult compute_oracle(const RunConfig& config, const OracleConfig& oc) {
   std::vector<Isometry3> candidates;
   for (double z : oc.heights_m) {
     if (z < b.min_m.z() + radius || z > b.max_m.z() - radius) continue;
-    for (double y = b.min_m.y() + 0.5 * oc.position_step_m; y < b.max_m.y(); y += oc.position_step_m)
+    for (double y = b.min_m.y() + 0.5 * oc.position_step_m; y < b.max_m.y();
+         y += oc.position_step_m)
       for (double x = b.min_m.x() + 0.5 * oc.position_step_m; x < b.max_m.x();
            x += oc.position_step_m) {
         const Vec3 p(x, y, z);
@@ -297,8 +302,8 @@ int oracle_command(const std::filesystem::path& config_file,
     out << "oracle " << config.name << ": " << r.views.size() << " views cover "
         << r.coverable_samples << " of " << r.samples << " observable samples ("
         << r.candidate_views << " candidates); tour " << r.distance_m << " m, " << r.distance_me
-        << " m-eq, " << r.time_s << " s at D_map / T_map\noracle.json: " << (dir / "oracle.json").string()
-        << "\n";
+        << " m-eq, " << r.time_s
+        << " s at D_map / T_map\noracle.json: " << (dir / "oracle.json").string() << "\n";
     return 0;
   } catch (const std::exception& e) {
     err << "vantage oracle: " << e.what() << "\n";

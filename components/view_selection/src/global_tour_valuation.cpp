@@ -192,12 +192,13 @@ void GlobalTourValuation::evaluate(const ValuationInput& input, std::span<double
     tour_viewpoints_.push_back(input.candidates[*viewpoint[k]].T_W_C);
   }
 
-  // 5. Values: by tour position, then by pose distance.
+  // 5. Values: by tour position, then by view distance (eq. 1 with the roll left free: one dot
+  // product per candidate instead of a rotation's angle, over every candidate of the update).
   const double tiers = static_cast<double>(in_tour.size() + 1);
   for (std::uint32_t t = 0; t < input.targets.size(); ++t) {
     double best = kInf;
     for (std::uint32_t c = input.candidate_begin[t]; c < input.candidate_begin[t + 1]; ++c) {
-      best = std::min(best, pose_distance_me(input.T_W_C_start, input.candidates[c].T_W_C, w));
+      best = std::min(best, view_distance_me(input.T_W_C_start, input.candidates[c].T_W_C, w));
     }
     const double within = std::isfinite(best) ? std::exp(-best) : 0.0;
     const double r = static_cast<double>(rank[cluster_of[t]]);

@@ -175,12 +175,15 @@ void ViewSelector::suggest_viewing_poses(const ViewTarget& target, std::uint32_t
     for (const auto& [ca, sa] : azimuth_cos_sin_)
       directions_.push_back(ct * n + st * (ca * u + sa * v));
   }
+  // One rotation per direction, shared by its standoffs (the poses keep their order).
+  rotations_.clear();
+  for (const Vec3& dir : directions_) rotations_.push_back(look_rotation_optical(-dir));
   for (const double standoff : config_.standoffs_m) {
-    for (const Vec3& dir : directions_) {
+    for (std::size_t d = 0; d < directions_.size(); ++d) {
       CandidatePose c;
       c.target = target_index;
-      c.T_W_C.linear() = look_rotation_optical(-dir);
-      c.T_W_C.translation() = target.position_W + standoff * dir;
+      c.T_W_C.linear() = rotations_[d];
+      c.T_W_C.translation() = target.position_W + standoff * directions_[d];
       out.push_back(c);
     }
   }

@@ -50,8 +50,9 @@ struct OracleResult {
 OracleResult compute_oracle(const RunConfig& config, const OracleConfig& oracle = {});
 // oracle.json: the figures and the views.
 std::string oracle_json(const RunConfig& config, const OracleResult& r);
-// `vantage oracle CONFIG [--set k=v]... [--step M] [--out DIR]`: writes DIR/oracle.json atomically (default
-// DIR results/<config>-oracle) and prints the figures. Returns the exit code (2: one-line error).
+// `vantage oracle CONFIG [--set k=v]... [--step M] [--out DIR]`: writes DIR/oracle.json atomically
+// (default DIR results/<config>-oracle) and prints the figures. Returns the exit code (2: one-line
+// error).
 int oracle_command(const std::filesystem::path& config, const std::vector<std::string>& overrides,
                    const std::filesystem::path& out_dir, const OracleConfig& oracle,
                    std::ostream& out, std::ostream& err);

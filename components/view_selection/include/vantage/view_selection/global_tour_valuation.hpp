@@ -14,9 +14,10 @@
 //     viewpoints first, then the oldest rows), pairs not yet searched cost their straight line;
 //  4. the tour (tour.hpp) is the previous one refined, or a new one if that is cheaper;
 //  5. values: a target of the cluster at tour position r (of K reachable clusters; clusters with
-//     no reachable viewpoint come last, r = K) gets (K - r + e^{-D_p}) / (K + 1), D_p the pose
-//     distance (eq. 1) from the start to its nearest candidate: the tour's first cluster first,
-//     its targets nearest first. Values lie in [0, 1].
+//     no reachable viewpoint come last, r = K) gets (K - r + e^{-D_v}) / (K + 1), D_v the view
+//     distance from the start to its nearest candidate (eq. 1 with the roll free, as view
+//     selection orders a target's poses): the tour's first cluster first, its targets nearest
+//     first. Values lie in [0, 1].
 //
 // Thread safety: one thread uses an instance (view selection's).
 #pragma once

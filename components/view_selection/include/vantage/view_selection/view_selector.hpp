@@ -246,6 +246,7 @@ class ViewSelector {
   std::vector<std::pair<double, double>> tilt_cos_sin_;     // per configured tilt
   std::vector<std::pair<double, double>> azimuth_cos_sin_;  // per azimuth of a non-zero tilt
   mutable std::vector<Vec3> directions_;                    // scratch of suggest_viewing_poses
+  mutable std::vector<Mat3> rotations_;                     // the same, one per direction
 };
 
 }  // namespace vantage::view_selection
