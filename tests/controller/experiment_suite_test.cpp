@@ -82,6 +82,15 @@ TEST(ExperimentSuiteTest, ArmSuitesAreTheTwoValuationsOfTablesThreeAndFour) {
   EXPECT_EQ(validate_suite(t3).size(), 6u);
 }
 
+TEST(ExperimentSuiteTest, TheApartmentSuiteComparesTheTwoSelectionsOnThreeSeeds) {
+  const Suite s = load_suite("config/experiments/apartment.yaml");
+  EXPECT_EQ(s.paper_table, PaperTable::kNone);
+  ASSERT_EQ(s.runs.size(), 6u);
+  EXPECT_EQ(s.runs[0].name, "apartment_free_flyer-distance-to-cam-s1");
+  EXPECT_EQ(s.runs[5].name, "apartment_free_flyer-global-tour-s3");
+  EXPECT_EQ(validate_suite(s).size(), 6u);
+}
+
 TEST(ExperimentSuiteTest, SetFlattensNestedKeysAndTagsTellBlocksApart) {
   const Suite s = load_suite(write_suite(
       "set.yaml", "name: mine\n" +
