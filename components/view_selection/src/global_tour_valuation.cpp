@@ -174,6 +174,25 @@ void GlobalTourValuation::evaluate(const ValuationInput& input, std::span<double
     }
   }
 
+  // Commitment: the cluster nearest the previous tour's first (within half a cluster's extent)
+  // stays first, so that the camera finishes a region before the tour's order flips to another
+  // (a cluster's id changes whenever its cells do, hence by place, not by id).
+  std::optional<std::size_t> committed;
+  if (first_centroid_W_) {
+    double best_d = 0.5 * options_.cluster_max_extent_m;
+    for (std::size_t i = 0; i < in_tour.size(); ++i) {
+      const double d = (clusters[in_tour[i]].centroid_W - *first_centroid_W_).norm();
+      if (d < best_d) {
+        best_d = d;
+        committed = i + 1;
+      }
+    }
+  }
+  if (committed) {
+    for (std::size_t j = 1; j < n; ++j)
+      if (j != *committed) costs.cost[j] += 1e6;  // more than every tour
+  }
+
   // 4. The previous tour refined.
   std::unordered_map<std::uint64_t, std::uint32_t> node_of_id;
   for (std::size_t i = 0; i < in_tour.size(); ++i) node_of_id[clusters[in_tour[i]].id] = i + 1;
@@ -181,9 +200,15 @@ void GlobalTourValuation::evaluate(const ValuationInput& input, std::span<double
   for (std::uint64_t id : tour_ids_)
     if (const auto it = node_of_id.find(id); it != node_of_id.end()) previous.push_back(it->second);
   const std::vector<std::uint32_t> order = plan_tour(costs, previous);
+  if (committed) {
+    for (std::size_t j = 1; j < n; ++j)
+      if (j != *committed) costs.cost[j] -= 1e6;
+  }
   stats_.tour_cost_me = tour_cost(costs, order);
   tour_ids_.clear();
   tour_viewpoints_.clear();
+  first_centroid_W_.reset();
+  if (!order.empty()) first_centroid_W_ = clusters[in_tour[order.front() - 1]].centroid_W;
   std::vector<std::size_t> rank(K, in_tour.size());  // unreachable clusters last
   for (std::size_t r = 0; r < order.size(); ++r) {
     const std::uint32_t k = in_tour[order[r] - 1];
