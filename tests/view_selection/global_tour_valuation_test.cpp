@@ -78,18 +78,20 @@ TEST(GlobalTourValuationTest, TakesTheFrontierBehindFirstWhereNearestFirstWouldL
   EXPECT_NEAR(hall.targets[best(evaluate(nearest, hall.input()))].position_W.x(), 1.0, 0.06);
 }
 
-TEST(GlobalTourValuationTest, TheFirstClusterStaysFirstWhileItLasts) {
+TEST(GlobalTourValuationTest, ACommittedFirstClusterStaysFirstWhileItLasts) {
   // From x = 0 the tour starts behind, at -1.1. Had the camera moved to 2.5 meanwhile, a fresh
   // tour would start on the right (3 or 4, then back over 2, 1 to -1.1: 6.6 m either way); the
   // running one finishes -1.1 first.
   Hall hall({1.0, -1.1, 2.0, 3.0, 4.0});
-  GlobalTourValuation running;
+  GlobalTourOptions committing;
+  committing.commit_first_cluster = true;
+  GlobalTourValuation running(committing);
   (void)evaluate(running, hall.input());
   const Vec3 moved(2.5, 0.0, 0.65);
   hall.T_W_C_start.translation() = moved;
   hall.start =
       hall.robot.configuration_for_camera_pose(hall.T_W_C_start, testing::at(moved)).value();
-  GlobalTourValuation fresh;
+  GlobalTourValuation fresh(committing);
   EXPECT_GT(hall.targets[best(evaluate(fresh, hall.input()))].position_W.x(), 2.9);
   EXPECT_NEAR(hall.targets[best(evaluate(running, hall.input()))].position_W.x(), -1.1, 0.06);
 }

@@ -178,7 +178,7 @@ void GlobalTourValuation::evaluate(const ValuationInput& input, std::span<double
   // stays first, so that the camera finishes a region before the tour's order flips to another
   // (a cluster's id changes whenever its cells do, hence by place, not by id).
   std::optional<std::size_t> committed;
-  if (first_centroid_W_) {
+  if (options_.commit_first_cluster && first_centroid_W_) {
     double best_d = 0.5 * options_.cluster_max_extent_m;
     for (std::size_t i = 0; i < in_tour.size(); ++i) {
       const double d = (clusters[in_tour[i]].centroid_W - *first_centroid_W_).norm();

@@ -68,6 +68,7 @@ void ValuationOptions::read(YamlReader& r) {
     gt->read("rotation_weight", global_tour.rotation_weight, Range::non_negative());
     gt->read("max_searches_per_update", global_tour.max_searches_per_update, Range{0, 1000});
     gt->read("viewpoint_targets", global_tour.viewpoint_targets, Range{1, 1000});
+    gt->read("commit_first_cluster", global_tour.commit_first_cluster);
     gt->finish();
   }
   r.finish();

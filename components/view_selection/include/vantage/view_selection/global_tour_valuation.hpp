@@ -12,9 +12,9 @@
 //     Paths between clusters come from one grid search per cluster viewpoint, cached while the
 //     viewpoint stays within a grid cell; at most max_searches_per_update searches per update (new
 //     viewpoints first, then the oldest rows), pairs not yet searched cost their straight line;
-//  4. the tour (tour.hpp) is the previous one refined, or a new one if that is cheaper; the
-//     cluster nearest the previous tour's first one (within half cluster_max_extent_m) stays
-//     first, so that a region is finished before the order flips;
+//  4. the tour (tour.hpp) is the previous one refined, or a new one if that is cheaper; with
+//     commit_first_cluster the cluster nearest the previous tour's first one (within half
+//     cluster_max_extent_m) stays first, so that a region is finished before the order flips;
 //  5. values: a target of the cluster at tour position r (of K reachable clusters; clusters with
 //     no reachable viewpoint come last, r = K) gets (K - r + e^{-D_v}) / (K + 1), D_v the view
 //     distance from the start to its nearest candidate (eq. 1 with the roll free, as view

@@ -129,6 +129,10 @@ struct GlobalTourOptions {
   // oldest rows again; the pairs still without a search cost their straight-line distance.
   int max_searches_per_update = 4;
   int viewpoint_targets = 3;  // a cluster's targets (nearest its centroid) tried for a viewpoint
+  // Keep the cluster nearest the previous tour's first one first (within half
+  // cluster_max_extent_m): shorter paths in a small room, longer ones in the apartment
+  // (docs/results.md), so off by default.
+  bool commit_first_cluster = false;
 };
 struct ValuationOptions {
   InfoGainOptions info_gain;
@@ -141,7 +145,8 @@ struct ValuationOptions {
   // max_renders},
   // traversal_cost.{grid_cell_m, rotation_weight}, info_traversal.alpha,
   // combined_chdet_camdist.distance_unit_m, global_tour.{cluster_cell_m, cluster_max_extent_m,
-  // grid_cell_m, rotation_weight, max_searches_per_update, viewpoint_targets}); throws
+  // grid_cell_m, rotation_weight, max_searches_per_update, viewpoint_targets,
+  // commit_first_cluster}); throws
   // ConfigError.
   void read(YamlReader& reader);
   // Throws std::invalid_argument naming the field when a value is out of range.
