@@ -15,6 +15,8 @@
 # Included by every test directory's CTestTestfile (tests/CMakeLists.txt); a name that a build
 # does not register is ignored.
 foreach(entry
+    "ClosedLoopTest.GlobalTourCompletesApartmentThreaded 256"
+    "ClosedLoopTest.GlobalTourCompletesApartmentStepped 213"
     "ClosedLoopTest.ArmCompletesSimenv1Stepped 145"
     "ClosedLoopTest.ArmCompletesSimenv1Threaded 137"
     "ObjectLoopTest.CombinedFinishesTheObjectsBeforeDistanceToCam 68"
@@ -49,6 +51,7 @@ set_tests_properties(
   ClosedLoopTest.RandomFrontierCompletesSimenv1Threaded
   ClosedLoopTest.InjectedFaultsEndTheRunNamingTheComponent
   ClosedLoopTest.ArmCompletesSimenv1Threaded
+  ClosedLoopTest.GlobalTourCompletesApartmentThreaded
   ObjectLoopTest.FindsSimenv2sGroupsThreaded
   ClosedLoopTest.ShortThreadedRunsOfEveryComponent
   PROPERTIES RESOURCE_LOCK threaded_closed_loop)
