@@ -121,7 +121,6 @@ class Generator {
       for (int c = 0; c < in_row; ++c) {
         const double w = in_row == cols ? widths[c] : cm2(width_ / in_row);
         rooms_.push_back({x, x + w, y, y + depths[r]});
-        row_of_.push_back(r);
         x += w;
       }
       y += depths[r];
@@ -344,7 +343,6 @@ class Generator {
   std::mt19937_64 rng_;
   double width_ = 0, depth_ = 0, height_ = 0;
   std::vector<Rect> rooms_;
-  std::vector<int> row_of_;
   std::vector<Door> doors_;
   int walls_ = 0;
 };

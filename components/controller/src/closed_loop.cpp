@@ -476,21 +476,28 @@ RunOutcome run_closed_loop(const RunConfig& config, const ProgressCallback& prog
     m.self_filtered_pixels = cam.self_filtered_pixels();
     if (final_map) {
       // Over every sample, not incrementally: metrics.json's figures do not rest on the
-      // tracker's bookkeeping (coverage_tracker_test checks that the two agree).
-      m.surface_coverage = truth->surface_coverage(mapping::make_observed_predicate(*final_map));
+      // tracker's bookkeeping (coverage_tracker_test checks that the two agree). One pass gives
+      // the coverage (GroundTruth::surface_coverage's), each object's and the unobserved samples.
       m.free_space_completeness =
           truth->free_space_completeness(mapping::make_known_free_predicate(*final_map));
       const auto observed = mapping::make_observed_predicate(*final_map);
+      const std::vector<sim::SurfaceSample>& samples = truth->observable_samples();
       std::vector<std::size_t> seen(scene.objects.size(), 0), total(scene.objects.size(), 0);
-      for (const sim::SurfaceSample& sample : truth->observable_samples()) {
+      std::size_t seen_all = 0;
+      for (const sim::SurfaceSample& sample : samples) {
+        const bool is_seen = observed(sample.point_W, sample.normal_W);
+        seen_all += is_seen;
         if (sample.object < 0) continue;
         ++total[sample.object];
-        if (observed(sample.point_W, sample.normal_W)) {
+        if (is_seen) {
           ++seen[sample.object];
         } else {
           out.unobserved_samples.push_back(sample);
         }
       }
+      m.surface_coverage =
+          samples.empty() ? 1.0
+                          : static_cast<double>(seen_all) / static_cast<double>(samples.size());
       for (std::size_t i = 0; i < scene.objects.size(); ++i) {
         if (total[i] == 0) continue;
         m.coverage_by_object.emplace_back(scene.objects[i].name,

@@ -82,7 +82,7 @@ void CoverageTracker::evaluate_free_in_block(const mapping::MapSnapshot& snapsho
         if (!truth_->is_free_cell(i, j, k)) continue;
         const Vec3 c = truth_->free_cell_center(i, j, k);
         if (!(mapping::block_of_voxel(snapshot.voxel_index(c)) == block)) continue;
-        const std::size_t cell = (static_cast<std::size_t>(k) * n[1] + j) * n[0] + i;
+        const std::size_t cell = truth_->free_cell_index(i, j, k);
         const bool now = known_free(c);
         if (now != bit(known_free_bits_, cell)) {
           set_bit(known_free_bits_, cell, now);

@@ -11,6 +11,14 @@
 
 namespace vantage::view_selection {
 
+double grid_clearance_m(const robot::RobotModel& robot, const robot::Configuration& q,
+                        const MapQueries& map, std::vector<robot::CollisionSphere>& scratch) {
+  robot.collision_spheres(q, scratch);
+  double clearance = 0.5 * map.voxel_size_m();
+  for (const robot::CollisionSphere& s : scratch) clearance = std::max(clearance, s.radius_m);
+  return clearance;
+}
+
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();

@@ -26,10 +26,7 @@ GlobalTourValuation::GlobalTourValuation(GlobalTourOptions options)
 }
 
 void GlobalTourValuation::prepare_grid(const ValuationInput& input) {
-  // Clearance: the robot's largest collision sphere, as for traversal-cost.
-  input.robot.collision_spheres(*input.plan_start, spheres_);
-  double clearance = 0.5 * input.map.voxel_size_m();
-  for (const robot::CollisionSphere& s : spheres_) clearance = std::max(clearance, s.radius_m);
+  const double clearance = grid_clearance_m(input.robot, *input.plan_start, input.map, spheres_);
   if (!grid_ || grid_->config().clearance_m != clearance) {
     grid_.emplace(FreeSpaceGridConfig{options_.grid_cell_m, clearance});
     rows_.clear();
@@ -188,10 +185,6 @@ void GlobalTourValuation::evaluate(const ValuationInput& input, std::span<double
       }
     }
   }
-  if (committed) {
-    for (std::size_t j = 1; j < n; ++j)
-      if (j != *committed) costs.cost[j] += 1e6;  // more than every tour
-  }
 
   // 4. The previous tour refined.
   std::unordered_map<std::uint64_t, std::uint32_t> node_of_id;
@@ -199,10 +192,14 @@ void GlobalTourValuation::evaluate(const ValuationInput& input, std::span<double
   std::vector<std::uint32_t> previous;
   for (std::uint64_t id : tour_ids_)
     if (const auto it = node_of_id.find(id); it != node_of_id.end()) previous.push_back(it->second);
-  const std::vector<std::uint32_t> order = plan_tour(costs, previous);
+  std::vector<std::uint32_t> order;
   if (committed) {
+    TourCosts planning = costs;  // any other first node costs more than every tour
     for (std::size_t j = 1; j < n; ++j)
-      if (j != *committed) costs.cost[j] -= 1e6;
+      if (j != *committed) planning.cost[j] += 1e6;
+    order = plan_tour(planning, previous);
+  } else {
+    order = plan_tour(costs, previous);
   }
   stats_.tour_cost_me = tour_cost(costs, order);
   tour_ids_.clear();

@@ -23,11 +23,7 @@ void TraversalCostValuation::prepare(const ValuationInput& input) {
   if (input.plan_start == nullptr) {
     throw std::invalid_argument("traversal-cost: the planning start configuration is required");
   }
-  // The grid's clearance: the robot's largest collision sphere (the free-flyer's one sphere); at
-  // least half a voxel for a robot without spheres.
-  input.robot.collision_spheres(*input.plan_start, spheres_);
-  double clearance = 0.5 * input.map.voxel_size_m();
-  for (const robot::CollisionSphere& s : spheres_) clearance = std::max(clearance, s.radius_m);
+  const double clearance = grid_clearance_m(input.robot, *input.plan_start, input.map, spheres_);
   if (!grid_ || grid_->config().clearance_m != clearance) {
     grid_.emplace(FreeSpaceGridConfig{options_.grid_cell_m, clearance});
   }

@@ -96,6 +96,8 @@ class GroundTruth {
     const std::size_t b = cell_bit(i, j, k);
     return (free_bits_[b >> 6] >> (b & 63)) & 1u;
   }
+  // Linear index of cell (i, j, k), x fastest (the bit of is_free_cell).
+  std::size_t free_cell_index(int i, int j, int k) const { return cell_bit(i, j, k); }
   Vec3 free_cell_center(int i, int j, int k) const {
     return free_origin_ + params_.voxel_size_m * Vec3(i + 0.5, j + 0.5, k + 0.5);
   }

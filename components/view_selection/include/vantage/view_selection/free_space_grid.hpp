@@ -27,6 +27,7 @@
 #include <span>
 #include <vector>
 
+#include "vantage/robot/robot_model.hpp"
 #include "vantage/view_selection/map_queries.hpp"
 
 namespace vantage::view_selection {
@@ -43,6 +44,12 @@ struct FreeSpaceGridStats {
   std::size_t cells_settled = 0;      // nodes the last search reached
   bool cache_reset = false;           // the last query started from an empty cache
 };
+
+// The clearance of a grid for `robot` at `q` (m): the radius of its largest collision sphere (the
+// free-flyer's one sphere), at least half a voxel of `map` for a robot without spheres. `scratch`
+// receives the spheres.
+double grid_clearance_m(const robot::RobotModel& robot, const robot::Configuration& q,
+                        const MapQueries& map, std::vector<robot::CollisionSphere>& scratch);
 
 class FreeSpaceGrid {
  public:
