@@ -34,7 +34,7 @@ timing:
 limits:
   max_virtual_time_s: 20000
 output:
-  metrics_every_iterations: 5
+  metrics_every_iterations: 10   # a run of ~20000 iterations: the series keeps 2000 points
 telemetry:
   enabled: false       # DDS topics vantage/* (docs/telemetry.md); watch with `vantage telemetry`
   domain_id: 0

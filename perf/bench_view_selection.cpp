@@ -25,10 +25,11 @@
 // - the update as ViewSelectionComponent::step does it: the labeled mesh (mesh_whole_map, the
 //   reference mesher, as the paper's whole-map re-mesh; IncrementalMesher's first, full mesh; and
 //   IncrementalMesher after the last frame: the blocks that frame changed are re-meshed and
-//   stitched), frontier extraction, then ViewSelector::update as a new
-//   selection (ViewSelector::reset before each, outside the timing: no current target to
-//   continue, but the scratch buffers warm, as in a running loop), split into UpdateTiming's
-//   parts; and the first update of a new selector, whose buffers are cold;
+//   stitched), the ViewTargetIndex following that re-mesh, then ViewSelector::update on the
+//   index's targets as a new selection (ViewSelector::reset before each, outside the timing: no
+//   current target to continue, but the scratch buffers warm, as in a running loop), split into
+//   UpdateTiming's parts; and the first update of a new selector, whose buffers are cold;
+//   frontier extraction over the whole mesh (what the index replaces) for comparison;
 // - planning from the start to kPairs viewing poses that pass the reachability and collision
 //   filters: InterpolationPlanner::plan (checked all the way, no length limit) and RRTConnect
 //   (SE3, the free-flyer's bounds, the same InterpolationPlanner::is_collision_free as state
@@ -96,6 +97,7 @@ struct Fixture {
   std::unique_ptr<vs::SnapshotQueries> queries;
   mapping::LabeledMesh mesh;
   std::vector<vs::FrontierTriangle> frontier;
+  std::unique_ptr<vs::ViewTargetIndex> view_targets;   // of `mesh`, as the component keeps them
   std::vector<mapping::BlockIndex> last_frame_blocks;  // blocks the last frame changed
   double d_planmax_me = 0.0;
 
@@ -118,6 +120,9 @@ struct Fixture {
     queries = std::make_unique<vs::SnapshotQueries>(outcome.final_map);
     mesh = mapping::mesh_whole_map(map);
     vs::extract_frontier_triangles(mesh, frontier);
+    view_targets = std::make_unique<vs::ViewTargetIndex>(config.view_selection.target_min_spacing_m,
+                                                         config.view_selection.target_min_area_m2);
+    view_targets->rebuild(mesh);
     map.layer().for_each([&](const mapping::TsdfLayer::Entry& e) {
       if (e.modified_count == map.integration_count()) last_frame_blocks.push_back(e.index);
     });
@@ -141,8 +146,8 @@ struct Fixture {
   // One update, as ViewSelectionComponent::step calls it (the robot not settled).
   vs::UpdateResult update(vs::ViewSelector& selector,
                           const vs::ObjectContext* objects = nullptr) const {
-    return selector.update(
-        {*queries, frontier, *model, start(), d_planmax_me, false, &mesh, &config.camera, objects});
+    return selector.update({*queries, frontier, *model, start(), d_planmax_me, false, &mesh,
+                            &config.camera, objects, &view_targets->targets()});
   }
 };
 
@@ -271,18 +276,25 @@ BENCHMARK(BM_MeshWholeMap)->Unit(benchmark::kMillisecond)->Iterations(5)->UseRea
 // A new IncrementalMesher (two threads): its first update meshes the whole map; the next
 // re-meshes the pieces of the blocks that the last frame changed (the same pieces, hence the
 // same work, as an update from the previous snapshot) and stitches them in.
+// The component's re-mesh: IncrementalMesher's first, full mesh, then the mesh after the last
+// frame (its blocks re-meshed), and the ViewTargetIndex following that change.
 struct MeshTimes {
-  double full_ms = 0.0, incremental_ms = 0.0;
+  double full_ms = 0.0, incremental_ms = 0.0, index_ms = 0.0;
 };
 MeshTimes mesh_times(const Fixture& f) {
   mapping::IncrementalMesher mesher(2);
+  vs::ViewTargetIndex index(f.config.view_selection.target_min_spacing_m,
+                            f.config.view_selection.target_min_area_m2);
   MeshTimes t;
   auto t0 = Clock::now();
-  mesher.update(f.map());
+  index.rebuild(mesher.update(f.map()));
   t.full_ms = ms_since(t0);
   t0 = Clock::now();
   mesher.update(f.map(), f.last_frame_blocks);
   t.incremental_ms = ms_since(t0);
+  t0 = Clock::now();
+  index.update(mesher.mesh(), mesher.last_change());
+  t.index_ms = ms_since(t0);
   return t;
 }
 
@@ -634,7 +646,7 @@ void print_summary() {
     }
   }
   // Meshes.
-  std::vector<double> whole_ms, full_ms, incremental_ms, frontier_ms;
+  std::vector<double> whole_ms, full_ms, incremental_ms, index_ms, frontier_ms;
   for (int i = 0; i < 5; ++i) {
     const auto t0 = Clock::now();
     const mapping::LabeledMesh m = mapping::mesh_whole_map(f.map());
@@ -644,6 +656,7 @@ void print_summary() {
     const MeshTimes t = mesh_times(f);
     full_ms.push_back(t.full_ms);
     incremental_ms.push_back(t.incremental_ms);
+    index_ms.push_back(t.index_ms);
   }
   std::vector<vs::FrontierTriangle> frontier;  // reused, as the component's
   for (int i = 0; i < 21; ++i) {
@@ -729,6 +742,29 @@ void print_summary() {
     std::printf("summary: update_global_tour_ms = %.3f\n",
                 median_fresh_update_ms(f, "global-tour"));
     std::printf("summary: apartment_over_simenv1_update_ratio = %.2f\n", apartment_ms / simenv1_ms);
+    // Its parts, and the re-mesh and view-target index after its last frame.
+    std::vector<double> a_suggestion, a_valuation, a_rest, a_mesh, a_index;
+    const auto s = a.make_selector();
+    (void)a.update(*s);
+    for (int i = 0; i < kUpdateRepeats; ++i) {
+      s->reset();
+      const vs::UpdateTiming t = a.update(*s).timing;
+      a_suggestion.push_back(1e3 * t.suggestion_s);
+      a_valuation.push_back(1e3 * t.valuation_s);
+      a_rest.push_back(1e3 * (t.total_s - t.suggestion_s - t.valuation_s));
+    }
+    for (int i = 0; i < 5; ++i) {
+      const MeshTimes t = mesh_times(a);
+      a_mesh.push_back(t.incremental_ms);
+      a_index.push_back(t.index_ms);
+    }
+    std::printf("apartment: %zu view targets, last frame changed %zu blocks\n",
+                a.view_targets->targets().size(), a.last_frame_blocks.size());
+    std::printf("summary: update_apartment_suggestion_ms = %.3f\n", median(a_suggestion));
+    std::printf("summary: update_apartment_valuation_ms = %.3f\n", median(a_valuation));
+    std::printf("summary: update_apartment_filters_and_planning_ms = %.3f\n", median(a_rest));
+    std::printf("summary: update_apartment_mesh_incremental_ms = %.3f\n", median(a_mesh));
+    std::printf("summary: update_apartment_view_target_index_ms = %.3f\n", median(a_index));
   }
   for (ValuationUpdate& v : expensive)
     std::printf("summary: %s = %.3f\n", v.key, median(v.total_ms));
@@ -745,6 +781,7 @@ void print_summary() {
   std::printf("summary: update_mesh_whole_map_ms = %.3f\n", median(whole_ms));
   std::printf("summary: update_mesh_full_ms = %.3f\n", median(full_ms));
   std::printf("summary: update_mesh_incremental_ms = %.3f\n", median(incremental_ms));
+  std::printf("summary: update_view_target_index_ms = %.3f\n", median(index_ms));
   std::printf("summary: update_frontier_extraction_ms = %.3f\n", median(frontier_ms));
   // interp_plan_ms: every pair (a failed plan stops at the first blocked step, as in view
   // selection). The ratio counts only the pairs that both planners solved: a failure is not a

@@ -5,7 +5,6 @@
 // of runs 11-20), and the open file descriptors and threads must come back to what they were; every
 // stepped run must give the first one's results.
 #include <malloc.h>
-#include <unistd.h>
 
 #include <gtest/gtest.h>
 
@@ -14,6 +13,7 @@
 #include <cstdlib>
 #include <fstream>
 #include <iostream>
+#include <limits>
 #include <string>
 #include <thread>
 #include <vector>
@@ -45,14 +45,24 @@ std::size_t settled_threads(std::size_t at_most) {
   return n;
 }
 
-// Resident memory after giving freed heap back to the OS: what the process still holds, without
-// the allocator's caching (which swings by tens of MiB between runs).
+// Anonymous resident memory (RssAnon: heap, stacks) after giving freed heap back to the OS: what
+// the process still holds, without the allocator's caching (which swings by tens of MiB between
+// runs) and without file-backed pages (code, libraries), which the kernel drops and reloads as
+// other processes need the memory (a total that fell from 75 to 50 MiB for one window under a
+// loaded ctest).
 double resident_mib() {
   ::malloc_trim(0);
-  std::ifstream statm("/proc/self/statm");
-  std::size_t pages = 0, resident = 0;
-  statm >> pages >> resident;
-  return static_cast<double>(resident) * static_cast<double>(::sysconf(_SC_PAGESIZE)) / (1 << 20);
+  std::ifstream status("/proc/self/status");
+  std::string key;
+  double kib = 0.0;
+  while (status >> key) {
+    if (key == "RssAnon:") {
+      status >> kib;
+      break;
+    }
+    status.ignore(std::numeric_limits<std::streamsize>::max(), '\n');
+  }
+  return kib / 1024.0;
 }
 
 // The results that the stepped executor makes deterministic (wall times aside).
@@ -105,11 +115,15 @@ TEST(SoakTest, BackToBackClosedLoopsLeakNothing) {
       EXPECT_LE(settled_threads(baseline_threads), baseline_threads) << "threads leak, run " << i;
     }
   }
-  // The lowest of ten runs each: a run's resident size swings with what it mapped and with the
-  // allocator's arenas (once by 30 MiB for ten runs); a leak lifts the floor.
-  const double first = lowest(resident, 0, 10);
+  // After a run the process holds one of a few sizes (90 or 120 MiB here, once 150 and once 64:
+  // the allocator's thread arenas come and go with the threads). A leak lifts every size, so the
+  // last ten runs' lowest must stay within 5 % of the first ten's median, which a lone low run
+  // cannot pull down.
+  std::vector<double> first_window(resident.begin(), resident.begin() + 10);
+  std::nth_element(first_window.begin(), first_window.begin() + 5, first_window.end());
+  const double first = first_window[5];
   const double last = lowest(resident, resident.size() - 10, resident.size());
-  std::cout << runs << " runs: resident " << first << " MiB (lowest of runs 11-20), " << last
+  std::cout << runs << " runs: resident " << first << " MiB (median of runs 11-20), " << last
             << " MiB (lowest of the last 10), growth " << 100.0 * (last / first - 1.0) << " %; "
             << baseline_fds << " file descriptors, " << baseline_threads << " threads\n";
   EXPECT_LE(last, 1.05 * first);

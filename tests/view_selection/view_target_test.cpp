@@ -5,6 +5,8 @@
 #include <algorithm>
 #include <random>
 
+#include "room_walk.hpp"
+
 namespace vantage::view_selection {
 namespace {
 
@@ -62,6 +64,66 @@ TEST(ViewTargetTest, FrontierTrianglesOfAMeshSkipSurfaceAndDegenerateOnes) {
   EXPECT_EQ(out[0].centroid_W, Vec3(1, 0, 1));
   EXPECT_EQ(out[0].normal_W, Vec3::UnitX());
   EXPECT_NEAR(out[0].area_m2, 2e-4, 1e-9);
+}
+
+void expect_same_targets(const std::vector<ViewTarget>& a, const std::vector<ViewTarget>& b,
+                         const std::string& where) {
+  ASSERT_EQ(a.size(), b.size()) << where;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    ASSERT_EQ(a[i].position_W, b[i].position_W) << where << ", target " << i;
+    ASSERT_EQ(a[i].normal_W, b[i].normal_W) << where << ", target " << i;
+    ASSERT_EQ(a[i].frontier_area_m2, b[i].frontier_area_m2) << where << ", target " << i;
+    ASSERT_EQ(a[i].id, b[i].id) << where;
+    ASSERT_EQ(a[i].triangle, b[i].triangle) << where << ", target " << i;
+  }
+}
+
+// The incremental mesher's changes fed to the index give, after every frame of a reduced run
+// (SIMENV1 at 5 cm, the camera walking through the room), exactly what extraction from the whole
+// mesh gives, with only some cells computed again.
+TEST(ViewTargetIndexTest, FollowsTheIncrementalMesherExactlyAfterEveryFrame) {
+  testing::RoomWalk walk(VANTAGE_SOURCE_DIR);
+  mapping::IncrementalMesher mesher(1);
+  ViewTargetIndex index(0.1, 1e-4);
+  std::size_t recomputed = 0, cells = 0;
+  for (int i = 0; i < 16; ++i) {
+    const mapping::LabeledMesh& mesh = mesher.update(walk.step(i));
+    index.update(mesh, mesher.last_change());
+    std::vector<FrontierTriangle> frontier;
+    const std::size_t labels = extract_frontier_triangles(mesh, frontier);
+    EXPECT_EQ(index.frontier_labels(), labels) << "frame " << i;
+    EXPECT_EQ(index.frontier_triangles(), frontier.size()) << "frame " << i;
+    const std::vector<ViewTarget> expected = extract_view_targets(frontier, 0.1, 1e-4);
+    ASSERT_FALSE(expected.empty());
+    expect_same_targets(index.targets(), expected, "frame " + std::to_string(i));
+    if (i > 0) {
+      recomputed += index.cells_recomputed();
+      cells += expected.size();
+    }
+  }
+  EXPECT_LT(recomputed, cells);  // not everything, every time
+}
+
+TEST(ViewTargetIndexTest, RebuildsWhenTheChangeDoesNotStartFromItsMesh) {
+  testing::RoomWalk walk(VANTAGE_SOURCE_DIR);
+  mapping::IncrementalMesher mesher(1);
+  const mapping::LabeledMesh& first = mesher.update(walk.step(0));
+  ViewTargetIndex index(0.1);
+  index.rebuild(first);
+  (void)mesher.update(walk.step(1));
+  (void)mesher.update(walk.step(2));  // the index missed frame 1's change
+  const mapping::LabeledMesh& mesh = mesher.mesh();
+  mapping::MeshChange stale = mesher.last_change();
+  stale.previous_size = first.size() + 1;  // not the size the index holds
+  index.update(mesh, stale);
+  std::vector<FrontierTriangle> frontier;
+  extract_frontier_triangles(mesh, frontier);
+  expect_same_targets(index.targets(), extract_view_targets(frontier, 0.1), "rebuilt");
+}
+
+TEST(ViewTargetIndexTest, RejectsBadSpacing) {
+  EXPECT_THROW(ViewTargetIndex(0.0), std::invalid_argument);
+  EXPECT_THROW(ViewTargetIndex(0.1, -1.0), std::invalid_argument);
 }
 
 }  // namespace

@@ -505,7 +505,7 @@ RunOutcome run_closed_loop(const RunConfig& config, const ProgressCallback& prog
       }
     }
     m.peak_rss_mib = peak_resident_memory_mib();
-    out.final_mesh = vsel.mesh();
+    out.final_mesh = vsel.take_mesh();
     out.final_map = final_map;
     out.final_configuration = monitor.state().configuration;
     const std::size_t frontier = out.final_mesh.count(mapping::TriangleLabel::kFrontier);

@@ -1,9 +1,13 @@
 #include "vantage/controller/coverage_tracker.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <numeric>
 #include <unordered_set>
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_reduce.h>
 
 #include "vantage/mapping/completeness.hpp"
 
@@ -61,8 +65,8 @@ void CoverageTracker::index_samples(const mapping::MapSnapshot& snapshot) {
 }
 
 void CoverageTracker::evaluate_free_in_block(const mapping::MapSnapshot& snapshot,
-                                             const std::function<bool(const Vec3&)>& known_free,
                                              const mapping::BlockIndex& block) {
+  const mapping::TsdfBlock* voxels = snapshot.layer().block(block);
   // The ground truth's cells whose centre falls in the block (a margin of one cell, then the
   // exact test: the same rounding the predicate applies).
   const double side = mapping::kBlockSide * snapshot.config().voxel_size_m;
@@ -76,20 +80,61 @@ void CoverageTracker::evaluate_free_in_block(const mapping::MapSnapshot& snapsho
     hi[a] =
         std::min(n[a] - 1, static_cast<int>(std::ceil(((b[a] + 1) * side - o[a]) / v - 0.5)) + 1);
   }
-  for (int k = lo[2]; k <= hi[2]; ++k)
-    for (int j = lo[1]; j <= hi[1]; ++j)
-      for (int i = lo[0]; i <= hi[0]; ++i) {
+  // Per axis, the cells whose centre rounds into the block, with that voxel coordinate (a cell
+  // centre's coordinate on one axis depends on its index on that axis only).
+  std::array<std::vector<std::pair<int, std::int32_t>>, 3> in_block;
+  for (int a = 0; a < 3; ++a) {
+    for (int i = lo[a]; i <= hi[a]; ++i) {
+      int ijk[3] = {lo[0], lo[1], lo[2]};
+      ijk[a] = i;
+      const mapping::VoxelIndex v =
+          snapshot.voxel_index(truth_->free_cell_center(ijk[0], ijk[1], ijk[2]));
+      const std::int32_t voxel[3] = {v.x, v.y, v.z};
+      const mapping::BlockIndex vb = mapping::block_of_voxel(v);
+      if ((a == 0 ? vb.x : a == 1 ? vb.y : vb.z) == b[a]) in_block[a].emplace_back(i, voxel[a]);
+    }
+  }
+  for (const auto& [k, vz] : in_block[2])
+    for (const auto& [j, vy] : in_block[1])
+      for (const auto& [i, vx] : in_block[0]) {
         if (!truth_->is_free_cell(i, j, k)) continue;
-        const Vec3 c = truth_->free_cell_center(i, j, k);
-        if (!(mapping::block_of_voxel(snapshot.voxel_index(c)) == block)) continue;
         const std::size_t cell = truth_->free_cell_index(i, j, k);
-        const bool now = known_free(c);
+        // make_known_free_predicate's rule, on the block's own voxel.
+        const bool now = mapping::known_free(
+            voxels ? &voxels->voxels[mapping::local_linear({vx, vy, vz})] : nullptr);
         if (now != bit(known_free_bits_, cell)) {
           set_bit(known_free_bits_, cell, now);
           known_free_count_ += now ? 1 : -1;
         }
         ++stats_.free_evaluated;
       }
+}
+
+std::pair<std::int64_t, std::size_t> CoverageTracker::evaluate_samples(
+    const std::function<bool(const Vec3&, const Vec3&)>& observed,
+    const std::vector<std::pair<std::uint32_t, std::uint32_t>>& ranges) {
+  const std::vector<sim::SurfaceSample>& samples = truth_->observable_samples();
+  using Sum = std::pair<std::int64_t, std::size_t>;  // (change of the observed count, evaluated)
+  // Each sample is written by one task only; the predicate may run on any number of threads.
+  return tbb::parallel_reduce(
+      tbb::blocked_range<std::size_t>(0, ranges.size(), 1), Sum{0, 0},
+      [&](const tbb::blocked_range<std::size_t>& br, Sum sum) {
+        for (std::size_t b = br.begin(); b != br.end(); ++b) {
+          for (std::uint32_t r = ranges[b].first; r < ranges[b].second; ++r) {
+            const std::uint32_t i = by_block_[r];
+            const std::uint8_t now = observed(samples[i].point_W, samples[i].normal_W);
+            if (now != observed_[i]) {
+              sum.first += now ? 1 : -1;
+              observed_[i] = now;
+            }
+            ++sum.second;
+          }
+        }
+        return sum;
+      },
+      [](const Sum& a, const Sum& b) {
+        return Sum{a.first + b.first, a.second + b.second};
+      });
 }
 
 void CoverageTracker::update(const mapping::MapSnapshot& snapshot) {
@@ -104,12 +149,12 @@ void CoverageTracker::update(const mapping::MapSnapshot& snapshot) {
     stats_.full = true;
     index_samples(snapshot);
     observed_.assign(samples.size(), 0);
-    observed_count_ = 0;
-    for (std::size_t i = 0; i < samples.size(); ++i) {
-      observed_[i] = observed(samples[i].point_W, samples[i].normal_W);
-      observed_count_ += observed_[i];
-    }
-    stats_.surface_evaluated = samples.size();
+    std::vector<std::pair<std::uint32_t, std::uint32_t>> chunks;
+    for (std::size_t r = 0; r < samples.size(); r += 4096)
+      chunks.emplace_back(r, std::min(r + 4096, samples.size()));
+    const auto [count, evaluated] = evaluate_samples(observed, chunks);
+    observed_count_ = static_cast<std::size_t>(count);
+    stats_.surface_evaluated = evaluated;
     const std::array<int, 3>& n = truth_->free_grid_size();
     known_free_bits_.assign((static_cast<std::size_t>(n[0]) * n[1] * n[2] + 63) / 64, 0);
     known_free_count_ = 0;
@@ -133,24 +178,19 @@ void CoverageTracker::update(const mapping::MapSnapshot& snapshot) {
   stats_.changed_blocks = changed.size();
   std::unordered_set<mapping::BlockIndex, mapping::Index3Hash> dirty;
   for (const mapping::BlockIndex& c : changed) {
-    evaluate_free_in_block(snapshot, known_free, c);
+    evaluate_free_in_block(snapshot, c);
     for (int dz = -1; dz <= 1; ++dz)
       for (int dy = -1; dy <= 1; ++dy)
         for (int dx = -1; dx <= 1; ++dx) dirty.insert(c + mapping::BlockIndex{dx, dy, dz});
   }
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> ranges;  // of by_block_
   for (const mapping::BlockIndex& d : dirty) {
     const auto it = block_range_.find(d);
-    if (it == block_range_.end()) continue;
-    for (std::uint32_t r = it->second.first; r < it->second.second; ++r) {
-      const std::uint32_t i = by_block_[r];
-      const std::uint8_t now = observed(samples[i].point_W, samples[i].normal_W);
-      if (now != observed_[i]) {
-        observed_count_ += now ? 1 : -1;
-        observed_[i] = now;
-      }
-      ++stats_.surface_evaluated;
-    }
+    if (it != block_range_.end()) ranges.push_back(it->second);
   }
+  const auto [delta, evaluated] = evaluate_samples(observed, ranges);
+  observed_count_ = static_cast<std::size_t>(static_cast<std::int64_t>(observed_count_) + delta);
+  stats_.surface_evaluated = evaluated;
   last_count_ = snapshot.integration_count();
 }
 

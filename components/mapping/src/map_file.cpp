@@ -100,27 +100,49 @@ void write_map_file(const std::filesystem::path& path, const MapSnapshot& snapsh
            std::tie(b->index.z, b->index.y, b->index.x);
   });
 
-  std::string raw;
-  raw.reserve(blocks.size() * kBlockRecordBytes);
-  for (const TsdfBlock* b : blocks) {
-    put(raw, b->index.x);
-    put(raw, b->index.y);
-    put(raw, b->index.z);
-    for (const TsdfVoxel& v : b->voxels) {
-      put(raw, v.sdf_m);
-      put(raw, v.weight);
-      raw.append(reinterpret_cast<const char*>(v.color.data()), 3);
-      put(raw, v.flags);
-    }
-  }
-  uLongf packed_size = compressBound(static_cast<uLong>(raw.size()));
-  std::string packed(packed_size, '\0');
+  // Compressed record by record: an apartment's map at 2 cm is ~0.4 GB raw, and a copy of it in
+  // memory would set the run's peak memory (the payload is a few percent of that).
+  z_stream zs{};
   // Level 1: maps are mostly repeated free voxels, which the fastest level already squeezes.
-  if (compress2(reinterpret_cast<Bytef*>(packed.data()), &packed_size,
-                reinterpret_cast<const Bytef*>(raw.data()), static_cast<uLong>(raw.size()),
-                1) != Z_OK)
-    throw MapFileError(path.string() + ": cannot compress the map");
-  packed.resize(packed_size);
+  if (deflateInit(&zs, 1) != Z_OK) throw MapFileError(path.string() + ": cannot compress the map");
+  std::string packed;
+  uLong raw_crc = crc32(0L, Z_NULL, 0);
+  std::string record;
+  record.reserve(kBlockRecordBytes);
+  const auto deflate_record = [&](int flush) {
+    zs.next_in = reinterpret_cast<Bytef*>(record.data());
+    zs.avail_in = static_cast<uInt>(record.size());
+    int z = Z_OK;
+    do {
+      char chunk[1 << 14];
+      zs.next_out = reinterpret_cast<Bytef*>(chunk);
+      zs.avail_out = sizeof chunk;
+      z = deflate(&zs, flush);
+      if (z == Z_STREAM_ERROR) {
+        deflateEnd(&zs);
+        throw MapFileError(path.string() + ": cannot compress the map");
+      }
+      packed.append(chunk, sizeof chunk - zs.avail_out);
+    } while (zs.avail_out == 0 || (flush == Z_FINISH && z != Z_STREAM_END));
+  };
+  for (const TsdfBlock* b : blocks) {
+    record.clear();
+    put(record, b->index.x);
+    put(record, b->index.y);
+    put(record, b->index.z);
+    for (const TsdfVoxel& v : b->voxels) {
+      put(record, v.sdf_m);
+      put(record, v.weight);
+      record.append(reinterpret_cast<const char*>(v.color.data()), 3);
+      put(record, v.flags);
+    }
+    raw_crc = crc32(raw_crc, reinterpret_cast<const Bytef*>(record.data()),
+                    static_cast<uInt>(record.size()));
+    deflate_record(Z_NO_FLUSH);
+  }
+  record.clear();
+  deflate_record(Z_FINISH);
+  deflateEnd(&zs);
 
   std::string out;
   out.append(kMagic, sizeof kMagic);
@@ -151,7 +173,7 @@ void write_map_file(const std::filesystem::path& path, const MapSnapshot& snapsh
   put(out, static_cast<std::uint64_t>(packed.size()));
   put(out, crc32_of(out.data(), out.size()));
   out += packed;
-  put(out, crc32_of(raw.data(), raw.size()));
+  put(out, static_cast<std::uint32_t>(raw_crc));
   write_file_atomically(path, out);
 }
 

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <limits>
 
+#include "mesh_common.hpp"
+
 namespace vantage::mapping {
 
 void block_range(const MapConfig& config, BlockIndex& min_block, BlockIndex& max_block) {
@@ -71,13 +73,7 @@ const TsdfVoxel* MapSnapshot::voxel(const VoxelIndex& v) const {
 }
 
 bool MapSnapshot::face_neighbour_has_front_band(const VoxelIndex& v) const {
-  static constexpr int kFaces[6][3] = {{1, 0, 0},  {-1, 0, 0}, {0, 1, 0},
-                                       {0, -1, 0}, {0, 0, 1},  {0, 0, -1}};
-  for (const auto& d : kFaces) {
-    const TsdfVoxel* n = voxel(VoxelIndex{v.x + d[0], v.y + d[1], v.z + d[2]});
-    if (n && (n->flags & kVoxelFrontBand)) return true;
-  }
-  return false;
+  return detail::face_neighbour_has_front_band(v, [&](const VoxelIndex& n) { return voxel(n); });
 }
 
 VoxelState MapSnapshot::state(const VoxelIndex& v) const {

@@ -66,7 +66,7 @@ struct IncrementalMesher::Piece {
   std::vector<Eigen::Vector3f> positions;
   std::vector<Rgb8> colors;
   std::vector<std::array<std::uint16_t, 3>> triangles;
-  std::vector<TriangleInfo> info;
+  std::vector<TriangleInfo> info;  // until stitched into the mesh, which keeps them
   // Stitching state, kept between updates (written only by the mesher's stitch step):
   std::vector<std::uint32_t> tri_slot;  // mesh triangle index of each local triangle
   std::vector<std::uint32_t> vertex;    // mesh vertex index of each local vertex
@@ -310,6 +310,16 @@ void IncrementalMesher::set_options(const MeshOptions& options) {
   has_previous_ = false;  // every piece's labels may change: the next update meshes everything
 }
 
+LabeledMesh IncrementalMesher::take_mesh() {
+  LabeledMesh out = std::move(mesh_);
+  mesh_ = LabeledMesh{};
+  pieces_.clear();
+  stitcher_->clear();
+  has_previous_ = false;
+  change_ = MeshChange{};
+  return out;
+}
+
 const LabeledMesh& IncrementalMesher::update(const MapSnapshot& snapshot) {
   if (!has_previous_ || !same_grid(previous_.config(), snapshot.config())) {
     remesh(snapshot, {}, true);
@@ -390,7 +400,36 @@ void IncrementalMesher::remesh(const MapSnapshot& snapshot, std::span<const Bloc
   });
   const auto t1 = Clock::now();
 
-  // 3. Patch the assembled mesh.
+  // 3. Most pieces around a changed block come out as they were (only free-space weights moved,
+  // or the change lay beyond their cubes): those stay in place, so that the mesh's consumers see
+  // only the triangles that changed. A triangle's info follows from its vertices and label.
+  if (!everything) {
+    const auto same_as_before = [&](const BlockIndex& b, const Piece* now) {
+      const auto it = pieces_.find(b);
+      if (it == pieces_.end() || now == nullptr) return it == pieces_.end() && now == nullptr;
+      const Piece& before = *it->second;
+      if (before.refs != now->refs || before.owned_count != now->owned_count ||
+          before.triangles != now->triangles || before.positions != now->positions ||
+          before.colors != now->colors) {
+        return false;
+      }
+      for (std::size_t t = 0; t < now->info.size(); ++t)
+        if (mesh_.info[before.tri_slot[t]].label != now->info[t].label) return false;
+      return true;
+    };
+    std::size_t kept = 0;
+    for (std::size_t i = 0; i < work.size(); ++i) {
+      if (same_as_before(work[i], built[i].get())) continue;
+      work[kept] = work[i];
+      built[kept] = std::move(built[i]);
+      ++kept;
+    }
+    stats_.unchanged_pieces = work.size() - kept;
+    work.resize(kept);
+    built.resize(kept);
+  }
+
+  // 4. Patch the assembled mesh.
   stitch(work, built, everything);
   const auto t2 = Clock::now();
   stats_.pieces = pieces_.size();
@@ -404,6 +443,9 @@ void IncrementalMesher::stitch(std::span<const BlockIndex> work,
                                std::vector<std::unique_ptr<Piece>>& built, bool everything) {
   Stitcher& st = *stitcher_;
   constexpr std::uint32_t kMissing = 0xFFFFFFFFu;
+  change_.everything = everything;
+  change_.previous_size = everything ? 0 : mesh_.triangles.size();
+  change_.written.clear();
   if (everything) {
     pieces_.clear();
     st.clear();
@@ -500,6 +542,7 @@ void IncrementalMesher::stitch(std::span<const BlockIndex> work,
       mesh_.info[to] = mesh_.info[from];
       st.triangle_owner[to] = owner;
       owner.piece->tri_slot[owner.local] = to;
+      change_.written.push_back(to);
     }
     mesh_.triangles.resize(final_size);
     mesh_.info.resize(final_size);
@@ -511,8 +554,10 @@ void IncrementalMesher::stitch(std::span<const BlockIndex> work,
         const std::uint32_t slot = next < tri_holes.size() ? tri_holes[next++] : append++;
         p->tri_slot[t] = slot;
         st.triangle_owner[slot] = {p, t};
+        if (!everything) change_.written.push_back(slot);
       }
     }
+    std::sort(change_.written.begin(), change_.written.end());
   }
 
   // d. Vertex slots for the new pieces' owned vertices: holes first, then appended.
@@ -554,13 +599,15 @@ void IncrementalMesher::stitch(std::span<const BlockIndex> work,
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, fresh.size(), 16),
                       [&](const tbb::blocked_range<std::size_t>& r) {
                         for (std::size_t i = r.begin(); i != r.end(); ++i) {
-                          const Piece& p = *fresh[i];
+                          Piece& p = *fresh[i];
                           for (std::uint32_t k = 0; k < p.owned_count; ++k) {
                             mesh_.vertices_m[p.vertex[k]] = p.positions[k];
                             mesh_.vertex_colors[p.vertex[k]] = p.colors[k];
                           }
                           for (std::size_t t = 0; t < p.info.size(); ++t)
                             mesh_.info[p.tri_slot[t]] = p.info[t];
+                          // The mesh holds them from now on (moves carry them along).
+                          std::vector<TriangleInfo>().swap(p.info);
                         }
                       });
     // Reads only the owned part of a neighbour's `vertex` (set above, not written here) and

@@ -21,6 +21,18 @@ inline float field_value(const TsdfVoxel* v, float trunc) {
 inline bool observed(const TsdfVoxel* v) {
   return v && v->weight > 0.0f;
 }
+// Whether one of the 6 face neighbours of voxel v is kVoxelFrontBand; voxel_at(VoxelIndex)
+// returns a voxel or null.
+template <class VoxelAt>
+bool face_neighbour_has_front_band(const VoxelIndex& v, VoxelAt&& voxel_at) {
+  static constexpr int kFaces[6][3] = {{1, 0, 0},  {-1, 0, 0}, {0, 1, 0},
+                                       {0, -1, 0}, {0, 0, 1},  {0, 0, -1}};
+  for (const auto& d : kFaces) {
+    const TsdfVoxel* n = voxel_at(VoxelIndex{v.x + d[0], v.y + d[1], v.z + d[2]});
+    if (n && (n->flags & kVoxelFrontBand)) return true;
+  }
+  return false;
+}
 // Whether the crossing on the grid edge between voxels a and b (field values va, vb of opposite
 // signs) is frontier: an unseen end, or (when `unmeasured_is_frontier`) a positive end that no
 // ray saw in front of a measured surface, neither itself nor any of its 6 face neighbours

@@ -30,6 +30,19 @@ std::uint64_t bits_of(double v) {
   return b;
 }
 
+// min over target i's poses of pose_distance_me from the start: the rotation term (an atan2 of a
+// matrix product) only for poses whose translation alone is below the best so far. +inf: none.
+double nearest_pose_distance_me(const ValuationInput& input, std::size_t i) {
+  double best = std::numeric_limits<double>::infinity();
+  const Vec3& here = input.T_W_C_start.translation();
+  for (std::uint32_t c = input.candidate_begin[i]; c < input.candidate_begin[i + 1]; ++c) {
+    const Isometry3& T = input.candidates[c].T_W_C;
+    if ((T.translation() - here).norm() >= best) continue;
+    best = std::min(best, pose_distance_me(input.T_W_C_start, T));
+  }
+  return best;
+}
+
 }  // namespace
 
 void Valuation::count_evaluation(std::size_t candidates, std::size_t scored) {
@@ -132,10 +145,7 @@ void order_targets(const ValuationInput& input, std::span<const double> key,
 
 void DistanceToCamValuation::evaluate(const ValuationInput& input, std::span<double> values) {
   for (std::size_t i = 0; i < input.targets.size(); ++i) {
-    double best = std::numeric_limits<double>::infinity();
-    for (std::uint32_t c = input.candidate_begin[i]; c < input.candidate_begin[i + 1]; ++c) {
-      best = std::min(best, pose_distance_me(input.T_W_C_start, input.candidates[c].T_W_C));
-    }
+    const double best = nearest_pose_distance_me(input, i);
     values[i] = std::isfinite(best) ? std::exp(-best) : 0.0;
   }
   count_evaluation(input.candidates.size(), input.candidates.size());
@@ -157,10 +167,7 @@ void CombinedChdetCamdistValuation::evaluate(const ValuationInput& input,
   constexpr double kMaxChangedDistance = 10.0;
   constexpr double kPoseWeight = 0.4;
   for (std::size_t i = 0; i < input.targets.size(); ++i) {
-    double best = std::numeric_limits<double>::infinity();
-    for (std::uint32_t c = input.candidate_begin[i]; c < input.candidate_begin[i + 1]; ++c) {
-      best = std::min(best, pose_distance_me(input.T_W_C_start, input.candidates[c].T_W_C));
-    }
+    const double best = nearest_pose_distance_me(input, i);
     const ViewTarget& target = input.targets[i];
     const double d_m =
         input.objects ? std::min(input.objects->distance_m(target.triangle, target.position_W) /

@@ -17,7 +17,8 @@ ViewSelectionComponent::ViewSelectionComponent(const ViewSelectionComponentConfi
       selector_(config.selection, std::move(valuation)),
       t_plan_(config.t_plan_prior_s, config.ewma_alpha),
       plan_end_(std::move(start)),
-      changed_(config.geodesic, config.likely_changed_probability) {}
+      changed_(config.geodesic, config.likely_changed_probability),
+      view_targets_(config.selection.target_min_spacing_m, config.selection.target_min_area_m2) {}
 
 bool ViewSelectionComponent::step(runtime::Context& context) {
   if (const auto view = map.read(); view.value != nullptr && view.is_new) {
@@ -55,13 +56,14 @@ bool ViewSelectionComponent::step(runtime::Context& context) {
     mesher_.update(*snapshot_);
     meshed_integrations_ = snapshot_->integration_count();
     const mapping::LabeledMesh& mesh = mesher_.mesh();
-    surface_triangles_ = mesh.size() - extract_frontier_triangles(mesh, frontier_);
+    view_targets_.update(mesh, mesher_.last_change());
+    surface_triangles_ = mesh.size() - view_targets_.frontier_labels();
     rep.mesh_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     objects_changed_ = true;
   }
   if (object_snapshot_ && objects_changed_) update_objects(rep);
   rep.surface_triangles = surface_triangles_;
-  rep.frontier_triangles = frontier_.size();
+  rep.frontier_triangles = view_targets_.frontier_triangles();
   const double d_planmax =
       std::max(runtime::plan_length_limit(t_plan_.estimate_s(), config_.t_map_s, config_.d_map_me),
                config_.d_map_me);
@@ -77,9 +79,16 @@ bool ViewSelectionComponent::step(runtime::Context& context) {
     idle_since_plans_ = kNotIdle;
   }
   const bool robot_settled = idle_since_plans_ != kNotIdle && snapshot_->stamp_s() >= idle_since_s_;
-  const UpdateResult result = selector_.update({queries, frontier_, *robot_, plan_end_, d_planmax,
-                                                robot_settled, &mesher_.mesh(), &config_.camera,
-                                                object_snapshot_ ? &changed_.context() : nullptr});
+  const UpdateResult result = selector_.update({queries,
+                                                {},
+                                                *robot_,
+                                                plan_end_,
+                                                d_planmax,
+                                                robot_settled,
+                                                &mesher_.mesh(),
+                                                &config_.camera,
+                                                object_snapshot_ ? &changed_.context() : nullptr,
+                                                &view_targets_.targets()});
   map_changed_ = false;
   last_update_planned_ = result.plan.has_value();
   // kWaiting: nothing to do until a new snapshot shows the map from where the robot rests.
@@ -135,6 +144,12 @@ bool ViewSelectionComponent::step(runtime::Context& context) {
   last_report_ = rep;
   (void)report.try_push(std::move(rep));
   return true;
+}
+
+mapping::LabeledMesh ViewSelectionComponent::take_mesh() {
+  meshed_integrations_ = kNotMeshed;
+  map_changed_ = true;
+  return mesher_.take_mesh();
 }
 
 void ViewSelectionComponent::update_objects(ViewSelectionReport& rep) {

@@ -311,13 +311,16 @@ UpdateResult ViewSelector::update(const UpdateInput& input) {
 
 UpdateResult ViewSelector::select(const UpdateInput& input, UpdateResult result) {
   UpdateTiming& timing = result.timing;
-  {
+  if (input.view_targets != nullptr) {
+    targets_.clear();  // the index's are used in place
+  } else {
     ScopedTimer timer(timing.targets_s);
     targets_ = extract_view_targets(input.frontier, config_.target_min_spacing_m,
                                     config_.target_min_area_m2);
   }
-  result.view_target_count = targets_.size();
-  if (targets_.empty()) {
+  const std::vector<ViewTarget>& targets = input.view_targets ? *input.view_targets : targets_;
+  result.view_target_count = targets.size();
+  if (targets.empty()) {
     result.status = UpdateStatus::kNoFrontier;
     return result;
   }
@@ -326,19 +329,19 @@ UpdateResult ViewSelector::select(const UpdateInput& input, UpdateResult result)
     ScopedTimer timer(timing.suggestion_s);
     candidates_.clear();
     candidate_begin_.assign(1, 0);
-    for (std::uint32_t i = 0; i < targets_.size(); ++i) {
-      suggest_viewing_poses(targets_[i], i, T_W_C_start, candidates_);
+    for (std::uint32_t i = 0; i < targets.size(); ++i) {
+      suggest_viewing_poses(targets[i], i, T_W_C_start, candidates_);
       candidate_begin_.push_back(static_cast<std::uint32_t>(candidates_.size()));
     }
     stats_.candidates_suggested += candidates_.size();
   }
   {
     ScopedTimer timer(timing.valuation_s);
-    values_.assign(targets_.size(), 0.0);
-    valuation_->evaluate({input.map, targets_, candidates_, candidate_begin_, T_W_C_start,
+    values_.assign(targets.size(), 0.0);
+    valuation_->evaluate({input.map, targets, candidates_, candidate_begin_, T_W_C_start,
                           input.robot, input.mesh, &input.plan_start, input.objects},
                          values_);
-    order_.resize(targets_.size());
+    order_.resize(targets.size());
     std::iota(order_.begin(), order_.end(), 0u);
     std::stable_sort(order_.begin(), order_.end(),
                      [&](std::uint32_t a, std::uint32_t b) { return values_[a] > values_[b]; });
@@ -355,7 +358,7 @@ UpdateResult ViewSelector::select(const UpdateInput& input, UpdateResult result)
   bool skipped_in_view = false;
   for (const std::uint32_t ti : order_) {
     if (values_[ti] < config_.min_target_value) break;
-    const ViewTarget& target = targets_[ti];
+    const ViewTarget& target = targets[ti];
     if (skip_in_view) {
       ScopedTimer timer(timing.visibility_s);
       if (target_in_view(input.map, *input.camera, T_W_C_start, T_C_W_start, target)) {

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
+#include <stdexcept>
 #include <tuple>
 #include <unordered_map>
 
@@ -16,21 +18,69 @@ struct Cell {
     return std::tie(a.x, a.y, a.z) < std::tie(b.x, b.y, b.z);
   }
 };
+
+std::size_t hash_cell(std::int64_t x, std::int64_t y, std::int64_t z) {
+  std::uint64_t h = static_cast<std::uint64_t>(x) * 0x9E3779B97F4A7C15ull ^
+                    static_cast<std::uint64_t>(y) * 0xC2B2AE3D27D4EB4Full ^
+                    static_cast<std::uint64_t>(z) * 0x165667B19E3779F9ull;
+  return static_cast<std::size_t>(h ^ (h >> 29));
+}
+
 struct CellHash {
-  std::size_t operator()(const Cell& c) const {
-    std::uint64_t h = static_cast<std::uint64_t>(c.x) * 0x9E3779B97F4A7C15ull ^
-                      static_cast<std::uint64_t>(c.y) * 0xC2B2AE3D27D4EB4Full ^
-                      static_cast<std::uint64_t>(c.z) * 0x165667B19E3779F9ull;
-    return static_cast<std::size_t>(h ^ (h >> 29));
-  }
+  std::size_t operator()(const Cell& c) const { return hash_cell(c.x, c.y, c.z); }
 };
 
-struct Accumulator {
+std::int64_t cell_coordinate(double x, double inv_spacing) {
+  return static_cast<std::int64_t>(std::floor(x * inv_spacing));
+}
+
+FrontierTriangle frontier_triangle(const mapping::TriangleInfo& info, std::uint32_t slot) {
+  return {info.centroid_m.cast<double>(), info.normal.cast<double>(), info.area_m2, slot};
+}
+
+// The target of one spacing cell from its triangles (reordered in place): the member closest to
+// the area-weighted centroid, with the cell's area and mean normal. Sums and ties go by position,
+// so the result does not depend on the order of the members. Empty below min_area_m2.
+std::optional<ViewTarget> cell_target(std::span<FrontierTriangle> members, double min_area_m2) {
+  std::sort(members.begin(), members.end(),
+            [](const FrontierTriangle& a, const FrontierTriangle& b) {
+              return std::tie(a.centroid_W.x(), a.centroid_W.y(), a.centroid_W.z(), a.area_m2,
+                              a.normal_W.x(), a.normal_W.y(), a.normal_W.z()) <
+                     std::tie(b.centroid_W.x(), b.centroid_W.y(), b.centroid_W.z(), b.area_m2,
+                              b.normal_W.x(), b.normal_W.y(), b.normal_W.z());
+            });
   Vec3 weighted_centroid = Vec3::Zero();
   Vec3 weighted_normal = Vec3::Zero();
-  double area = 0.0;
-  std::vector<std::size_t> members;
-};
+  double area = 0.0, weight_sum = 0.0;
+  for (const FrontierTriangle& t : members) {
+    // A tiny epsilon keeps degenerate (zero-area) triangles counted.
+    const double w = t.area_m2 + 1e-12;
+    weighted_centroid += w * t.centroid_W;
+    weighted_normal += w * t.normal_W;
+    area += t.area_m2;
+    weight_sum += w;
+  }
+  if (members.empty() || area < min_area_m2) return std::nullopt;
+  const Vec3 mean = weighted_centroid / weight_sum;
+  // The member closest to the mean (ties broken by position: the first in the sorted order).
+  const FrontierTriangle* best = nullptr;
+  double best_d = 0.0;
+  for (const FrontierTriangle& t : members) {
+    const double d = (t.centroid_W - mean).squaredNorm();
+    if (best == nullptr || d < best_d) {
+      best = &t;
+      best_d = d;
+    }
+  }
+  Vec3 normal = weighted_normal;
+  if (normal.norm() < 1e-9) normal = best->normal_W;  // opposing normals cancel: keep one
+  ViewTarget target;
+  target.position_W = best->centroid_W;
+  target.normal_W = normal.normalized();
+  target.frontier_area_m2 = area;
+  target.triangle = best->triangle;
+  return target;
+}
 
 }  // namespace
 
@@ -51,74 +101,154 @@ std::size_t extract_frontier_triangles(const mapping::LabeledMesh& mesh,
 
 std::vector<ViewTarget> extract_view_targets(std::span<const FrontierTriangle> triangles,
                                              double min_spacing_m, double min_area_m2) {
-  std::unordered_map<Cell, Accumulator, CellHash> cells;
+  std::unordered_map<Cell, std::vector<FrontierTriangle>, CellHash> cells;
   const double inv = 1.0 / min_spacing_m;
-  for (std::size_t i = 0; i < triangles.size(); ++i) {
-    const FrontierTriangle& t = triangles[i];
-    const Cell c{static_cast<std::int64_t>(std::floor(t.centroid_W.x() * inv)),
-                 static_cast<std::int64_t>(std::floor(t.centroid_W.y() * inv)),
-                 static_cast<std::int64_t>(std::floor(t.centroid_W.z() * inv))};
-    cells[c].members.push_back(i);
+  for (const FrontierTriangle& t : triangles) {
+    cells[{cell_coordinate(t.centroid_W.x(), inv), cell_coordinate(t.centroid_W.y(), inv),
+           cell_coordinate(t.centroid_W.z(), inv)}]
+        .push_back(t);
   }
-  std::vector<std::pair<Cell, const Accumulator*>> sorted;
+  std::vector<std::pair<Cell, std::vector<FrontierTriangle>*>> sorted;
   sorted.reserve(cells.size());
-  for (const auto& [cell, acc] : cells) sorted.emplace_back(cell, &acc);
+  for (auto& [cell, members] : cells) sorted.emplace_back(cell, &members);
   std::sort(sorted.begin(), sorted.end(),
             [](const auto& a, const auto& b) { return a.first < b.first; });
-
   std::vector<ViewTarget> out;
   out.reserve(sorted.size());
-  auto position_less = [&](std::size_t a, std::size_t b) {
-    const Vec3& pa = triangles[a].centroid_W;
-    const Vec3& pb = triangles[b].centroid_W;
-    return std::tie(pa.x(), pa.y(), pa.z(), triangles[a].area_m2) <
-           std::tie(pb.x(), pb.y(), pb.z(), triangles[b].area_m2);
-  };
-  for (auto& [cell, acc] : cells) {
-    // Sums in a fixed order, so the result does not depend on the order of the input.
-    std::sort(acc.members.begin(), acc.members.end(), position_less);
-    acc.weighted_centroid.setZero();
-    acc.weighted_normal.setZero();
-    acc.area = 0.0;
-    for (std::size_t m : acc.members) {
-      const FrontierTriangle& t = triangles[m];
-      const double w = t.area_m2 + 1e-12;
-      acc.weighted_centroid += w * t.centroid_W;
-      acc.weighted_normal += w * t.normal_W;
-      acc.area += t.area_m2;
+  for (const auto& [cell, members] : sorted) {
+    if (auto target = cell_target(*members, min_area_m2)) {
+      target->id = static_cast<std::uint32_t>(out.size());
+      out.push_back(*target);
     }
-  }
-  for (const auto& [cell, acc] : sorted) {
-    if (acc->area < min_area_m2) continue;
-    // A tiny epsilon keeps degenerate (zero-area) triangles counted.
-    double weight_sum = 0.0;
-    for (std::size_t m : acc->members) weight_sum += triangles[m].area_m2 + 1e-12;
-    const Vec3 mean = acc->weighted_centroid / weight_sum;
-    // The member closest to the mean (ties broken by position, not by input order).
-    const FrontierTriangle* best = nullptr;
-    double best_d = 0.0;
-    for (std::size_t m : acc->members) {
-      const FrontierTriangle& t = triangles[m];
-      const double d = (t.centroid_W - mean).squaredNorm();
-      if (best == nullptr || d < best_d ||
-          (d == best_d &&
-           std::lexicographical_compare(t.centroid_W.data(), t.centroid_W.data() + 3,
-                                        best->centroid_W.data(), best->centroid_W.data() + 3))) {
-        best = &t;
-        best_d = d;
-      }
-    }
-    Vec3 normal = acc->weighted_normal;
-    if (normal.norm() < 1e-9) normal = best->normal_W;  // opposing normals cancel: keep one
-    ViewTarget target;
-    target.position_W = best->centroid_W;
-    target.normal_W = normal.normalized();
-    target.frontier_area_m2 = acc->area;
-    target.id = static_cast<std::uint32_t>(out.size());
-    target.triangle = best->triangle;
-    out.push_back(target);
   }
   return out;
+}
+
+std::size_t ViewTargetIndex::CellHash::operator()(const Cell& c) const {
+  return hash_cell(c.x, c.y, c.z);
+}
+
+ViewTargetIndex::ViewTargetIndex(double min_spacing_m, double min_area_m2)
+    : inv_spacing_(1.0 / min_spacing_m), min_area_m2_(min_area_m2) {
+  if (!(min_spacing_m > 0.0) || !(min_area_m2 >= 0.0)) {
+    throw std::invalid_argument(
+        "view target index: expected a spacing > 0 m and a minimum area >= 0 m^2");
+  }
+}
+
+void ViewTargetIndex::mark_dirty(std::uint32_t id) {
+  if (!cells_[id].dirty) {
+    cells_[id].dirty = true;
+    dirty_.push_back(id);
+  }
+}
+
+void ViewTargetIndex::remove_slot(std::uint32_t slot) {
+  frontier_labels_ -= slot_frontier_[slot];
+  slot_frontier_[slot] = 0;
+  const std::uint32_t id = slot_cell_[slot];
+  if (id == kNone) return;
+  std::vector<std::uint32_t>& members = cells_[id].members;
+  const std::uint32_t pos = slot_pos_[slot];
+  members[pos] = members.back();
+  slot_pos_[members[pos]] = pos;
+  members.pop_back();
+  slot_cell_[slot] = kNone;
+  --frontier_triangles_;
+  mark_dirty(id);
+}
+
+void ViewTargetIndex::add_slot(const mapping::LabeledMesh& mesh, std::uint32_t slot) {
+  const mapping::TriangleInfo& info = mesh.info[slot];
+  if (info.label != mapping::TriangleLabel::kFrontier) return;
+  slot_frontier_[slot] = 1;
+  ++frontier_labels_;
+  if (info.normal.isZero()) return;  // degenerate: no direction to view it from
+  const Vec3 p = info.centroid_m.cast<double>();
+  const Cell cell{cell_coordinate(p.x(), inv_spacing_), cell_coordinate(p.y(), inv_spacing_),
+                  cell_coordinate(p.z(), inv_spacing_)};
+  auto [it, inserted] = cell_ids_.try_emplace(cell, kNone);
+  if (inserted) {
+    if (free_ids_.empty()) {
+      it->second = static_cast<std::uint32_t>(cells_.size());
+      cells_.emplace_back();
+    } else {
+      it->second = free_ids_.back();
+      free_ids_.pop_back();
+    }
+    cells_[it->second].cell = cell;
+  }
+  const std::uint32_t id = it->second;
+  slot_cell_[slot] = id;
+  slot_pos_[slot] = static_cast<std::uint32_t>(cells_[id].members.size());
+  cells_[id].members.push_back(slot);
+  ++frontier_triangles_;
+  mark_dirty(id);
+}
+
+void ViewTargetIndex::recompute_dirty(const mapping::LabeledMesh& mesh) {
+  cells_recomputed_ = dirty_.size();
+  for (const std::uint32_t id : dirty_) {
+    CellState& c = cells_[id];
+    c.dirty = false;
+    if (c.members.empty()) {
+      cell_ids_.erase(c.cell);
+      c.has_target = false;
+      free_ids_.push_back(id);
+      continue;
+    }
+    scratch_.clear();
+    for (const std::uint32_t slot : c.members)
+      scratch_.push_back(frontier_triangle(mesh.info[slot], slot));
+    const std::optional<ViewTarget> target = cell_target(scratch_, min_area_m2_);
+    c.has_target = target.has_value();
+    if (target) c.target = *target;
+  }
+  if (dirty_.empty() && !targets_.empty()) return;
+  dirty_.clear();
+  // In cell order, as extract_view_targets.
+  std::vector<std::pair<Cell, std::uint32_t>> order;
+  order.reserve(cell_ids_.size());
+  for (const auto& [cell, id] : cell_ids_)
+    if (cells_[id].has_target) order.emplace_back(cell, id);
+  std::sort(order.begin(), order.end());
+  targets_.clear();
+  for (const auto& [cell, id] : order) {
+    targets_.push_back(cells_[id].target);
+    targets_.back().id = static_cast<std::uint32_t>(targets_.size() - 1);
+  }
+}
+
+void ViewTargetIndex::rebuild(const mapping::LabeledMesh& mesh) {
+  slot_cell_.assign(mesh.size(), kNone);
+  slot_pos_.assign(mesh.size(), 0);
+  slot_frontier_.assign(mesh.size(), 0);
+  cells_.clear();
+  free_ids_.clear();
+  cell_ids_.clear();
+  dirty_.clear();
+  targets_.clear();
+  frontier_labels_ = frontier_triangles_ = 0;
+  for (std::uint32_t s = 0; s < mesh.size(); ++s) add_slot(mesh, s);
+  recompute_dirty(mesh);
+}
+
+void ViewTargetIndex::update(const mapping::LabeledMesh& mesh, const mapping::MeshChange& change) {
+  if (change.everything || change.previous_size != slot_cell_.size() ||
+      mesh.info.size() != mesh.triangles.size()) {
+    rebuild(mesh);
+    return;
+  }
+  const std::size_t size = mesh.size();
+  for (std::size_t s = size; s < change.previous_size; ++s)
+    remove_slot(static_cast<std::uint32_t>(s));
+  for (const std::uint32_t s : change.written)
+    if (s < change.previous_size) remove_slot(s);
+  slot_cell_.resize(size, kNone);
+  slot_pos_.resize(size, 0);
+  slot_frontier_.resize(size, 0);
+  for (const std::uint32_t s : change.written) add_slot(mesh, s);
+  recompute_dirty(mesh);
 }
 
 }  // namespace vantage::view_selection

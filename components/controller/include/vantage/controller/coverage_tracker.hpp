@@ -9,7 +9,8 @@
 // side; the constructor checks the reach against it). Changed blocks are those whose
 // modified_count is above the last snapshot's integration count.
 //
-// Thread safety: one thread uses an instance (the monitor's).
+// Thread safety: one thread uses an instance (the monitor's); the samples of one update are
+// evaluated in parallel (TBB).
 #pragma once
 
 #include <cstdint>
@@ -46,8 +47,12 @@ class CoverageTracker {
  private:
   void index_samples(const mapping::MapSnapshot& snapshot);
   void evaluate_free_in_block(const mapping::MapSnapshot& snapshot,
-                              const std::function<bool(const Vec3&)>& known_free,
                               const mapping::BlockIndex& block);
+  // Evaluates the samples by_block_[first, second) of each range in parallel (TBB), updating
+  // observed_; returns the change of the observed count and the samples evaluated.
+  std::pair<std::int64_t, std::size_t> evaluate_samples(
+      const std::function<bool(const Vec3&, const Vec3&)>& observed,
+      const std::vector<std::pair<std::uint32_t, std::uint32_t>>& ranges);
 
   std::shared_ptr<const sim::GroundTruth> truth_;
   double voxel_size_m_ = 0.0;  // of the indexed map; 0 before the first update

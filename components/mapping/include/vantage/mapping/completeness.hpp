@@ -30,5 +30,9 @@ std::function<bool(const Vec3&, const Vec3&)> make_observed_predicate(MapSnapsho
 // known_free(p_W): the voxel at p is observed with positive signed distance (free, or near a
 // surface on its free side).
 std::function<bool(const Vec3&)> make_known_free_predicate(MapSnapshot snapshot);
+// The same rule for one voxel (null: not allocated), for callers that walk a block's voxels.
+inline bool known_free(const TsdfVoxel* v) {
+  return v && v->weight > 0.0f && v->sdf_m > 0.0f;
+}
 
 }  // namespace vantage::mapping

@@ -72,11 +72,23 @@ struct MeshOptions {
 LabeledMesh mesh_whole_map(const MapSnapshot& snapshot, const MeshOptions& options = {});
 
 struct MeshUpdateStats {
-  std::size_t changed_blocks = 0;   // map blocks that changed since the last update
-  std::size_t remeshed_pieces = 0;  // per-block mesh pieces recomputed
-  std::size_t pieces = 0;           // pieces in the mesh
-  double remesh_ms = 0.0;           // recomputing pieces
-  double stitch_ms = 0.0;           // assembling the one indexed mesh
+  std::size_t changed_blocks = 0;    // map blocks that changed since the last update
+  std::size_t remeshed_pieces = 0;   // per-block mesh pieces recomputed
+  std::size_t unchanged_pieces = 0;  // of those, the ones that came out as before (kept)
+  std::size_t pieces = 0;            // pieces in the mesh
+  double remesh_ms = 0.0;            // recomputing pieces
+  double stitch_ms = 0.0;            // assembling the one indexed mesh
+};
+
+// Which triangles of IncrementalMesher::mesh() the last update wrote, for consumers that keep
+// their own index of the mesh (view targets) and follow it with work proportional to the change.
+// A triangle's info (centroid, normal, area, label) changes only where its slot is written:
+// slots below the new size that are not listed hold what they held before (their vertex indices
+// may have been renumbered), slots at or past it are gone.
+struct MeshChange {
+  bool everything = true;              // the mesh was rebuilt: every slot is new
+  std::size_t previous_size = 0;       // triangles before the update
+  std::vector<std::uint32_t> written;  // slots whose triangle is new or was moved there, sorted
 };
 
 // Keeps one mesh piece per block (the marching cubes whose minimum corner lies in the block) and
@@ -106,6 +118,9 @@ class IncrementalMesher {
 
   const LabeledMesh& mesh() const { return mesh_; }
   const MeshUpdateStats& last_stats() const { return stats_; }
+  const MeshChange& last_change() const { return change_; }
+  // Moves the mesh out (a run's final mesh, without a copy); the next update re-meshes everything.
+  LabeledMesh take_mesh();
   // A change of options re-meshes everything at the next update.
   void set_options(const MeshOptions& options);
   const MeshOptions& options() const { return options_; }
@@ -125,6 +140,7 @@ class IncrementalMesher {
   MeshOptions options_;
   LabeledMesh mesh_;
   MeshUpdateStats stats_;
+  MeshChange change_;
   std::unique_ptr<tbb::task_arena> arena_;
 };
 

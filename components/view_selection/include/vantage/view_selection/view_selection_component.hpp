@@ -103,6 +103,8 @@ class ViewSelectionComponent final : public runtime::Component {
   // Wall time of labeling the mesh from the objects input and computing D_m, per time it ran.
   const runtime::DurationStats& objects_update_s() const { return objects_update_durations_; }
   const mapping::LabeledMesh& mesh() const { return mesher_.mesh(); }
+  // Moves the mesh out after a run (no copy of a large mesh); a later step re-meshes everything.
+  mapping::LabeledMesh take_mesh();
   const ViewSelectionReport& last_report() const { return last_report_; }
   // View targets selected before the mesher added the frontier on the bounds' faces
   // (ViewSelectionConfig::frontier_on_bounds_before_ending); empty while it has not.
@@ -130,7 +132,6 @@ class ViewSelectionComponent final : public runtime::Component {
   std::uint64_t last_integrations_ = 0;
   bool map_changed_ = true;
   bool last_update_planned_ = false;
-  std::vector<FrontierTriangle> frontier_;  // of the mesh of meshed_integrations_ frames
   static constexpr std::uint64_t kNotMeshed = ~std::uint64_t{0};
   std::uint64_t meshed_integrations_ = kNotMeshed;
   std::size_t surface_triangles_ = 0;
@@ -143,6 +144,7 @@ class ViewSelectionComponent final : public runtime::Component {
   bool objects_changed_ = false;
   ChangedDistanceField changed_;
   runtime::DurationStats objects_update_durations_;
+  ViewTargetIndex view_targets_;  // of the mesh of meshed_integrations_ frames
 };
 
 }  // namespace vantage::view_selection

@@ -159,6 +159,9 @@ struct UpdateInput {
   const CameraIntrinsics* camera = nullptr;
   // Object modeling's view of `mesh`, for the valuation (null: none).
   const ObjectContext* objects = nullptr;
+  // The view targets of `frontier`, kept by a ViewTargetIndex (null: extracted from `frontier`
+  // with the config's spacing and minimum area, which the index must share).
+  const std::vector<ViewTarget>* view_targets = nullptr;
 };
 
 struct UpdateResult {
