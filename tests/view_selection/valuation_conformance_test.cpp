@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numeric>
 
 #include "small_world.hpp"
@@ -114,6 +115,31 @@ TEST_P(ValuationConformanceTest, CountsItsEvaluations) {
   EXPECT_EQ(s.candidates, w.candidates.size());
   EXPECT_LE(s.candidates_scored, s.candidates);
   EXPECT_EQ(s.last_candidates_scored, s.candidates_scored);
+}
+
+// A valuation that values each target alone (ViewSelector then values it lazily) gives with
+// value_of() exactly what evaluate() writes, and its bound holds at each target's nearest pose
+// translation (a lower bound of the pose distance, eq. 1). Any other says so when asked.
+TEST_P(ValuationConformanceTest, LazyValuesAreTheEvaluatedOnesUnderTheirBounds) {
+  const testing::SmallWorld& w = small_world();
+  auto v = make();
+  const ValuationInput in = w.input();
+  if (!v->values_targets_alone()) {
+    EXPECT_THROW((void)v->value_of(in, 0), std::logic_error);
+    return;
+  }
+  const std::vector<double> values = evaluate(*v, in);
+  for (std::uint32_t i = 0; i < values.size(); ++i) {
+    EXPECT_EQ(v->value_of(in, i), values[i]) << "target " << i;
+    double nearest = std::numeric_limits<double>::infinity();
+    for (std::uint32_t c = w.candidate_begin[i]; c < w.candidate_begin[i + 1]; ++c) {
+      nearest = std::min(
+          nearest, (w.candidates[c].T_W_C.translation() - w.T_W_C_start.translation()).norm());
+    }
+    EXPECT_GE(v->value_bound(in, i, std::isfinite(nearest) ? nearest : 0.0), values[i])
+        << "target " << i;
+    EXPECT_GE(v->value_bound(in, i, 0.0), v->value_bound(in, i, 1.0)) << "target " << i;
+  }
 }
 
 INSTANTIATE_TEST_SUITE_P(EveryRegisteredValuation, ValuationConformanceTest,

@@ -26,6 +26,65 @@ class ViewSelectorTest : public ::testing::Test {
       robot::FreeFlyer::configuration_from_pose(make_pose(Vec3(-0.2, 0.1, 1), Vec3::Zero()));
 };
 
+// distance-to-cam valued for every target at once (as a valuation that does not value targets
+// alone is).
+class EagerDistanceToCam final : public Valuation {
+ public:
+  std::string_view name() const override { return "distance-to-cam (eager)"; }
+  void evaluate(const ValuationInput& input, std::span<double> values) override {
+    inner_.evaluate(input, values);
+  }
+
+ private:
+  DistanceToCamValuation inner_;
+};
+
+// distance-to-cam values each target alone, so the selector values it lazily, best bound
+// first: it must try the same targets and poses in the same order, and select the same, as
+// valuing every target first does, with fewer poses suggested.
+TEST_F(ViewSelectorTest, LazyValuationSelectsAsValuingEveryTarget) {
+  map.known = Aabb{Vec3(-2, -2, 0), Vec3(1, 2, 2)};
+  map.obstacles.push_back({Vec3(0.5, -2, 0), Vec3(0.6, 0.4, 2)});  // hides the nearer targets
+  std::vector<FrontierTriangle> frontier;
+  for (int i = 0; i < 12; ++i)
+    for (int j = 0; j < 6; ++j)
+      frontier.push_back({Vec3(1.0, -1.8 + 0.3 * i, 0.2 + 0.3 * j), -Vec3::UnitX(), 1e-3});
+  ViewSelectionConfig c;
+  c.look_from_here = false;
+  ViewSelector lazy(c, std::make_unique<DistanceToCamValuation>());
+  ViewSelector eager(c, std::make_unique<EagerDistanceToCam>());
+  std::uint64_t tried = 0, updates = 0, lazy_poses = 0, eager_poses = 0;
+  for (int step = 0; step < 8; ++step) {
+    start = robot::FreeFlyer::configuration_from_pose(make_pose(
+        Vec3(-1.5 + 0.25 * step, -1.0 + 0.2 * step, 0.5 + 0.1 * step), Vec3(0.0, 0.0, 0.4 * step)));
+    lazy.reset();
+    eager.reset();
+    const UpdateResult a = lazy.update(input(frontier));
+    const UpdateResult b = eager.update(input(frontier));
+    ASSERT_EQ(a.status, b.status) << "step " << step;
+    ASSERT_EQ(a.plan.has_value(), b.plan.has_value()) << "step " << step;
+    if (a.plan) {
+      EXPECT_EQ(a.plan->goal, b.plan->goal) << "step " << step;
+    }
+    ASSERT_EQ(lazy.current_target().has_value(), eager.current_target().has_value());
+    if (lazy.current_target()) {
+      EXPECT_EQ(lazy.current_target()->target.position_W,
+                eager.current_target()->target.position_W);
+    }
+    const ViewSelectionStats &l = lazy.stats(), &e = eager.stats();
+    EXPECT_EQ(l.targets_tried, e.targets_tried) << "step " << step;
+    EXPECT_EQ(l.plans_tried, e.plans_tried) << "step " << step;
+    EXPECT_EQ(l.rejected.visibility, e.rejected.visibility) << "step " << step;
+    EXPECT_EQ(l.rejected.collision, e.rejected.collision) << "step " << step;
+    tried += e.targets_tried;
+    updates += e.updates;
+    lazy_poses += l.candidates_suggested;
+    eager_poses += e.candidates_suggested;
+  }
+  EXPECT_GT(tried, updates);  // some targets failed: the order beyond the first one mattered
+  EXPECT_LT(lazy_poses, eager_poses);  // in a 4 m room the bound (less 1.4 m) prunes little
+}
+
 TEST_F(ViewSelectorTest, NoFrontierEndsTheRun) {
   ViewSelector s = make();
   EXPECT_EQ(s.update(input({})).status, UpdateStatus::kNoFrontier);

@@ -154,8 +154,12 @@ void GlobalTourValuation::evaluate(const ValuationInput& input, std::span<double
       }
     }
     if (!searched) {
+      // Not searched yet: a lower bound. The straight line, or, by the triangle inequality on
+      // the start's exact row, |d(start, a) - d(start, b)|: a cluster behind a wall that the
+      // start reaches only through a doorway is that much farther (ALT's landmark bound).
       ++stats_.straight_line_pairs;
-      length = (vp_position(a) - vp_position(b)).norm();
+      length = std::max((vp_position(a) - vp_position(b)).norm(),
+                        std::abs(start_length[a] - start_length[b]));
     }
     // Both are reachable from the start: never dearer than going through it.
     return std::min(length, start_length[a] + start_length[b]);

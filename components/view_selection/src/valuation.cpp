@@ -143,12 +143,28 @@ void order_targets(const ValuationInput& input, std::span<const double> key,
   });
 }
 
+double Valuation::value_bound(const ValuationInput&, std::uint32_t, double) const {
+  return std::numeric_limits<double>::infinity();
+}
+
+double Valuation::value_of(const ValuationInput&, std::uint32_t) const {
+  throw std::logic_error("valuation '" + std::string(name()) +
+                         "' does not value targets alone (values_targets_alone() is false)");
+}
+
 void DistanceToCamValuation::evaluate(const ValuationInput& input, std::span<double> values) {
-  for (std::size_t i = 0; i < input.targets.size(); ++i) {
-    const double best = nearest_pose_distance_me(input, i);
-    values[i] = std::isfinite(best) ? std::exp(-best) : 0.0;
-  }
+  for (std::uint32_t i = 0; i < input.targets.size(); ++i) values[i] = value_of(input, i);
   count_evaluation(input.candidates.size(), input.candidates.size());
+}
+
+double DistanceToCamValuation::value_bound(const ValuationInput&, std::uint32_t,
+                                           double min_pose_distance_me) const {
+  return std::exp(-min_pose_distance_me);
+}
+
+double DistanceToCamValuation::value_of(const ValuationInput& input, std::uint32_t i) const {
+  const double best = nearest_pose_distance_me(input, i);
+  return std::isfinite(best) ? std::exp(-best) : 0.0;
 }
 
 double ObjectContext::distance_m(std::uint32_t t, const Vec3& p_W) const {
@@ -161,22 +177,35 @@ double ObjectContext::distance_m(std::uint32_t t, const Vec3& p_W) const {
                                    : std::numeric_limits<double>::infinity();
 }
 
+namespace {
+// Eq. 5's constants: D_m capped at 10 units, D_p weighted by 0.4.
+constexpr double kMaxChangedDistance = 10.0;
+constexpr double kPoseWeight = 0.4;
+}  // namespace
+
+double CombinedChdetCamdistValuation::changed_distance(const ValuationInput& input,
+                                                       std::uint32_t i) const {
+  const ViewTarget& target = input.targets[i];
+  return input.objects ? std::min(input.objects->distance_m(target.triangle, target.position_W) /
+                                      distance_unit_m_,
+                                  kMaxChangedDistance)
+                       : kMaxChangedDistance;
+}
+
 void CombinedChdetCamdistValuation::evaluate(const ValuationInput& input,
                                              std::span<double> values) {
-  // Eq. 5's constants: D_m capped at 10 units, D_p weighted by 0.4.
-  constexpr double kMaxChangedDistance = 10.0;
-  constexpr double kPoseWeight = 0.4;
-  for (std::size_t i = 0; i < input.targets.size(); ++i) {
-    const double best = nearest_pose_distance_me(input, i);
-    const ViewTarget& target = input.targets[i];
-    const double d_m =
-        input.objects ? std::min(input.objects->distance_m(target.triangle, target.position_W) /
-                                     distance_unit_m_,
-                                 kMaxChangedDistance)
-                      : kMaxChangedDistance;
-    values[i] = std::isfinite(best) ? std::exp(-d_m - kPoseWeight * best) : 0.0;
-  }
+  for (std::uint32_t i = 0; i < input.targets.size(); ++i) values[i] = value_of(input, i);
   count_evaluation(input.candidates.size(), input.candidates.size());
+}
+
+double CombinedChdetCamdistValuation::value_bound(const ValuationInput& input, std::uint32_t i,
+                                                  double min_pose_distance_me) const {
+  return std::exp(-changed_distance(input, i) - kPoseWeight * min_pose_distance_me);
+}
+
+double CombinedChdetCamdistValuation::value_of(const ValuationInput& input, std::uint32_t i) const {
+  const double best = nearest_pose_distance_me(input, i);
+  return std::isfinite(best) ? std::exp(-changed_distance(input, i) - kPoseWeight * best) : 0.0;
 }
 
 void RandomFrontierValuation::evaluate(const ValuationInput& input, std::span<double> values) {

@@ -1,6 +1,7 @@
 #include "vantage/view_selection/view_selector.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <functional>
 #include <numeric>
@@ -325,17 +326,27 @@ UpdateResult ViewSelector::select(const UpdateInput& input, UpdateResult result)
     return result;
   }
   const Isometry3 T_W_C_start = input.robot.camera_pose(input.plan_start);
-  {
-    ScopedTimer timer(timing.suggestion_s);
-    candidates_.clear();
-    candidate_begin_.assign(1, 0);
-    for (std::uint32_t i = 0; i < targets.size(); ++i) {
-      suggest_viewing_poses(targets[i], i, T_W_C_start, candidates_);
-      candidate_begin_.push_back(static_cast<std::uint32_t>(candidates_.size()));
+  // The targets in decreasing order of value (ties by index), with their poses in candidates_ at
+  // candidate_range_[target]: every target suggested and valued at once, or, for a valuation
+  // that values each target alone, lazily, best bound first (Valuation::values_targets_alone),
+  // which tries the same targets in the same order.
+  candidates_.clear();
+  candidate_range_.assign(targets.size(), {0, 0});
+  const bool lazy = valuation_->values_targets_alone();
+  std::size_t next_in_order = 0;
+  std::size_t lazily_suggested = 0;
+  lazy_heap_.clear();
+  if (!lazy) {
+    {
+      ScopedTimer timer(timing.suggestion_s);
+      candidate_begin_.assign(1, 0);
+      for (std::uint32_t i = 0; i < targets.size(); ++i) {
+        suggest_viewing_poses(targets[i], i, T_W_C_start, candidates_);
+        candidate_begin_.push_back(static_cast<std::uint32_t>(candidates_.size()));
+        candidate_range_[i] = {candidate_begin_[i], candidate_begin_[i + 1]};
+      }
+      stats_.candidates_suggested += candidates_.size();
     }
-    stats_.candidates_suggested += candidates_.size();
-  }
-  {
     ScopedTimer timer(timing.valuation_s);
     values_.assign(targets.size(), 0.0);
     valuation_->evaluate({input.map, targets, candidates_, candidate_begin_, T_W_C_start,
@@ -345,8 +356,74 @@ UpdateResult ViewSelector::select(const UpdateInput& input, UpdateResult result)
     std::iota(order_.begin(), order_.end(), 0u);
     std::stable_sort(order_.begin(), order_.end(),
                      [&](std::uint32_t a, std::uint32_t b) { return values_[a] > values_[b]; });
+  } else {
+    ScopedTimer timer(timing.valuation_s);
+    // Every pose of a target lies one standoff from it (a rotation in place, offered with the
+    // others, at no distance): the camera's distance to the target less the longest standoff
+    // bounds each pose's distance (eq. 1) from below; the margin absorbs rounding.
+    const bool offers_here = config_.look_from_here && !config_.look_from_here_only_when_stuck;
+    const double standoff =
+        *std::max_element(config_.standoffs_m.begin(), config_.standoffs_m.end());
+    const ValuationInput all{input.map,  targets,           {},
+                             {},         T_W_C_start,       input.robot,
+                             input.mesh, &input.plan_start, input.objects};
+    for (std::uint32_t i = 0; i < targets.size(); ++i) {
+      const double d =
+          offers_here ? 0.0
+                      : std::max(0.0, (targets[i].position_W - T_W_C_start.translation()).norm() -
+                                          standoff - 1e-9);
+      lazy_heap_.push_back({valuation_->value_bound(all, i, d), i, false});
+    }
+    std::make_heap(lazy_heap_.begin(), lazy_heap_.end());
   }
-  if (values_[order_.front()] < config_.min_target_value) {
+  // The next target and its value; nullopt when none is left.
+  const auto next_target = [&]() -> std::optional<std::pair<std::uint32_t, double>> {
+    if (!lazy) {
+      if (next_in_order == order_.size()) return std::nullopt;
+      const std::uint32_t ti = order_[next_in_order++];
+      return std::pair(ti, values_[ti]);
+    }
+    while (!lazy_heap_.empty()) {
+      std::pop_heap(lazy_heap_.begin(), lazy_heap_.end());
+      const LazyEntry top = lazy_heap_.back();
+      lazy_heap_.pop_back();
+      if (top.exact) return std::pair(top.target, top.value);
+      const std::uint32_t ti = top.target;
+      const std::uint32_t first = static_cast<std::uint32_t>(candidates_.size());
+      {
+        ScopedTimer timer(timing.suggestion_s);
+        suggest_viewing_poses(targets[ti], ti, T_W_C_start, candidates_);
+      }
+      const std::uint32_t last = static_cast<std::uint32_t>(candidates_.size());
+      candidate_range_[ti] = {first, last};
+      lazily_suggested += last - first;
+      ScopedTimer timer(timing.valuation_s);
+      const std::array<std::uint32_t, 2> begin{0, last - first};
+      const double value = valuation_->value_of(
+          {input.map, std::span(&targets[ti], 1),
+           std::span<const CandidatePose>(candidates_).subspan(first, last - first), begin,
+           T_W_C_start, input.robot, input.mesh, &input.plan_start, input.objects},
+          0);
+      lazy_heap_.push_back({value, ti, true});
+      std::push_heap(lazy_heap_.begin(), lazy_heap_.end());
+    }
+    return std::nullopt;
+  };
+  // The lazily valued candidates count as one evaluation of the update, however it ends.
+  struct CountAtExit {
+    Valuation& valuation;
+    const bool& lazy;
+    const std::size_t& candidates;
+    std::uint64_t& suggested;
+    ~CountAtExit() {
+      if (!lazy) return;
+      suggested += candidates;
+      valuation.count_lazy_evaluation(candidates, candidates);
+    }
+  } count_at_exit{*valuation_, lazy, lazily_suggested, stats_.candidates_suggested};
+
+  auto next = next_target();
+  if (!next || next->second < config_.min_target_value) {
     result.status = UpdateStatus::kNoValuableTarget;
     return result;
   }
@@ -356,8 +433,8 @@ UpdateResult ViewSelector::select(const UpdateInput& input, UpdateResult result)
       config_.skip_targets_in_queued_view && input.camera != nullptr && !input.settled_and_observed;
   const Isometry3 T_C_W_start = T_W_C_start.inverse();
   bool skipped_in_view = false;
-  for (const std::uint32_t ti : order_) {
-    if (values_[ti] < config_.min_target_value) break;
+  for (; next && next->second >= config_.min_target_value; next = next_target()) {
+    const std::uint32_t ti = next->first;
     const ViewTarget& target = targets[ti];
     if (skip_in_view) {
       ScopedTimer timer(timing.visibility_s);
@@ -441,7 +518,7 @@ UpdateResult ViewSelector::select(const UpdateInput& input, UpdateResult result)
     };
     best_first_.clear();
     solved_.clear();
-    for (std::uint32_t c = candidate_begin_[ti]; c < candidate_begin_[ti + 1]; ++c) {
+    for (std::uint32_t c = candidate_range_[ti].first; c < candidate_range_[ti].second; ++c) {
       best_first_.push_back({view_distance_me(T_W_C_start, candidates_[c].T_W_C), c, -1});
     }
     std::make_heap(best_first_.begin(), best_first_.end(), std::greater<>{});

@@ -11,7 +11,8 @@
 //     (eq. 1); between two clusters, the grid path between their viewpoints plus the rotation.
 //     Paths between clusters come from one grid search per cluster viewpoint, cached while the
 //     viewpoint stays within a grid cell; at most max_searches_per_update searches per update (new
-//     viewpoints first, then the oldest rows), pairs not yet searched cost their straight line;
+//     viewpoints first, then the oldest rows); a pair not yet searched costs a lower bound, the
+//     larger of its straight line and |d(start, a) - d(start, b)| (the start's row is exact);
 //  4. the tour (tour.hpp) is the previous one refined, or a new one if that is cheaper; with
 //     commit_first_cluster the cluster nearest the previous tour's first one (within half
 //     cluster_max_extent_m) stays first, so that a region is finished before the order flips;
@@ -41,7 +42,7 @@ struct GlobalTourStats {
   std::size_t clusters = 0;             // frontier clusters of the last update
   std::size_t clusters_in_tour = 0;     // of those, with a reachable viewpoint
   std::size_t searches = 0;             // grid searches from viewpoints, last update
-  std::size_t straight_line_pairs = 0;  // cluster pairs that cost their straight line
+  std::size_t straight_line_pairs = 0;  // cluster pairs not searched (a lower bound's cost)
   double tour_cost_me = 0.0;            // of the last tour, meter-equivalents
 };
 

@@ -95,6 +95,24 @@ class Valuation {
   // Zeros for a valuation that does not count (count_evaluation()).
   const ValuationStats& stats() const { return stats_; }
 
+  // Lazy valuation. A valuation whose value of a target follows from that target and its own
+  // poses alone, and never exceeds value_bound(input, i, d) when every pose of target i lies at
+  // least d meter-equivalents (eq. 1) from input.T_W_C_start, says so here: ViewSelector then
+  // suggests poses for and values only the targets whose bound could still beat the best found,
+  // in the order that valuing every target would give, and stops at the first it selects (an
+  // update's work follows what is near the robot, not the size of the frontier).
+  virtual bool values_targets_alone() const { return false; }
+  // An upper bound of target i's value (input.candidates may be empty); +inf by default.
+  virtual double value_bound(const ValuationInput& input, std::uint32_t i,
+                             double min_pose_distance_me) const;
+  // Target i's value, exactly what evaluate() writes for it; only for values_targets_alone()
+  // (throws std::logic_error otherwise). Counts nothing: see count_lazy_evaluation().
+  virtual double value_of(const ValuationInput& input, std::uint32_t i) const;
+  // One lazy evaluation (an update's) over `candidates` poses, `scored` of which were valued.
+  void count_lazy_evaluation(std::size_t candidates, std::size_t scored) {
+    count_evaluation(candidates, scored);
+  }
+
  protected:
   // For evaluate(): one call over `candidates` poses, `scored` of which were valued.
   void count_evaluation(std::size_t candidates, std::size_t scored);
@@ -199,6 +217,10 @@ class DistanceToCamValuation final : public Valuation {
  public:
   std::string_view name() const override { return "distance-to-cam"; }
   void evaluate(const ValuationInput& input, std::span<double> values) override;
+  bool values_targets_alone() const override { return true; }
+  double value_bound(const ValuationInput& input, std::uint32_t i,
+                     double min_pose_distance_me) const override;
+  double value_of(const ValuationInput& input, std::uint32_t i) const override;
 };
 
 // COMBINED-CHDET-CAMDIST (paper eq. 5): U = e^{-min(D_m, 10) - 0.4 D_p(X)}, D_m the geodesic
@@ -213,8 +235,14 @@ class CombinedChdetCamdistValuation final : public Valuation {
       : distance_unit_m_(distance_unit_m) {}
   std::string_view name() const override { return "combined-chdet-camdist"; }
   void evaluate(const ValuationInput& input, std::span<double> values) override;
+  bool values_targets_alone() const override { return true; }
+  double value_bound(const ValuationInput& input, std::uint32_t i,
+                     double min_pose_distance_me) const override;
+  double value_of(const ValuationInput& input, std::uint32_t i) const override;
 
  private:
+  // min(D_m / unit, 10) of target i (10 without object modeling).
+  double changed_distance(const ValuationInput& input, std::uint32_t i) const;
   double distance_unit_m_;
 };
 

@@ -232,6 +232,18 @@ class ViewSelector {
   std::vector<ViewTarget> targets_;
   std::vector<CandidatePose> candidates_;
   std::vector<std::uint32_t> candidate_begin_;
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> candidate_range_;  // per target
+  // Targets valued lazily (Valuation::values_targets_alone): a max-heap of bounds and values,
+  // ties to the lower index, as the stable sort of the values would order them.
+  struct LazyEntry {
+    double value = 0.0;
+    std::uint32_t target = 0;
+    bool exact = false;  // value is the target's value, not a bound of it
+    friend bool operator<(const LazyEntry& a, const LazyEntry& b) {
+      return a.value != b.value ? a.value < b.value : a.target > b.target;
+    }
+  };
+  std::vector<LazyEntry> lazy_heap_;
   std::vector<double> values_;
   std::vector<robot::Configuration> via_;
   std::vector<std::uint32_t> order_;
