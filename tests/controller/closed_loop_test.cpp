@@ -82,10 +82,10 @@ TEST(ClosedLoopTest, RandomFrontierCompletesSimenv1Threaded) {
 
 // The apartment (10 x 10 x 3 m, four rooms) at 5 cm with global-tour, to the end. Its 10 cm
 // interior walls are two voxels thick at 5 cm: the truncation bands of their two sides meet, so
-// parts of them never hold a measured zero crossing and coverage ends near 0.92 (stepped), not
-// at the 2 cm run's figure.
+// parts of them never hold a measured zero crossing and coverage ends between 0.87 and 0.92
+// (stepped; which parts happen to be measured follows the route), not at the 2 cm run's 0.998.
 const std::filesystem::path kReducedApartment = "tests/controller/data/reduced_apartment.yaml";
-constexpr double kApartmentMinCoverage = 0.88;
+constexpr double kApartmentMinCoverage = 0.86;
 constexpr double kApartmentThreadedMinCoverage = 0.8;  // 0.865 seen alone; CI shares the cores
 
 TEST(ClosedLoopTest, GlobalTourCompletesApartmentStepped) {
