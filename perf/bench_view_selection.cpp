@@ -23,9 +23,10 @@
 //
 // Measured (wall clock, two TBB threads, medians; the machine is shared and noisy):
 // - the update as ViewSelectionComponent::step does it: the labeled mesh (mesh_whole_map, the
-//   reference mesher, as the paper's whole-map re-mesh; IncrementalMesher's first, full mesh; and
-//   IncrementalMesher after the last frame: the blocks that frame changed are re-meshed and
-//   stitched), the ViewTargetIndex following that re-mesh, then ViewSelector::update on the
+//   reference mesher, as the paper's whole-map re-mesh; IncrementalMesher's first, full mesh of
+//   the map one frame earlier (the same run one iteration shorter); and IncrementalMesher after
+//   the last frame: the blocks that frame changed are re-meshed and stitched), the
+//   ViewTargetIndex following that re-mesh, then ViewSelector::update on the
 //   index's targets as a new selection (ViewSelector::reset before each, outside the timing: no
 //   current target to continue, but the scratch buffers warm, as in a running loop), split into
 //   UpdateTiming's parts; and the first update of a new selector, whose buffers are cold;
@@ -155,6 +156,11 @@ Fixture& fixture() {
   static Fixture f("config/simenv1_free_flyer.yaml");
   return f;
 }
+// The same run one mapping iteration earlier (the incremental re-mesh's starting point).
+Fixture& fixture_before() {
+  static Fixture f("config/simenv1_free_flyer.yaml", {}, kIterations - 1);
+  return f;
+}
 // The same for the WAM (config/simenv1_arm.yaml: IK, arm collision, RRT-Connect fallback).
 Fixture& arm_fixture() {
   static Fixture f("config/simenv1_arm.yaml");
@@ -165,6 +171,10 @@ Fixture& arm_fixture() {
 constexpr std::uint64_t kApartmentIterations = 1000;
 Fixture& apartment_fixture() {
   static Fixture f("config/apartment_free_flyer.yaml", {}, kApartmentIterations);
+  return f;
+}
+Fixture& apartment_fixture_before() {
+  static Fixture f("config/apartment_free_flyer.yaml", {}, kApartmentIterations - 1);
   return f;
 }
 
@@ -276,22 +286,33 @@ BENCHMARK(BM_MeshWholeMap)->Unit(benchmark::kMillisecond)->Iterations(5)->UseRea
 // A new IncrementalMesher (two threads): its first update meshes the whole map; the next
 // re-meshes the pieces of the blocks that the last frame changed (the same pieces, hence the
 // same work, as an update from the previous snapshot) and stitches them in.
-// The component's re-mesh: IncrementalMesher's first, full mesh, then the mesh after the last
-// frame (its blocks re-meshed), and the ViewTargetIndex following that change.
+// The component's re-mesh: IncrementalMesher's first, full mesh of the map one frame before `f`
+// (`before`, the same deterministic run one iteration shorter), then the mesh after the last
+// frame (the blocks it changed re-meshed), and the ViewTargetIndex following that change.
 struct MeshTimes {
   double full_ms = 0.0, incremental_ms = 0.0, index_ms = 0.0;
+  mapping::MeshUpdateStats stats;  // of the incremental update
+  std::size_t written = 0;         // triangle slots it wrote
 };
-MeshTimes mesh_times(const Fixture& f) {
+MeshTimes mesh_times(const Fixture& before, const Fixture& f) {
   mapping::IncrementalMesher mesher(2);
   vs::ViewTargetIndex index(f.config.view_selection.target_min_spacing_m,
                             f.config.view_selection.target_min_area_m2);
   MeshTimes t;
   auto t0 = Clock::now();
-  index.rebuild(mesher.update(f.map()));
+  index.rebuild(mesher.update(before.map()));
   t.full_ms = ms_since(t0);
+  // The first update after a full mesh is far slower on a large mesh (300 ms on the apartment's
+  // 1.5 M triangles, in the stitch): the last frame applied once untimed, undone (the same blocks
+  // differ), then timed, as a running loop meets it.
+  mesher.update(f.map(), f.last_frame_blocks);
+  mesher.update(before.map(), f.last_frame_blocks);
+  index.update(mesher.mesh(), mesher.last_change());
   t0 = Clock::now();
   mesher.update(f.map(), f.last_frame_blocks);
   t.incremental_ms = ms_since(t0);
+  t.stats = mesher.last_stats();
+  t.written = mesher.last_change().written.size();
   t0 = Clock::now();
   index.update(mesher.mesh(), mesher.last_change());
   t.index_ms = ms_since(t0);
@@ -303,7 +324,7 @@ void BM_MeshIncrementalLastFrame(benchmark::State& state) {
   for (auto _ : state) {
     state.PauseTiming();
     mapping::IncrementalMesher mesher(2);
-    mesher.update(f.map());
+    mesher.update(fixture_before().map());
     state.ResumeTiming();
     mesher.update(f.map(), f.last_frame_blocks);
   }
@@ -653,7 +674,7 @@ void print_summary() {
     whole_ms.push_back(ms_since(t0));
   }
   for (int i = 0; i < 9; ++i) {
-    const MeshTimes t = mesh_times(f);
+    const MeshTimes t = mesh_times(fixture_before(), f);
     full_ms.push_back(t.full_ms);
     incremental_ms.push_back(t.incremental_ms);
     index_ms.push_back(t.index_ms);
@@ -754,9 +775,16 @@ void print_summary() {
       a_rest.push_back(1e3 * (t.total_s - t.suggestion_s - t.valuation_s));
     }
     for (int i = 0; i < 5; ++i) {
-      const MeshTimes t = mesh_times(a);
+      const MeshTimes t = mesh_times(apartment_fixture_before(), a);
       a_mesh.push_back(t.incremental_ms);
       a_index.push_back(t.index_ms);
+      if (i == 0) {
+        std::printf(
+            "apartment's last-frame re-mesh: %zu pieces re-meshed, %zu of them unchanged, %zu "
+            "triangles written; remesh %.1f ms, stitch %.1f ms\n",
+            t.stats.remeshed_pieces, t.stats.unchanged_pieces, t.written, t.stats.remesh_ms,
+            t.stats.stitch_ms);
+      }
     }
     std::printf("apartment: %zu view targets, last frame changed %zu blocks\n",
                 a.view_targets->targets().size(), a.last_frame_blocks.size());
@@ -816,6 +844,8 @@ int main(int argc, char** argv) {
   (void)fixture();        // the closed loops run before the benchmark table
   (void)arm_fixture();
   (void)apartment_fixture();
+  (void)fixture_before();
+  (void)apartment_fixture_before();
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();
   print_summary();
