@@ -124,10 +124,10 @@ TEST(GlobalTourValuationTest, PathCostsBetweenClustersComeFromGridSearchesWithin
   GlobalTourValuation tour(options);
   (void)evaluate(tour, hall.input());
   EXPECT_EQ(tour.last_stats().searches, 2u);
-  EXPECT_GT(tour.last_stats().straight_line_pairs, 0u);
+  EXPECT_GT(tour.last_stats().unsearched_pairs, 0u);
   for (int update = 0; update < 3; ++update) (void)evaluate(tour, hall.input());
   // After enough updates every viewpoint has been searched from: no straight-line pair left.
-  EXPECT_EQ(tour.last_stats().straight_line_pairs, 0u);
+  EXPECT_EQ(tour.last_stats().unsearched_pairs, 0u);
 }
 
 TEST(GlobalTourValuationTest, ClustersWithoutAReachableViewpointComeLast) {

@@ -157,7 +157,7 @@ void GlobalTourValuation::evaluate(const ValuationInput& input, std::span<double
       // Not searched yet: a lower bound. The straight line, or, by the triangle inequality on
       // the start's exact row, |d(start, a) - d(start, b)|: a cluster behind a wall that the
       // start reaches only through a doorway is that much farther (ALT's landmark bound).
-      ++stats_.straight_line_pairs;
+      ++stats_.unsearched_pairs;
       length = std::max((vp_position(a) - vp_position(b)).norm(),
                         std::abs(start_length[a] - start_length[b]));
     }

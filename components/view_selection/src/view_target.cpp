@@ -11,29 +11,6 @@ namespace vantage::view_selection {
 
 namespace {
 
-struct Cell {
-  std::int64_t x, y, z;
-  friend bool operator==(const Cell&, const Cell&) = default;
-  friend bool operator<(const Cell& a, const Cell& b) {
-    return std::tie(a.x, a.y, a.z) < std::tie(b.x, b.y, b.z);
-  }
-};
-
-std::size_t hash_cell(std::int64_t x, std::int64_t y, std::int64_t z) {
-  std::uint64_t h = static_cast<std::uint64_t>(x) * 0x9E3779B97F4A7C15ull ^
-                    static_cast<std::uint64_t>(y) * 0xC2B2AE3D27D4EB4Full ^
-                    static_cast<std::uint64_t>(z) * 0x165667B19E3779F9ull;
-  return static_cast<std::size_t>(h ^ (h >> 29));
-}
-
-struct CellHash {
-  std::size_t operator()(const Cell& c) const { return hash_cell(c.x, c.y, c.z); }
-};
-
-std::int64_t cell_coordinate(double x, double inv_spacing) {
-  return static_cast<std::int64_t>(std::floor(x * inv_spacing));
-}
-
 FrontierTriangle frontier_triangle(const mapping::TriangleInfo& info, std::uint32_t slot) {
   return {info.centroid_m.cast<double>(), info.normal.cast<double>(), info.area_m2, slot};
 }
@@ -84,6 +61,18 @@ std::optional<ViewTarget> cell_target(std::span<FrontierTriangle> members, doubl
 
 }  // namespace
 
+TargetCell TargetCell::of(const Vec3& p_W, double inv_spacing) {
+  const auto q = [&](double x) { return static_cast<std::int64_t>(std::floor(x * inv_spacing)); };
+  return {q(p_W.x()), q(p_W.y()), q(p_W.z())};
+}
+
+std::size_t TargetCellHash::operator()(const TargetCell& c) const {
+  std::uint64_t h = static_cast<std::uint64_t>(c.x) * 0x9E3779B97F4A7C15ull ^
+                    static_cast<std::uint64_t>(c.y) * 0xC2B2AE3D27D4EB4Full ^
+                    static_cast<std::uint64_t>(c.z) * 0x165667B19E3779F9ull;
+  return static_cast<std::size_t>(h ^ (h >> 29));
+}
+
 std::size_t extract_frontier_triangles(const mapping::LabeledMesh& mesh,
                                        std::vector<FrontierTriangle>& out) {
   out.clear();
@@ -93,22 +82,17 @@ std::size_t extract_frontier_triangles(const mapping::LabeledMesh& mesh,
     if (info.label != mapping::TriangleLabel::kFrontier) continue;
     ++frontier_labels;
     if (info.normal.isZero()) continue;  // degenerate: no direction to view it from
-    out.push_back({info.centroid_m.cast<double>(), info.normal.cast<double>(), info.area_m2,
-                   static_cast<std::uint32_t>(t)});
+    out.push_back(frontier_triangle(info, static_cast<std::uint32_t>(t)));
   }
   return frontier_labels;
 }
 
 std::vector<ViewTarget> extract_view_targets(std::span<const FrontierTriangle> triangles,
                                              double min_spacing_m, double min_area_m2) {
-  std::unordered_map<Cell, std::vector<FrontierTriangle>, CellHash> cells;
+  std::unordered_map<TargetCell, std::vector<FrontierTriangle>, TargetCellHash> cells;
   const double inv = 1.0 / min_spacing_m;
-  for (const FrontierTriangle& t : triangles) {
-    cells[{cell_coordinate(t.centroid_W.x(), inv), cell_coordinate(t.centroid_W.y(), inv),
-           cell_coordinate(t.centroid_W.z(), inv)}]
-        .push_back(t);
-  }
-  std::vector<std::pair<Cell, std::vector<FrontierTriangle>*>> sorted;
+  for (const FrontierTriangle& t : triangles) cells[TargetCell::of(t.centroid_W, inv)].push_back(t);
+  std::vector<std::pair<TargetCell, std::vector<FrontierTriangle>*>> sorted;
   sorted.reserve(cells.size());
   for (auto& [cell, members] : cells) sorted.emplace_back(cell, &members);
   std::sort(sorted.begin(), sorted.end(),
@@ -122,10 +106,6 @@ std::vector<ViewTarget> extract_view_targets(std::span<const FrontierTriangle> t
     }
   }
   return out;
-}
-
-std::size_t ViewTargetIndex::CellHash::operator()(const Cell& c) const {
-  return hash_cell(c.x, c.y, c.z);
 }
 
 ViewTargetIndex::ViewTargetIndex(double min_spacing_m, double min_area_m2)
@@ -164,9 +144,7 @@ void ViewTargetIndex::add_slot(const mapping::LabeledMesh& mesh, std::uint32_t s
   slot_frontier_[slot] = 1;
   ++frontier_labels_;
   if (info.normal.isZero()) return;  // degenerate: no direction to view it from
-  const Vec3 p = info.centroid_m.cast<double>();
-  const Cell cell{cell_coordinate(p.x(), inv_spacing_), cell_coordinate(p.y(), inv_spacing_),
-                  cell_coordinate(p.z(), inv_spacing_)};
+  const TargetCell cell = TargetCell::of(info.centroid_m.cast<double>(), inv_spacing_);
   auto [it, inserted] = cell_ids_.try_emplace(cell, kNone);
   if (inserted) {
     if (free_ids_.empty()) {
@@ -204,10 +182,10 @@ void ViewTargetIndex::recompute_dirty(const mapping::LabeledMesh& mesh) {
     c.has_target = target.has_value();
     if (target) c.target = *target;
   }
-  if (dirty_.empty() && !targets_.empty()) return;
+  if (dirty_.empty()) return;  // targets_ holds them (rebuild() cleared it first)
   dirty_.clear();
   // In cell order, as extract_view_targets.
-  std::vector<std::pair<Cell, std::uint32_t>> order;
+  std::vector<std::pair<TargetCell, std::uint32_t>> order;
   order.reserve(cell_ids_.size());
   for (const auto& [cell, id] : cell_ids_)
     if (cells_[id].has_target) order.emplace_back(cell, id);
@@ -234,8 +212,7 @@ void ViewTargetIndex::rebuild(const mapping::LabeledMesh& mesh) {
 }
 
 void ViewTargetIndex::update(const mapping::LabeledMesh& mesh, const mapping::MeshChange& change) {
-  if (change.everything || change.previous_size != slot_cell_.size() ||
-      mesh.info.size() != mesh.triangles.size()) {
+  if (change.everything || change.previous_size != slot_cell_.size()) {
     rebuild(mesh);
     return;
   }

@@ -39,11 +39,11 @@
 namespace vantage::view_selection {
 
 struct GlobalTourStats {
-  std::size_t clusters = 0;             // frontier clusters of the last update
-  std::size_t clusters_in_tour = 0;     // of those, with a reachable viewpoint
-  std::size_t searches = 0;             // grid searches from viewpoints, last update
-  std::size_t straight_line_pairs = 0;  // cluster pairs not searched (a lower bound's cost)
-  double tour_cost_me = 0.0;            // of the last tour, meter-equivalents
+  std::size_t clusters = 0;          // frontier clusters of the last update
+  std::size_t clusters_in_tour = 0;  // of those, with a reachable viewpoint
+  std::size_t searches = 0;          // grid searches from viewpoints, last update
+  std::size_t unsearched_pairs = 0;  // cluster pairs not searched (a lower bound's cost)
+  double tour_cost_me = 0.0;         // of the last tour, meter-equivalents
 };
 
 class GlobalTourValuation final : public Valuation {

@@ -44,6 +44,18 @@ std::size_t extract_frontier_triangles(const mapping::LabeledMesh& mesh,
 std::vector<ViewTarget> extract_view_targets(std::span<const FrontierTriangle> triangles,
                                              double min_spacing_m, double min_area_m2 = 0.0);
 
+// The spacing cell of a point (extract_view_targets' and ViewTargetIndex's subsampling): integer
+// coordinates floor(p / spacing), ordered and hashed.
+struct TargetCell {
+  std::int64_t x = 0, y = 0, z = 0;
+  static TargetCell of(const Vec3& p_W, double inv_spacing);
+  friend bool operator==(const TargetCell&, const TargetCell&) = default;
+  friend auto operator<=>(const TargetCell&, const TargetCell&) = default;
+};
+struct TargetCellHash {
+  std::size_t operator()(const TargetCell& c) const;
+};
+
 // The view targets of an IncrementalMesher's mesh kept up to date from its MeshChange: the
 // triangles of the written and removed slots leave or join their spacing cells, and only the
 // cells they touch are computed again. targets() is what extract_view_targets would give for
@@ -67,16 +79,8 @@ class ViewTargetIndex {
   std::size_t cells_recomputed() const { return cells_recomputed_; }      // by the last update
 
  private:
-  struct Cell {
-    std::int64_t x = 0, y = 0, z = 0;
-    friend bool operator==(const Cell&, const Cell&) = default;
-    friend auto operator<=>(const Cell&, const Cell&) = default;
-  };
-  struct CellHash {
-    std::size_t operator()(const Cell& c) const;
-  };
   struct CellState {
-    Cell cell;
+    TargetCell cell;
     std::vector<std::uint32_t> members;  // mesh triangle slots
     bool dirty = false;
     bool has_target = false;
@@ -95,7 +99,7 @@ class ViewTargetIndex {
   std::vector<std::uint8_t> slot_frontier_;  // per mesh slot: labeled frontier
   std::vector<CellState> cells_;             // by id; empty members: a free id
   std::vector<std::uint32_t> free_ids_;
-  std::unordered_map<Cell, std::uint32_t, CellHash> cell_ids_;
+  std::unordered_map<TargetCell, std::uint32_t, TargetCellHash> cell_ids_;
   std::vector<std::uint32_t> dirty_;
   std::vector<FrontierTriangle> scratch_;
   std::vector<ViewTarget> targets_;
