@@ -38,6 +38,8 @@ RunRecord record(const SuiteRun& run, double scale, std::uint64_t updates, doubl
     SeriesRow row;
     row.updates = u;
     row.free_space_completeness = final * static_cast<double>(u) / static_cast<double>(updates);
+    row.surface_coverage = row.free_space_completeness;
+    row.distance_traveled_m = 0.5 * static_cast<double>(u);
     r.series.push_back(row);
   }
   return r;
@@ -190,6 +192,23 @@ TEST(ExperimentReportTest, CompletenessCurveIsTheMeanOverSeedsHeldAfterARunEnds)
     ++polylines;
   }
   EXPECT_EQ(polylines, 2u);
+}
+
+TEST(ExperimentReportTest, CoverageOverDistanceIsTheMeanOverSeedsAtEqualDistances) {
+  const Suite s = two_valuations(PaperTable::kNone);
+  const std::vector<RunRecord> records = {record(s.runs[0], 1.0, 10, 0.9),
+                                          record(s.runs[1], 1.0, 10, 0.8),
+                                          record(s.runs[2], 1.0, 20, 1.0)};
+  const std::vector<PlotCurve> curves = coverage_distance_curves(s, records);
+  ASSERT_EQ(curves.size(), 2u);
+  const auto& dc = curves[1].points_xy;
+  ASSERT_EQ(dc.size(), 11u);  // 0 .. 10 m, the longest run's distance (0.5 m per update)
+  EXPECT_DOUBLE_EQ(dc[5].first, 5.0);
+  EXPECT_DOUBLE_EQ(dc[5].second, (0.8 + 0.5) / 2);   // both runs at 5 m
+  EXPECT_DOUBLE_EQ(dc[10].second, (0.8 + 1.0) / 2);  // the shorter run holds its last value
+  EXPECT_DOUBLE_EQ(dc[0].second, (0.08 + 0.05) / 2);
+  EXPECT_NE(experiment_coverage_distance_svg(s, records).find("distance traveled (m)"),
+            std::string::npos);
 }
 
 }  // namespace

@@ -91,6 +91,16 @@ TEST(ExperimentSuiteTest, TheApartmentSuiteComparesTheTwoSelectionsOnThreeSeeds)
   EXPECT_EQ(validate_suite(s).size(), 6u);
 }
 
+TEST(ExperimentSuiteTest, TheGeneratedSuiteRunsBothSelectionsOnTenScenes) {
+  const Suite s = load_suite("config/experiments/generated.yaml");
+  ASSERT_EQ(s.runs.size(), 20u);
+  EXPECT_EQ(s.runs[0].name, "generated_free_flyer-distance-to-cam-s1-rooms4-seed1");
+  EXPECT_EQ(s.runs[19].name, "generated_free_flyer-global-tour-s1-rooms4-seed10");
+  const std::vector<RunConfig> configs = validate_suite(s);  // every scene file loads
+  ASSERT_EQ(configs.size(), 20u);
+  EXPECT_NE(configs[0].scene, configs[19].scene);
+}
+
 TEST(ExperimentSuiteTest, SetFlattensNestedKeysAndTagsTellBlocksApart) {
   const Suite s = load_suite(write_suite(
       "set.yaml", "name: mine\n" +

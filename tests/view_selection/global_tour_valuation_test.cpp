@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <limits>
 #include <set>
 
 #include "analytic_map.hpp"
@@ -96,6 +97,44 @@ TEST(GlobalTourValuationTest, ACommittedFirstClusterStaysFirstWhileItLasts) {
   EXPECT_NEAR(hall.targets[best(evaluate(running, hall.input()))].position_W.x(), -1.1, 0.06);
 }
 
+TEST(GlobalTourValuationTest, AHeadingChangeWeightKeepsTheCameraGoingTheWayItMoves) {
+  // Clusters at -1.0 and 1.2 m, the camera at 0: the tour goes left first (1.0 + 2.2 m against
+  // 1.2 + 2.2 m). A camera that came from the left (its last planning start at -0.5) goes on to
+  // the right when turning back costs 1 m-eq. per radian (pi against 0).
+  Hall hall({-1.0, 1.2});
+  const auto at = [&](double x) {
+    hall.T_W_C_start.translation() = Vec3(x, 0.0, 0.65);
+    hall.start = hall.robot
+                     .configuration_for_camera_pose(hall.T_W_C_start,
+                                                    testing::at(hall.T_W_C_start.translation()))
+                     .value();
+  };
+  GlobalTourOptions options;
+  options.heading_change_weight = 1.0;
+  GlobalTourValuation moving(options), fresh(options), unweighted;
+  at(-0.5);
+  (void)evaluate(moving, hall.input());
+  (void)evaluate(unweighted, hall.input());
+  at(0.0);
+  EXPECT_NEAR(hall.targets[best(evaluate(moving, hall.input()))].position_W.x(), 1.2, 0.06);
+  EXPECT_NEAR(hall.targets[best(evaluate(fresh, hall.input()))].position_W.x(), -1.0, 0.06);
+  EXPECT_NEAR(hall.targets[best(evaluate(unweighted, hall.input()))].position_W.x(), -1.0, 0.06);
+}
+
+TEST(GlobalTourValuationTest, ALocalRadiusVisitsTheClustersNearTheCameraFirst) {
+  // Clusters at 0.8, -1.1, 2, 3, 4 m: the tour takes the one behind first (1.05 m, then 5.1 m to
+  // the end) and leaves 0.8 for the way back; within 1 m of the camera, 0.8 comes first.
+  const Hall hall({0.8, -1.1, 2.0, 3.0, 4.0});
+  GlobalTourValuation tour;
+  EXPECT_NEAR(hall.targets[best(evaluate(tour, hall.input()))].position_W.x(), -1.1, 0.06);
+  GlobalTourOptions options;
+  options.local_radius_m = 1.0;
+  GlobalTourValuation local_first(options);
+  EXPECT_NEAR(hall.targets[best(evaluate(local_first, hall.input()))].position_W.x(), 0.8, 0.06);
+  ASSERT_EQ(local_first.tour_viewpoints().size(), 5u);
+  EXPECT_NEAR(local_first.tour_viewpoints()[1].translation().x(), -1.1, 0.06);
+}
+
 TEST(GlobalTourValuationTest, TheFirstClusterOfTheTourOutranksEveryOtherTarget) {
   const testing::SmallWorld& w = small_world();
   GlobalTourValuation tour;
@@ -149,6 +188,12 @@ TEST(GlobalTourValuationTest, RequiresThePlanningStart) {
   EXPECT_THROW(tour.evaluate(in, values), std::invalid_argument);
   GlobalTourOptions bad;
   bad.grid_cell_m = 0.0;
+  EXPECT_THROW(GlobalTourValuation{bad}, std::invalid_argument);
+  bad = {};
+  bad.heading_change_weight = -1.0;
+  EXPECT_THROW(GlobalTourValuation{bad}, std::invalid_argument);
+  bad = {};
+  bad.local_radius_m = std::numeric_limits<double>::quiet_NaN();
   EXPECT_THROW(GlobalTourValuation{bad}, std::invalid_argument);
 }
 

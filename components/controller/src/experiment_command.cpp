@@ -201,7 +201,8 @@ int experiment_command(const ExperimentOptions& options, std::ostream& out, std:
   for (const RunRecord& r : records) done += r.status == RunRecordStatus::kDone ? 1 : 0;
   out << "suite " << suite.name << ": " << done << " of " << total << " runs done in " << std::fixed
       << std::setprecision(1) << seconds_since(start) << " s; " << (dir / "table.md").string()
-      << ", runs.csv, completeness.svg\n  report: " << (dir / "report.html").string() << "\n";
+      << ", runs.csv, completeness.svg, coverage_distance.svg\n  report: "
+      << (dir / "report.html").string() << "\n";
   if (interrupted) {
     const int sig = runtime::stop_signal_received();
     return 128 + (sig != 0 ? sig : 2);

@@ -289,34 +289,41 @@ std::string runs_csv(const std::vector<RunRecord>& records) {
   return os.str();
 }
 
-std::vector<PlotCurve> completeness_curves(const Suite& suite,
-                                           const std::vector<RunRecord>& records) {
+namespace {
+
+// One curve per table row with completed runs: the mean of y_of over its runs at x_of = 0 .. the
+// largest any of them reached (at most 501 points). x_of must not decrease along a series. A run
+// that has ended keeps its final value; before its first row it has its first value.
+std::vector<PlotCurve> mean_curves(const Suite& suite, const std::vector<RunRecord>& records,
+                                   double (*x_of)(const SeriesRow&),
+                                   double (*y_of)(const SeriesRow&)) {
   constexpr std::size_t kMaxSteps = 500;
   std::vector<PlotCurve> curves;
   for (const Group& g : make_groups(suite, records, false)) {
     std::vector<const RunRecord*> runs;
-    std::uint64_t max_updates = 0;
+    double x_max = 0.0;
     for (const RunRecord* r : g.done) {
       if (r->series.empty()) continue;
       runs.push_back(r);
-      max_updates = std::max(max_updates, r->series.back().updates);
+      x_max = std::max(x_max, x_of(r->series.back()));
     }
     if (runs.empty()) continue;
     PlotCurve curve;
     curve.label = g.label;
     if (runs.size() > 1) curve.label += " (mean of " + std::to_string(runs.size()) + ")";
-    const std::uint64_t steps = std::clamp<std::uint64_t>(max_updates, 1, kMaxSteps);
-    for (std::uint64_t i = 0; i <= steps; ++i) {
-      const double x =
-          static_cast<double>(max_updates) * static_cast<double>(i) / static_cast<double>(steps);
+    // Integral x (updates) gets one point per unit while that is under kMaxSteps.
+    const auto steps =
+        static_cast<std::size_t>(std::clamp(std::ceil(x_max), 1.0, static_cast<double>(kMaxSteps)));
+    for (std::size_t i = 0; i <= steps; ++i) {
+      const double x = x_max * static_cast<double>(i) / static_cast<double>(steps);
       double sum = 0.0;
       for (const RunRecord* r : runs) {
-        // The row of the last update at or before x, else the first row.
-        auto it = std::upper_bound(
-            r->series.begin(), r->series.end(), x,
-            [](double v, const SeriesRow& row) { return v < static_cast<double>(row.updates); });
+        // The last row at or before x, else the first row.
+        auto it =
+            std::upper_bound(r->series.begin(), r->series.end(), x,
+                             [x_of](double v, const SeriesRow& row) { return v < x_of(row); });
         if (it != r->series.begin()) --it;
-        sum += it->free_space_completeness;
+        sum += y_of(*it);
       }
       curve.points_xy.emplace_back(x, sum / static_cast<double>(runs.size()));
     }
@@ -325,10 +332,42 @@ std::vector<PlotCurve> completeness_curves(const Suite& suite,
   return curves;
 }
 
+double updates_of(const SeriesRow& row) {
+  return static_cast<double>(row.updates);
+}
+double distance_of(const SeriesRow& row) {
+  return row.distance_traveled_m;
+}
+double free_space_of(const SeriesRow& row) {
+  return row.free_space_completeness;
+}
+double coverage_of(const SeriesRow& row) {
+  return row.surface_coverage;
+}
+
+}  // namespace
+
+std::vector<PlotCurve> completeness_curves(const Suite& suite,
+                                           const std::vector<RunRecord>& records) {
+  return mean_curves(suite, records, updates_of, free_space_of);
+}
+
+std::vector<PlotCurve> coverage_distance_curves(const Suite& suite,
+                                                const std::vector<RunRecord>& records) {
+  return mean_curves(suite, records, distance_of, coverage_of);
+}
+
 std::string experiment_completeness_svg(const Suite& suite, const std::vector<RunRecord>& records) {
   return fraction_plot_svg(completeness_curves(suite, records),
                            suite.name + ": free-space completeness (mean over seeds)",
                            "view-selection updates");
+}
+
+std::string experiment_coverage_distance_svg(const Suite& suite,
+                                             const std::vector<RunRecord>& records) {
+  return fraction_plot_svg(coverage_distance_curves(suite, records),
+                           suite.name + ": surface coverage over distance (mean over seeds)",
+                           "distance traveled (m)");
 }
 
 std::optional<std::string> objects_frontier_svg(const Suite& suite,
@@ -357,6 +396,8 @@ void write_experiment_report(const std::filesystem::path& dir, const Suite& suit
   std::filesystem::create_directories(dir);
   write_file_atomically(dir / "runs.csv", runs_csv(records));
   write_file_atomically(dir / "completeness.svg", experiment_completeness_svg(suite, records));
+  write_file_atomically(dir / "coverage_distance.svg",
+                        experiment_coverage_distance_svg(suite, records));
   // Object modeling runs (paper §7.3): the score over iterations, one curve per run.
   if (const auto svg = objects_frontier_svg(suite, records))
     write_file_atomically(dir / "objects_frontier.svg", *svg);

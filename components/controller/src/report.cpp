@@ -572,7 +572,7 @@ void write_experiment_html_report(const fs::path& dir) {
     os << "</tr>\n";
   }
   os << "</table>\n</section>\n<section class=\"plots\">\n";
-  for (const char* svg : {"completeness.svg", "objects_frontier.svg"})
+  for (const char* svg : {"completeness.svg", "coverage_distance.svg", "objects_frontier.svg"})
     if (fs::exists(dir / svg)) os << "<img src=\"" << svg << "\" alt=\"" << svg << "\">\n";
   os << "</section>\n" << files_html(dir, {"table.md", "runs.csv"}) << "</body>\n</html>\n";
   write_file_atomically(dir / "report.html", os.str());

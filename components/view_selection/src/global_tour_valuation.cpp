@@ -39,6 +39,15 @@ void GlobalTourValuation::evaluate(const ValuationInput& input, std::span<double
   }
   ++evaluations_;
   stats_ = {};
+  // The direction of travel: from the last evaluation's planning start to this one, once it has
+  // moved a centimetre (the start stands still while a plan is being extended or refused).
+  const Vec3 start_W = input.T_W_C_start.translation();
+  if (!last_start_W_) {
+    last_start_W_ = start_W;
+  } else if (const Vec3 step = start_W - *last_start_W_; step.norm() >= 0.01) {
+    heading_W_ = step.normalized();
+    last_start_W_ = start_W;
+  }
   prepare_grid(input);
   clusters_.update(input.targets);
   const std::vector<FrontierCluster>& clusters = clusters_.clusters();
@@ -164,9 +173,15 @@ void GlobalTourValuation::evaluate(const ValuationInput& input, std::span<double
     // Both are reachable from the start: never dearer than going through it.
     return std::min(length, start_length[a] + start_length[b]);
   };
+  const auto heading_change_rad = [&](std::uint32_t a) {
+    const Vec3 to = vp_position(a) - start_W;
+    if (!heading_W_ || to.norm() < 1e-9) return 0.0;
+    return std::acos(std::clamp(heading_W_->dot(to.normalized()), -1.0, 1.0));
+  };
   for (std::size_t i = 0; i < in_tour.size(); ++i) {
     const std::uint32_t a = in_tour[i];
-    costs.cost[i + 1] = start_length[a] + w * rotation_angle_rad(input.T_W_C_start.linear(), R(a));
+    costs.cost[i + 1] = start_length[a] + w * rotation_angle_rad(input.T_W_C_start.linear(), R(a)) +
+                        options_.heading_change_weight * heading_change_rad(a);
     costs.cost[(i + 1) * n] = 0.0;  // the tour is open: nothing returns to the start
     for (std::size_t j = 0; j < in_tour.size(); ++j) {
       if (i == j) continue;
@@ -197,10 +212,24 @@ void GlobalTourValuation::evaluate(const ValuationInput& input, std::span<double
   for (std::uint64_t id : tour_ids_)
     if (const auto it = node_of_id.find(id); it != node_of_id.end()) previous.push_back(it->second);
   std::vector<std::uint32_t> order;
-  if (committed) {
-    TourCosts planning = costs;  // any other first node costs more than every tour
-    for (std::size_t j = 1; j < n; ++j)
-      if (j != *committed) planning.cost[j] += 1e6;
+  // Local first (after TARE's local horizon): the clusters whose viewpoints lie within
+  // local_radius_m along the grid are all visited before any other, so that no frontier near the
+  // robot is left behind; the tour still orders them and picks the exit toward the rest.
+  std::vector<bool> local(n, false);
+  bool any_local = false, any_remote = false;
+  for (std::size_t i = 0; i < in_tour.size(); ++i) {
+    local[i + 1] = start_length[in_tour[i]] <= options_.local_radius_m;
+    (local[i + 1] ? any_local : any_remote) = true;
+  }
+  if (committed || (any_local && any_remote)) {
+    TourCosts planning = costs;  // a forbidden leg costs more than every allowed tour
+    constexpr double kForbidden = 1e6;
+    for (std::size_t j = 1; j < n; ++j) {
+      if (committed ? j != *committed : !local[j]) planning.cost[j] += kForbidden;
+      if (committed) continue;
+      for (std::size_t i = 1; i < n; ++i)
+        if (i != j && !local[i] && local[j]) planning.cost[i * n + j] += kForbidden;
+    }
     order = plan_tour(planning, previous);
   } else {
     order = plan_tour(costs, previous);
@@ -213,7 +242,8 @@ void GlobalTourValuation::evaluate(const ValuationInput& input, std::span<double
   std::vector<std::size_t> rank(K, in_tour.size());  // unreachable clusters last
   for (std::size_t r = 0; r < order.size(); ++r) {
     const std::uint32_t k = in_tour[order[r] - 1];
-    rank[k] = r;
+    // Nearest first within the local horizon: its clusters share the first tier.
+    rank[k] = options_.local_nearest_first && local[order[r]] ? 0 : r;
     tour_ids_.push_back(clusters[k].id);
     tour_viewpoints_.push_back(input.candidates[*viewpoint[k]].T_W_C);
   }

@@ -82,6 +82,9 @@ void ValuationOptions::read(YamlReader& r) {
     gt->read("max_searches_per_update", global_tour.max_searches_per_update, Range{0, 1000});
     gt->read("viewpoint_targets", global_tour.viewpoint_targets, Range{1, 1000});
     gt->read("commit_first_cluster", global_tour.commit_first_cluster);
+    gt->read("heading_change_weight", global_tour.heading_change_weight, Range::non_negative());
+    gt->read("local_radius_m", global_tour.local_radius_m, Range::non_negative());
+    gt->read("local_nearest_first", global_tour.local_nearest_first);
     gt->finish();
   }
   r.finish();
@@ -118,6 +121,10 @@ void ValuationOptions::validate() const {
         "a weight >= 0 m per rad");
   check(g.max_searches_per_update >= 0 && g.max_searches_per_update <= 1000,
         "global_tour.max_searches_per_update", "an integer in [0, 1000]");
+  check(std::isfinite(g.heading_change_weight) && g.heading_change_weight >= 0,
+        "global_tour.heading_change_weight", "a non-negative number");
+  check(std::isfinite(g.local_radius_m) && g.local_radius_m >= 0, "global_tour.local_radius_m",
+        "a length >= 0 m");
   check(g.viewpoint_targets >= 1 && g.viewpoint_targets <= 1000, "global_tour.viewpoint_targets",
         "an integer in [1, 1000]");
 }

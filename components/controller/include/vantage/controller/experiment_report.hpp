@@ -2,7 +2,8 @@
 // valuation, ours as mean (min–max) over the completed runs, the paper's per-run figures beside),
 // runs.csv (one row per run with every figure of its metrics.json) and completeness.svg
 // (free-space completeness over view-selection updates, one curve per table row: the mean over
-// its completed runs, like the paper's fig. 7), and for suites with object modeling runs
+// its completed runs, like the paper's fig. 7), coverage_distance.svg (surface coverage over
+// distance traveled, the same means), and for suites with object modeling runs
 // objects_frontier.svg (the paper's §7.3 score over mapping iterations, one curve per run).
 // Thread safety: pure functions; write_experiment_report() writes each file atomically.
 #pragma once
@@ -58,11 +59,18 @@ std::string runs_csv(const std::vector<RunRecord>& records);
 std::vector<PlotCurve> completeness_curves(const Suite& suite,
                                            const std::vector<RunRecord>& records);
 std::string experiment_completeness_svg(const Suite& suite, const std::vector<RunRecord>& records);
+// The curves of coverage_distance.svg: the same means of surface coverage over distance traveled
+// (m), 0 .. the longest run's distance in 500 steps.
+std::vector<PlotCurve> coverage_distance_curves(const Suite& suite,
+                                                const std::vector<RunRecord>& records);
+std::string experiment_coverage_distance_svg(const Suite& suite,
+                                             const std::vector<RunRecord>& records);
 // The §7.3 score (SeriesRow::near_changed_frontier) over iterations; nullopt when no run has it.
 std::optional<std::string> objects_frontier_svg(const Suite& suite,
                                                 const std::vector<RunRecord>& records);
 
-// Writes table.md, runs.csv, completeness.svg (and objects_frontier.svg) into `dir`. Throws
+// Writes table.md, runs.csv, completeness.svg, coverage_distance.svg (and objects_frontier.svg)
+// into `dir`. Throws
 // std::runtime_error naming the file when one cannot be written.
 void write_experiment_report(const std::filesystem::path& dir, const Suite& suite,
                              const std::vector<RunRecord>& records, const std::string& provenance);

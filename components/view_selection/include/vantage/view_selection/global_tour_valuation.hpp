@@ -8,11 +8,13 @@
 //     nearest its centroid, the feasible one (candidate_feasible) with the shortest path from the
 //     start of planning through the free-space grid;
 //  3. costs: from the start to a cluster, that path plus rotation_weight times the rotation
-//     (eq. 1); between two clusters, the grid path between their viewpoints plus the rotation.
-//     Paths between clusters come from one grid search per cluster viewpoint, cached while the
-//     viewpoint stays within a grid cell; at most max_searches_per_update searches per update (new
-//     viewpoints first, then the oldest rows); a pair not yet searched costs a lower bound, the
-//     larger of its straight line and |d(start, a) - d(start, b)| (the start's row is exact);
+//     (eq. 1), plus heading_change_weight times the angle between the planning start's last
+//     direction of travel and the line to the viewpoint; between two clusters, the grid path
+//     between their viewpoints plus the rotation. Paths between clusters come from one grid search
+//     per cluster viewpoint, cached while the viewpoint stays within a grid cell; at most
+//     max_searches_per_update searches per update (new viewpoints first, then the oldest rows); a
+//     pair not yet searched costs a lower bound, the larger of its straight line and |d(start, a) -
+//     d(start, b)| (the start's row is exact);
 //  4. the tour (tour.hpp) is the previous one refined, or a new one if that is cheaper; with
 //     commit_first_cluster the cluster nearest the previous tour's first one (within half
 //     cluster_max_extent_m) stays first, so that a region is finished before the order flips;
@@ -78,6 +80,8 @@ class GlobalTourValuation final : public Valuation {
   std::vector<robot::CollisionSphere> spheres_;
   std::uint64_t evaluations_ = 0;
   std::optional<Vec3> first_centroid_W_;  // of the last tour's first cluster
+  std::optional<Vec3> last_start_W_;      // the planning start of the last evaluation
+  std::optional<Vec3> heading_W_;         // unit: the planning start's last direction of travel
   GlobalTourStats stats_;
 };
 

@@ -151,6 +151,16 @@ struct GlobalTourOptions {
   // cluster_max_extent_m): shorter paths in a small room, longer ones in the apartment
   // (docs/results.md), so off by default.
   bool commit_first_cluster = false;
+  // Meter-equivalents per radian between the camera's last direction of travel and the straight
+  // line to a cluster's viewpoint, added to the tour's first leg (FUEL's motion consistency): a
+  // tour that turns back costs more than one that goes on.
+  double heading_change_weight = 0.0;
+  // Clusters whose viewpoint's grid path from the planning start is at most this long come first
+  // in the tour, all of them (m; 0: none).
+  double local_radius_m = 0.0;
+  // Within local_radius_m, the targets go nearest first (view distance, as distance-to-cam)
+  // instead of in the tour's order of their clusters.
+  bool local_nearest_first = false;
 };
 struct ValuationOptions {
   InfoGainOptions info_gain;
@@ -164,7 +174,7 @@ struct ValuationOptions {
   // traversal_cost.{grid_cell_m, rotation_weight}, info_traversal.alpha,
   // combined_chdet_camdist.distance_unit_m, global_tour.{cluster_cell_m, cluster_max_extent_m,
   // grid_cell_m, rotation_weight, max_searches_per_update, viewpoint_targets,
-  // commit_first_cluster}); throws
+  // commit_first_cluster, heading_change_weight, local_radius_m, local_nearest_first}); throws
   // ConfigError.
   void read(YamlReader& reader);
   // Throws std::invalid_argument naming the field when a value is out of range.
