@@ -218,7 +218,8 @@ void GlobalTourValuation::evaluate(const ValuationInput& input, std::span<double
   std::vector<bool> local(n, false);
   bool any_local = false, any_remote = false;
   for (std::size_t i = 0; i < in_tour.size(); ++i) {
-    local[i + 1] = start_length[in_tour[i]] <= options_.local_radius_m;
+    local[i + 1] =
+        options_.local_radius_m > 0.0 && start_length[in_tour[i]] <= options_.local_radius_m;
     (local[i + 1] ? any_local : any_remote) = true;
   }
   if (committed || (any_local && any_remote)) {
