@@ -201,6 +201,30 @@ TEST(ReportTest, ExperimentReportLinksEachRunsReport) {
   EXPECT_NE(html.find("<tr><td>DISTANCE-TO-CAM</td><td>0.99</td></tr>"), std::string::npos);
   EXPECT_EQ(html.find("---"), std::string::npos);
 
+  EXPECT_EQ(html.find("Paired runs"), std::string::npos);  // one valuation: no pairs
+
+  // Two valuations: the runs that differ only in theirs, the second's figures over the first's.
+  write_file_atomically(
+      dir / "runs.csv",
+      "run,group,status,valuation,distance_traveled_m,runtime_virtual_s,view_targets\n"
+      "c-distance-to-cam-s1,d,done,distance-to-cam,100,1000,50\n"
+      "c-global-tour-s1,g,done,global-tour,80,900,40\n"
+      "c-distance-to-cam-s2,d,done,distance-to-cam,100,1000,50\n"
+      "c-global-tour-s2,g,done,global-tour,120,1100,60\n"
+      "c-distance-to-cam-s3,d,done,distance-to-cam,100,1000,50\n"
+      "c-global-tour-s3,g,done,global-tour,90,800,45\n"
+      "c-distance-to-cam-s4,d,done,distance-to-cam,100,1000,50\n"
+      "c-global-tour-s4,g,failed,global-tour,1,1,1\n");
+  ASSERT_EQ(report_command(dir, out, err), 0) << err.str();
+  const std::string paired = read_file(dir / "report.html");
+  EXPECT_NE(paired.find("<h2>Paired runs: global-tour over distance-to-cam</h2>"),
+            std::string::npos);
+  EXPECT_NE(paired.find("<tr><td>c-s1</td><td>100</td><td>80</td><td>0.8</td>"), std::string::npos);
+  EXPECT_EQ(paired.find("<td>c-s4</td>"), std::string::npos);  // its global-tour run failed
+  EXPECT_NE(paired.find("<tr><td>median of 3</td><td></td><td></td><td>0.9</td><td></td><td>"
+                        "</td><td>0.9</td>"),
+            std::string::npos);
+
   write_file_atomically(dir / "runs.csv", "run,group\n\"unterminated,x\n");
   EXPECT_NE(
       report_error(dir).find((dir / "runs.csv").string() + ": line 2: unterminated quoted field"),

@@ -3,8 +3,10 @@
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <map>
 #include <optional>
 #include <sstream>
@@ -522,6 +524,77 @@ void write_report_then_metrics(const fs::path& dir, const std::string& metrics_j
   if (!report_error.empty()) throw std::runtime_error("report.html: " + report_error);
 }
 
+// In a suite of exactly two valuations, the completed runs that differ only in their valuation
+// (the same config, seed and tag): the second valuation's distance, virtual runtime and view
+// targets over the first's, per pair and their medians. Empty when there is no such pair.
+std::string paired_runs_html(const CsvTable& runs, const fs::path& file) {
+  const auto run = runs.column("run"), status = runs.column("status"),
+             valuation = runs.column("valuation");
+  const std::array<const char*, 3> figures = {"distance_traveled_m", "runtime_virtual_s",
+                                              "view_targets"};
+  std::array<std::optional<std::size_t>, 3> figure;
+  for (std::size_t f = 0; f < figures.size(); ++f) figure[f] = runs.column(figures[f]);
+  if (!run || !status || !valuation ||
+      std::any_of(figure.begin(), figure.end(), [](const auto& c) { return !c; }))
+    return "";
+  std::vector<std::string> valuations;  // in the order of runs.csv
+  for (const auto& row : runs.rows)
+    if (std::find(valuations.begin(), valuations.end(), row[*valuation]) == valuations.end())
+      valuations.push_back(row[*valuation]);
+  if (valuations.size() != 2) return "";
+  // A run's name is <config>-<valuation>-s<seed>[-<tag>]: without its valuation, the pair's key.
+  std::map<std::string, std::array<const std::vector<std::string>*, 2>> pairs;
+  for (const auto& row : runs.rows) {
+    if (row[*status] != "done") continue;
+    const std::string& name = row[*run];
+    const std::string infix = "-" + row[*valuation] + "-";
+    const std::size_t at = name.find(infix);
+    if (at == std::string::npos) continue;
+    const std::string key = name.substr(0, at) + "-" + name.substr(at + infix.size());
+    pairs[key][row[*valuation] == valuations[0] ? 0 : 1] = &row;
+  }
+  const auto number = [&](const std::vector<std::string>& row, std::size_t f) {
+    const std::string& text = row[*figure[f]];
+    char* end = nullptr;
+    const double v = std::strtod(text.c_str(), &end);
+    if (text.empty() || *end != '\0') fail(file, std::string("expected a number in ") + figures[f]);
+    return v;
+  };
+  std::ostringstream rows;
+  std::array<std::vector<double>, 3> ratios;
+  for (const auto& [key, pair] : pairs) {
+    if (!pair[0] || !pair[1]) continue;
+    rows << "<tr><td>" << xml_escaped(key) << "</td>";
+    for (std::size_t f = 0; f < figures.size(); ++f) {
+      const double a = number(*pair[0], f), b = number(*pair[1], f);
+      const double ratio = a > 0.0 ? b / a : std::numeric_limits<double>::quiet_NaN();
+      if (std::isfinite(ratio)) ratios[f].push_back(ratio);
+      rows << "<td>" << format_number(a) << "</td><td>" << format_number(b) << "</td><td>"
+           << format_number(std::round(ratio * 1000.0) / 1000.0) << "</td>";
+    }
+    rows << "</tr>\n";
+  }
+  if (ratios[0].empty()) return "";
+  std::ostringstream os;
+  os << "<section>\n<h2>Paired runs: " << xml_escaped(valuations[1]) << " over "
+     << xml_escaped(valuations[0]) << "</h2>\n<table id=\"pairs\">\n<tr><th>runs</th>";
+  for (const char* f : figures)
+    for (const std::string& v : {valuations[0], valuations[1], std::string("ratio")})
+      os << "<th>" << xml_escaped(std::string(f) + ", " + v) << "</th>";
+  os << "</tr>\n" << rows.str() << "<tr><td>median of " << ratios[0].size() << "</td>";
+  for (auto& r : ratios) {
+    std::sort(r.begin(), r.end());
+    const std::size_t n = r.size();
+    const double median = n == 0  ? std::numeric_limits<double>::quiet_NaN()
+                          : n % 2 ? r[n / 2]
+                                  : 0.5 * (r[n / 2 - 1] + r[n / 2]);
+    os << "<td></td><td></td><td>" << format_number(std::round(median * 1000.0) / 1000.0)
+       << "</td>";
+  }
+  os << "</tr>\n</table>\n</section>\n";
+  return os.str();
+}
+
 void write_experiment_html_report(const fs::path& dir) {
   const fs::path runs_file = dir / "runs.csv";
   const CsvTable runs = read_csv(runs_file);
@@ -571,7 +644,8 @@ void write_experiment_html_report(const fs::path& dir) {
     }
     os << "</tr>\n";
   }
-  os << "</table>\n</section>\n<section class=\"plots\">\n";
+  os << "</table>\n</section>\n"
+     << paired_runs_html(runs, runs_file) << "<section class=\"plots\">\n";
   for (const char* svg : {"completeness.svg", "coverage_distance.svg", "objects_frontier.svg"})
     if (fs::exists(dir / svg)) os << "<img src=\"" << svg << "\" alt=\"" << svg << "\">\n";
   os << "</section>\n" << files_html(dir, {"table.md", "runs.csv"}) << "</body>\n</html>\n";
