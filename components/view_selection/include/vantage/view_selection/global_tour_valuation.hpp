@@ -18,11 +18,13 @@
 //  4. the tour (tour.hpp) is the previous one refined, or a new one if that is cheaper; with
 //     commit_first_cluster the cluster nearest the previous tour's first one (within half
 //     cluster_max_extent_m) stays first, so that a region is finished before the order flips;
+//     with local_radius_m the clusters within that grid path of the start all come first;
 //  5. values: a target of the cluster at tour position r (of K reachable clusters; clusters with
 //     no reachable viewpoint come last, r = K) gets (K - r + e^{-D_v}) / (K + 1), D_v the view
 //     distance from the start to its nearest candidate (eq. 1 with the roll free, as view
 //     selection orders a target's poses): the tour's first cluster first, its targets nearest
-//     first. Values lie in [0, 1].
+//     first (with local_nearest_first the local clusters share r = 0: nearest first among them).
+//     Values lie in [0, 1].
 //
 // Thread safety: one thread uses an instance (view selection's).
 #pragma once
