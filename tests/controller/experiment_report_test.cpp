@@ -170,11 +170,16 @@ TEST(ExperimentReportTest, CsvHasEveryMetricOfEveryRun) {
   EXPECT_NE(row0.find(",\"no frontier left, finally\","), std::string::npos) << row0;
 }
 
+// random-frontier's one run (10 updates) and distance-to-cam's two (10 and 20 updates, ending at
+// 0.8 and 1.0).
+std::vector<RunRecord> one_and_two_runs(const Suite& s) {
+  return {record(s.runs[0], 1.0, 10, 0.9), record(s.runs[1], 1.0, 10, 0.8),
+          record(s.runs[2], 1.0, 20, 1.0)};
+}
+
 TEST(ExperimentReportTest, CompletenessCurveIsTheMeanOverSeedsHeldAfterARunEnds) {
   const Suite s = two_valuations(PaperTable::kNone);
-  const std::vector<RunRecord> records = {record(s.runs[0], 1.0, 10, 0.9),
-                                          record(s.runs[1], 1.0, 10, 0.8),
-                                          record(s.runs[2], 1.0, 20, 1.0)};
+  const std::vector<RunRecord> records = one_and_two_runs(s);
   const std::vector<PlotCurve> curves = completeness_curves(s, records);
   ASSERT_EQ(curves.size(), 2u);
   EXPECT_EQ(curves[0].label, "random-frontier");
@@ -196,9 +201,7 @@ TEST(ExperimentReportTest, CompletenessCurveIsTheMeanOverSeedsHeldAfterARunEnds)
 
 TEST(ExperimentReportTest, CoverageOverDistanceIsTheMeanOverSeedsAtEqualDistances) {
   const Suite s = two_valuations(PaperTable::kNone);
-  const std::vector<RunRecord> records = {record(s.runs[0], 1.0, 10, 0.9),
-                                          record(s.runs[1], 1.0, 10, 0.8),
-                                          record(s.runs[2], 1.0, 20, 1.0)};
+  const std::vector<RunRecord> records = one_and_two_runs(s);
   const std::vector<PlotCurve> curves = coverage_distance_curves(s, records);
   ASSERT_EQ(curves.size(), 2u);
   const auto& dc = curves[1].points_xy;

@@ -530,43 +530,39 @@ void write_report_then_metrics(const fs::path& dir, const std::string& metrics_j
 std::string paired_runs_html(const CsvTable& runs, const fs::path& file) {
   const auto run = runs.column("run"), status = runs.column("status"),
              valuation = runs.column("valuation");
-  const std::array<const char*, 3> figures = {"distance_traveled_m", "runtime_virtual_s",
-                                              "view_targets"};
-  std::array<std::optional<std::size_t>, 3> figure;
-  for (std::size_t f = 0; f < figures.size(); ++f) figure[f] = runs.column(figures[f]);
-  if (!run || !status || !valuation ||
-      std::any_of(figure.begin(), figure.end(), [](const auto& c) { return !c; }))
-    return "";
+  if (!run || !status || !valuation) return "";
   std::vector<std::string> valuations;  // in the order of runs.csv
   for (const auto& row : runs.rows)
     if (std::find(valuations.begin(), valuations.end(), row[*valuation]) == valuations.end())
       valuations.push_back(row[*valuation]);
   if (valuations.size() != 2) return "";
+  const std::array<const char*, 3> figures = {"distance_traveled_m", "runtime_virtual_s",
+                                              "view_targets"};
+  std::array<std::vector<double>, 3> value;  // per figure, per row of runs.csv
+  for (std::size_t f = 0; f < figures.size(); ++f) {
+    auto column = numeric_column(runs, file, figures[f]);
+    if (!column) return "";
+    value[f] = std::move(*column);
+  }
   // A run's name is <config>-<valuation>-s<seed>[-<tag>]: without its valuation, the pair's key.
-  std::map<std::string, std::array<const std::vector<std::string>*, 2>> pairs;
-  for (const auto& row : runs.rows) {
+  std::map<std::string, std::array<std::optional<std::size_t>, 2>> pairs;  // rows of runs.csv
+  for (std::size_t r = 0; r < runs.rows.size(); ++r) {
+    const auto& row = runs.rows[r];
     if (row[*status] != "done") continue;
     const std::string& name = row[*run];
     const std::string infix = "-" + row[*valuation] + "-";
     const std::size_t at = name.find(infix);
     if (at == std::string::npos) continue;
     const std::string key = name.substr(0, at) + "-" + name.substr(at + infix.size());
-    pairs[key][row[*valuation] == valuations[0] ? 0 : 1] = &row;
+    pairs[key][row[*valuation] == valuations[0] ? 0 : 1] = r;
   }
-  const auto number = [&](const std::vector<std::string>& row, std::size_t f) {
-    const std::string& text = row[*figure[f]];
-    char* end = nullptr;
-    const double v = std::strtod(text.c_str(), &end);
-    if (text.empty() || *end != '\0') fail(file, std::string("expected a number in ") + figures[f]);
-    return v;
-  };
   std::ostringstream rows;
   std::array<std::vector<double>, 3> ratios;
   for (const auto& [key, pair] : pairs) {
     if (!pair[0] || !pair[1]) continue;
     rows << "<tr><td>" << xml_escaped(key) << "</td>";
     for (std::size_t f = 0; f < figures.size(); ++f) {
-      const double a = number(*pair[0], f), b = number(*pair[1], f);
+      const double a = value[f][*pair[0]], b = value[f][*pair[1]];
       const double ratio = a > 0.0 ? b / a : std::numeric_limits<double>::quiet_NaN();
       if (std::isfinite(ratio)) ratios[f].push_back(ratio);
       rows << "<td>" << format_number(a) << "</td><td>" << format_number(b) << "</td><td>"
