@@ -368,6 +368,10 @@ TEST_F(ObjectLoopTest, FindsSimenv2sGroupsStepped) {
   const RunOutcome o = run_closed_loop(load_run_config(kReducedObjects, with_background({})));
   EXPECT_TRUE(o.run.ok()) << o.run.error;
   expect_groups_found(o);
+  // Each group's own model (integrated from its pixels) against its ground-truth surface.
+  EXPECT_GE(o.metrics.object_precision, 0.95);
+  EXPECT_GE(o.metrics.object_recall, 0.95);
+  EXPECT_GE(o.metrics.object_model_coverage, 0.95);
   EXPECT_TRUE(o.metrics.object_modeling);
   // The §7.3 score was recorded along the run and is zero at the end of a completed map.
   EXPECT_GT(o.metrics.near_changed_frontier_peak, 0);

@@ -66,6 +66,31 @@ TEST(TsdfMap, WallSurfaceWithinHalfVoxelAndStatesAlongTheRay) {
   EXPECT_EQ(v->color[2], 40);
 }
 
+// The limits of an object model's integration: free-only readings carve and add no surface;
+// only the listed blocks change.
+TEST(TsdfMap, FreeOnlyReadingsCarveWithoutSurfaceAndBlocksLimitTheUpdate) {
+  const DepthFrame frame = wall_frame();
+  const std::vector<std::uint8_t> free_only(frame.depth_m.size(), 1);
+  TsdfMap carved(wall_config());
+  ASSERT_TRUE(carved.integrate(frame, {.free_only = free_only}).ok());
+  const MapSnapshot c = carved.snapshot();
+  EXPECT_EQ(c.state_at(Vec3(1.0, 0.01, 0.01)), VoxelState::kFree);
+  EXPECT_EQ(c.state_at(Vec3(kWallX, 0.01, 0.01)), VoxelState::kUnseen);  // no band
+  // Only the blocks listed: one block on the optical axis, halfway to the wall.
+  TsdfMap limited(wall_config());
+  const BlockIndex b = block_of_voxel(c.voxel_index(Vec3(1.0, 0.01, 0.01)));
+  const std::vector<BlockIndex> blocks = {b};
+  const IntegrationResult r = limited.integrate(frame, {.blocks = blocks});
+  ASSERT_TRUE(r.ok());
+  EXPECT_EQ(r.candidate_blocks, 1u);
+  EXPECT_EQ(limited.block_count(), 1u);
+  EXPECT_EQ(limited.snapshot().state_at(Vec3(1.0, 0.01, 0.01)), VoxelState::kFree);
+  // A mask of another size is no frame.
+  const std::vector<std::uint8_t> short_mask(frame.depth_m.size() - 1, 0);
+  EXPECT_EQ(limited.integrate(frame, {.free_only = short_mask}).status,
+            IntegrationStatus::kInvalidDepthImage);
+}
+
 TEST(TsdfMap, RayCastStopsAtSurfaceOrUnseen) {
   TsdfMap map(wall_config());
   ASSERT_TRUE(map.integrate(wall_frame()).ok());

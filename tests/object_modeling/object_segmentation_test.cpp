@@ -34,8 +34,8 @@ TEST(ObjectSegmenter, SeparatePatchesAreSeparateObjectsWithTheirOwnMeshes) {
   EXPECT_NEAR(s.objects[0].region.area_m2, 0.01, 0.004);  // 10 x 10 cm, give or take a voxel
   EXPECT_NEAR(s.objects[0].region.centroid_m.x(), 0.07, 0.01);
   EXPECT_NEAR(s.objects[1].region.centroid_m.y(), 0.275, 0.01);
-  EXPECT_EQ(s.objects[0].mesh.size(), s.objects[0].region.triangles.size());
-  EXPECT_LT(s.objects[0].mesh.vertices_m.size(), mesh.vertices_m.size());
+  EXPECT_EQ(s.objects[0].map_mesh.size(), s.objects[0].region.triangles.size());
+  EXPECT_LT(s.objects[0].map_mesh.vertices_m.size(), mesh.vertices_m.size());
   // Every object triangle is likely changed and points back at its object.
   for (std::size_t o = 0; o < s.objects.size(); ++o)
     for (std::uint32_t t : s.objects[o].region.triangles) {

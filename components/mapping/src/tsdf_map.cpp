@@ -153,8 +153,8 @@ bool integrate_block(const FrameParams& P, const BlockIndex& b, TsdfBlock& blk) 
         if (!(u >= -0.5f && u < u_hi && v >= -0.5f && v < v_hi)) continue;
         const int pix = static_cast<int>(v + 0.5f) * P.width + static_cast<int>(u + 0.5f);
         const float d = P.depth[pix];
-        if (d <= 0.0f) continue;
-        const float sdf = d - pz;
+        if (d == 0.0f) continue;
+        const float sdf = std::abs(d) - pz;
         if (sdf < -trunc) continue;
         const float w = vox->weight;
         if (sdf >= trunc) {
@@ -175,8 +175,8 @@ bool integrate_block(const FrameParams& P, const BlockIndex& b, TsdfBlock& blk) 
             vox->weight = std::min(w + 1.0f, max_w);
             changed = true;
           }
-        } else {
-          // Band observation.
+        } else if (d > 0.0f) {
+          // Band observation (not of a free-only reading, stored negated).
           if (sdf > 0.0f) vox->flags |= kVoxelFrontBand;
           vox->sdf_m = (vox->sdf_m * w + sdf) / (w + 1.0f);
           vox->weight = std::min(w + 1.0f, max_w);
@@ -199,6 +199,10 @@ bool integrate_block(const FrameParams& P, const BlockIndex& b, TsdfBlock& blk) 
 }  // namespace
 
 IntegrationResult TsdfMap::integrate(const DepthFrame& frame) {
+  return integrate(frame, {});
+}
+
+IntegrationResult TsdfMap::integrate(const DepthFrame& frame, const IntegrationLimits& limits) {
   IntegrationResult result;
   if (!is_valid_pose(frame.T_W_C)) {
     result.status = IntegrationStatus::kInvalidPose;
@@ -207,7 +211,8 @@ IntegrationResult TsdfMap::integrate(const DepthFrame& frame) {
   const CameraIntrinsics& K = frame.intrinsics;
   if (K.width_px <= 0 || K.height_px <= 0 || !(K.fx_px > 0.0) || !(K.fy_px > 0.0) ||
       !std::isfinite(K.cx_px) || !std::isfinite(K.cy_px) ||
-      frame.depth_m.size() != K.pixel_count()) {
+      frame.depth_m.size() != K.pixel_count() ||
+      (!limits.free_only.empty() && limits.free_only.size() != K.pixel_count())) {
     result.status = IntegrationStatus::kInvalidDepthImage;
     return result;
   }
@@ -226,10 +231,13 @@ IntegrationResult TsdfMap::integrate(const DepthFrame& frame) {
     float* tile_row = &S.tile_max[static_cast<std::size_t>(v / kTilePx) * S.tiles_x];
     const float* in = &frame.depth_m[static_cast<std::size_t>(v) * W];
     float* out = &S.depth[static_cast<std::size_t>(v) * W];
+    // Free-only readings are stored negated (integrate_block).
+    const std::uint8_t* free_only =
+        limits.free_only.empty() ? nullptr : &limits.free_only[static_cast<std::size_t>(v) * W];
     for (int u = 0; u < W; ++u) {
       const float d = in[u];
       const bool ok = d >= min_d && d <= max_d;  // false for NaN; inf exceeds max_d
-      out[u] = ok ? d : 0.0f;
+      out[u] = ok ? (free_only && free_only[u] ? -d : d) : 0.0f;
       if (ok) {
         ++valid;
         float& t = tile_row[u / kTilePx];
@@ -284,17 +292,25 @@ IntegrationResult TsdfMap::integrate(const DepthFrame& frame) {
   const Vec3 n_top = Vec3(0, 1, -yt).normalized(), n_bottom = Vec3(0, -1, yb).normalized();
   const double rb = 0.5 * std::sqrt(3.0) * bs;
   S.candidates.clear();
-  for (std::int32_t bz = blo.z; bz <= bhi.z; ++bz)
-    for (std::int32_t by = blo.y; by <= bhi.y; ++by)
-      for (std::int32_t bx = blo.x; bx <= bhi.x; ++bx) {
-        const Vec3 c_C = T_C_W * (Vec3(bx + 0.5, by + 0.5, bz + 0.5) * bs);
-        if (c_C.z() < -rb || c_C.z() > z_far + rb || n_left.dot(c_C) < -rb ||
-            n_right.dot(c_C) < -rb || n_top.dot(c_C) < -rb || n_bottom.dot(c_C) < -rb)
-          continue;
-        Scratch::Candidate cand;
-        cand.index = {bx, by, bz};
-        S.candidates.push_back(std::move(cand));
-      }
+  auto consider = [&](const BlockIndex& b) {
+    const Vec3 c_C = T_C_W * (Vec3(b.x + 0.5, b.y + 0.5, b.z + 0.5) * bs);
+    if (c_C.z() < -rb || c_C.z() > z_far + rb || n_left.dot(c_C) < -rb || n_right.dot(c_C) < -rb ||
+        n_top.dot(c_C) < -rb || n_bottom.dot(c_C) < -rb)
+      return;
+    Scratch::Candidate cand;
+    cand.index = b;
+    S.candidates.push_back(std::move(cand));
+  };
+  if (limits.blocks.empty()) {
+    for (std::int32_t bz = blo.z; bz <= bhi.z; ++bz)
+      for (std::int32_t by = blo.y; by <= bhi.y; ++by)
+        for (std::int32_t bx = blo.x; bx <= bhi.x; ++bx) consider({bx, by, bz});
+  } else {
+    for (const BlockIndex& b : limits.blocks)
+      if (b.x >= blo.x && b.y >= blo.y && b.z >= blo.z && b.x <= bhi.x && b.y <= bhi.y &&
+          b.z <= bhi.z)
+        consider(b);
+  }
   for (Scratch::Candidate& c : S.candidates) c.entry = layer_.find(c.index);
   result.candidate_blocks = S.candidates.size();
 

@@ -16,6 +16,7 @@ ObjectModelingComponent::ObjectModelingComponent(std::shared_ptr<const Backgroun
     : detector_(std::move(background), config.detection),
       grid_(config.grid),
       segmenter_(config.segmentation),
+      models_(detector_.background().map().config(), config.models),
       // One thread: the component runs beside mapping and view selection.
       mesher_(1) {}
 
@@ -42,9 +43,12 @@ bool ObjectModelingComponent::step(runtime::Context& context) {
   snapshot->removed_pixels = image.removed_pixels;
   snapshot->evidence_pixels = image.evidence_pixels;
   const auto t2 = std::chrono::steady_clock::now();
+  // The pixels of the objects found after the previous frame (and of what is new in this one).
+  snapshot->attributed_pixels = models_.integrate(*frame, image);
   if (map_) {
     const mapping::LabeledMesh& mesh = mesher_.update(*map_);
     Segmentation s = segmenter_.segment(mesh, snapshot->grid, detector_.background().map());
+    models_.update_models(s.objects);
     snapshot->objects = std::move(s.objects);
     triangle_object_ = std::move(s.triangle_object);
     snapshot->likely_changed_triangles = s.likely_changed_triangles;

@@ -225,7 +225,7 @@ Segmentation ObjectSegmenter::segment(const mapping::LabeledMesh& mesh,
   for (std::size_t r : order) {
     ObjectModel object;
     object.id = region_id[r];
-    object.mesh = submesh(mesh, regions[r].triangles);
+    object.map_mesh = submesh(mesh, regions[r].triangles);
     const auto index = static_cast<std::int32_t>(out.objects.size());
     for (std::uint32_t t : regions[r].triangles) {
       out.triangle_object[t] = index;

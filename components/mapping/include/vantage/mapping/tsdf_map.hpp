@@ -8,9 +8,11 @@
 //   |sdf| <= truncation: TSDF band update, weight 1 per frame, running mean of sdf and color;
 //   sdf < -truncation : no update (behind the surface: stays as it was).
 // Pixels with no reading (0, NaN, +-inf, outside the camera's [min_range_m, max_range_m] or beyond
-// max_integration_range_m) carry no information. Blocks are allocated only where a frame changes
-// a voxel, and only inside the padded bounds. Work is parallel over blocks (TBB), with the blocks
-// outside the frustum or entirely behind the depth image culled by projecting their corners.
+// max_integration_range_m) carry no information. Within IntegrationLimits, free-only readings make
+// free updates only, and only the listed blocks are candidates. Blocks are allocated only where a
+// frame changes a voxel, and only inside the padded bounds. Work is parallel over blocks (TBB),
+// with the blocks outside the frustum or entirely behind the depth image culled by projecting their
+// corners.
 //
 // Errors: a frame with an invalid pose (NaN/inf, or a rotation that is not orthonormal, e.g. from
 // a non-unit quaternion) or whose depth image size does not match its intrinsics is rejected
@@ -24,6 +26,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <span>
 #include <string_view>
 #include <vector>
 
@@ -44,6 +47,14 @@ enum class IntegrationStatus : std::uint8_t {
 // One-line description, e.g. "frame rejected: T_W_C is not a valid rigid transform (NaN/inf or
 // non-unit quaternion)".
 std::string_view to_string(IntegrationStatus status);
+
+struct IntegrationLimits {
+  // One per pixel, or empty: where nonzero, the reading only carves the free space in front of it
+  // (sdf > truncation) and adds no surface: what is seen past the part being modeled.
+  std::span<const std::uint8_t> free_only = {};
+  // When not empty: only these (distinct) blocks are updated or allocated.
+  std::span<const BlockIndex> blocks = {};
+};
 
 struct IntegrationResult {
   IntegrationStatus status = IntegrationStatus::kOk;
@@ -73,6 +84,9 @@ class TsdfMap {
   // Integrates one frame (see the file comment). Not real-time safe only in that it allocates the
   // blocks it touches.
   IntegrationResult integrate(const DepthFrame& frame);
+  // The same within limits (the objects' own models: a map of some pixels, near some places). A
+  // free_only that is not empty and not one per pixel is a kInvalidDepthImage.
+  IntegrationResult integrate(const DepthFrame& frame, const IntegrationLimits& limits);
 
   // An immutable snapshot of the map as it is now (O(blocks) pointer copies; no voxel copies).
   MapSnapshot snapshot();

@@ -1,7 +1,8 @@
 // ObjectModelingComponent: the runtime component of paper fig. 2's object modeling. Fed by the
 // camera's frames and the map's snapshots, it detects change against the background map in
-// every frame, fuses it in the change grid, and after each frame segments the current map's
-// mesh into objects; it publishes the result as a latest-value ObjectSnapshot that view
+// every frame, fuses it in the change grid, integrates the pixels attributed to objects in their
+// models (ObjectModelMap), and after each frame segments the current map's mesh into objects,
+// each with its model; it publishes the result as a latest-value ObjectSnapshot that view
 // selection and the monitor read.
 //
 // Ports:
@@ -24,6 +25,7 @@
 #include "vantage/mapping/mesh.hpp"
 #include "vantage/object_modeling/change_detection.hpp"
 #include "vantage/object_modeling/change_grid.hpp"
+#include "vantage/object_modeling/object_model_map.hpp"
 #include "vantage/object_modeling/object_segmentation.hpp"
 #include "vantage/runtime/component.hpp"
 
@@ -35,14 +37,16 @@ struct ObjectSnapshot {
   std::uint64_t frames = 0;            // frames fused
   std::uint64_t map_integrations = 0;  // frames in the map that was segmented
   ChangeGridSnapshot grid;             // the fused change evidence (p_added / p_removed)
-  std::vector<ObjectModel> objects;    // by id
+  std::vector<ObjectModel> objects;    // by id, each with its model
   std::size_t likely_changed_triangles = 0;
   std::size_t map_triangles = 0;  // triangles of the segmented map mesh
   // Last frame's change image counts.
   std::size_t added_pixels = 0;
   std::size_t removed_pixels = 0;
   std::size_t evidence_pixels = 0;
-  // Wall time of this frame's change detection, fusion, and re-meshing with segmentation, s.
+  std::size_t attributed_pixels = 0;  // last frame's pixels integrated in the object models
+  // Wall time of this frame's change detection, fusion, and re-meshing with segmentation and the
+  // object models, s.
   double detect_s = 0.0;
   double fuse_s = 0.0;
   double segment_s = 0.0;
@@ -53,6 +57,7 @@ struct ObjectModelingComponentConfig {
   ChangeDetectionConfig detection;
   ChangeGridConfig grid;
   SegmentationConfig segmentation;
+  ObjectModelConfig models;
 };
 
 struct ObjectModelingStats {
@@ -60,7 +65,7 @@ struct ObjectModelingStats {
   std::uint64_t frames_skipped = 0;  // no map yet, or a frame with a bad size
   double last_detect_s = 0.0;        // change detection of the last frame (wall)
   double last_fuse_s = 0.0;          // fusing it in the grid
-  double last_segment_s = 0.0;       // re-meshing and segmenting
+  double last_segment_s = 0.0;       // re-meshing, segmenting, the object models
   double total_detect_s = 0.0;
   double total_fuse_s = 0.0;
   double total_segment_s = 0.0;
@@ -95,6 +100,7 @@ class ObjectModelingComponent final : public runtime::Component {
   ChangeDetector detector_;
   ChangeGrid grid_;
   ObjectSegmenter segmenter_;
+  ObjectModelMap models_;
   mapping::IncrementalMesher mesher_;
   std::shared_ptr<const mapping::MapSnapshot> map_;
   ObjectSnapshotPtr latest_;

@@ -16,7 +16,8 @@
 //   previous id used once. When regions merge, the merged one keeps the id of the previous
 //   object it overlaps most; when one splits, the part that overlaps it most keeps the id and
 //   the others get new ones. New ids count up from 1 and are never reused.
-// - Each object's model is its own mesh (its triangles of the map mesh, with their vertices);
+// - Each object keeps its triangles of the map mesh as a mesh of their own (`map_mesh`); its
+//   model (`mesh`, integrated from the pixels attributed to it) is ObjectModelMap's.
 //   `frontier_triangles` counts the map's frontier triangles that share a vertex with it: an
 //   object with none is complete (seen all around, as far as the map can tell).
 // - Removed regions: connected regions of the background map's surface triangles whose p_removed
@@ -62,7 +63,8 @@ struct MeshRegion {
 struct ObjectModel {
   std::uint32_t id = 0;
   MeshRegion region;
-  mapping::LabeledMesh mesh;           // the object's own surface (the region's triangles)
+  mapping::LabeledMesh map_mesh;       // the region's triangles of the map mesh
+  mapping::LabeledMesh mesh;           // its model: its own surface (ObjectModelMap)
   std::size_t frontier_triangles = 0;  // map frontier triangles sharing a vertex with it
   bool complete() const { return frontier_triangles == 0; }
 };
