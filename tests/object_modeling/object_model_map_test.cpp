@@ -17,9 +17,9 @@ using testing::room;
 
 // Distance (m) from p to the surface of the added box (0 inside it).
 double distance_to_added_box(const Eigen::Vector3f& p) {
-  const Vec3 d = ((p.cast<double>() - testing::kAddedBoxCenter).cwiseAbs() -
-                  0.5 * testing::kAddedBoxSize)
-                     .cwiseMax(0.0);
+  const Vec3 d =
+      ((p.cast<double>() - testing::kAddedBoxCenter).cwiseAbs() - 0.5 * testing::kAddedBoxSize)
+          .cwiseMax(0.0);
   return d.norm();
 }
 
@@ -65,8 +65,8 @@ TEST_F(ObjectModelMapTest, AnAddedBoxsModelIsItsOwnSurface) {
       const ChangeImage& image = detector.detect(f);
       grid.integrate(f, image);
       attributed += models.integrate(f, image);
-      Segmentation s = segmenter.segment(mesher.update(map.snapshot()), grid.snapshot(),
-                                         background_->map());
+      Segmentation s =
+          segmenter.segment(mesher.update(map.snapshot()), grid.snapshot(), background_->map());
       models.update_models(s.objects);
       objects = std::move(s.objects);
     }

@@ -66,55 +66,45 @@ ChangePosterior change_posterior(double residual_m, double sigma_m, double range
 namespace {
 
 // lo_out[i] / hi_out[i] = the minimum of lo_in / the maximum of hi_in over [i - w, i + w] along
-// rows (step 1) or columns (step = width) of a width x height image: van Herk / Gil-Werman, three
-// comparisons per pixel whatever w, both extremes in one traversal. Lines are independent: spread
-// over the caller's TBB arena.
+// rows (along_rows) or columns of a width x height image. Directly, one shifted pass per offset:
+// every pass runs along contiguous memory (a row, or a whole row against the one d rows away),
+// so it vectorizes; for the small windows here (w <= 8) that beats the O(1)-per-pixel van Herk /
+// Gil-Werman, whose column pass strides through the image. Rows are spread over the caller's TBB
+// arena.
 void window_min_max(const std::vector<float>& lo_in, const std::vector<float>& hi_in,
                     std::vector<float>& lo_out, std::vector<float>& hi_out, int width, int height,
                     int w, bool along_rows) {
-  lo_out.resize(lo_in.size());
-  hi_out.resize(hi_in.size());
-  const int n_lines = along_rows ? height : width;
-  const int length = along_rows ? width : height;
-  const std::size_t step = along_rows ? 1 : static_cast<std::size_t>(width);
-  const int k = 2 * w + 1;
-  constexpr float kInf = std::numeric_limits<float>::infinity();
-  // The line padded by w on both sides, rounded up to whole blocks of k.
-  const int padded = ((length + 2 * w + k - 1) / k) * k;
-  tbb::parallel_for(tbb::blocked_range<int>(0, n_lines, 16), [&](const tbb::blocked_range<int>& r) {
-    // Per worker thread, kept between frames: no allocation per frame once warm.
-    thread_local std::vector<float> lo_prefix, lo_suffix, hi_prefix, hi_suffix;
-    for (std::vector<float>* v : {&lo_prefix, &lo_suffix, &hi_prefix, &hi_suffix})
-      v->resize(static_cast<std::size_t>(padded));
-    for (int line = r.begin(); line < r.end(); ++line) {
-      const std::size_t base = along_rows ? static_cast<std::size_t>(line) * width : line;
-      auto lo_at = [&](int p) {  // padded index p -> value
-        const int i = p - w;
-        return i >= 0 && i < length ? lo_in[base + i * step] : kInf;
-      };
-      auto hi_at = [&](int p) {
-        const int i = p - w;
-        return i >= 0 && i < length ? hi_in[base + i * step] : -kInf;
-      };
-      for (int b = 0; b < padded; b += k) {
-        lo_prefix[b] = lo_at(b);
-        hi_prefix[b] = hi_at(b);
-        for (int p = b + 1; p < b + k; ++p) {
-          lo_prefix[p] = std::min(lo_prefix[p - 1], lo_at(p));
-          hi_prefix[p] = std::max(hi_prefix[p - 1], hi_at(p));
+  lo_out = lo_in;
+  hi_out = hi_in;
+  const std::size_t W = static_cast<std::size_t>(width);
+  tbb::parallel_for(tbb::blocked_range<int>(0, height, 16), [&](const tbb::blocked_range<int>& r) {
+    for (int j = r.begin(); j < r.end(); ++j) {
+      float* lo = lo_out.data() + j * W;
+      float* hi = hi_out.data() + j * W;
+      if (along_rows) {
+        const float* lo_row = lo_in.data() + j * W;
+        const float* hi_row = hi_in.data() + j * W;
+        for (std::size_t d = 1; d <= static_cast<std::size_t>(w) && d < W; ++d) {
+          for (std::size_t i = 0; i + d < W; ++i) {  // the pixel d to the right
+            lo[i] = std::min(lo[i], lo_row[i + d]);
+            hi[i] = std::max(hi[i], hi_row[i + d]);
+          }
+          for (std::size_t i = d; i < W; ++i) {  // and d to the left
+            lo[i] = std::min(lo[i], lo_row[i - d]);
+            hi[i] = std::max(hi[i], hi_row[i - d]);
+          }
         }
-        lo_suffix[b + k - 1] = lo_at(b + k - 1);
-        hi_suffix[b + k - 1] = hi_at(b + k - 1);
-        for (int p = b + k - 2; p >= b; --p) {
-          lo_suffix[p] = std::min(lo_suffix[p + 1], lo_at(p));
-          hi_suffix[p] = std::max(hi_suffix[p + 1], hi_at(p));
+      } else {
+        for (int d = -w; d <= w; ++d) {
+          const int jj = j + d;
+          if (d == 0 || jj < 0 || jj >= height) continue;
+          const float* lo_row = lo_in.data() + jj * W;
+          const float* hi_row = hi_in.data() + jj * W;
+          for (std::size_t i = 0; i < W; ++i) {
+            lo[i] = std::min(lo[i], lo_row[i]);
+            hi[i] = std::max(hi[i], hi_row[i]);
+          }
         }
-      }
-      // The window of output i covers padded [i, i + 2w]: suffix from its start, prefix to its
-      // end.
-      for (int i = 0; i < length; ++i) {
-        lo_out[base + i * step] = std::min(lo_suffix[i], lo_prefix[i + 2 * w]);
-        hi_out[base + i * step] = std::max(hi_suffix[i], hi_prefix[i + 2 * w]);
       }
     }
   });
