@@ -227,6 +227,33 @@ TEST(ObjectSegmenter, ARemovedBoxIsARemovedRegionNotAnObject) {
   EXPECT_GT(removed[0].area_m2, 0.02);
 }
 
+// A region's width across its length: a strip's width, a patch's smaller side.
+TEST(ObjectSegmenter, RegionWidthIsTheSecondPrincipalWidth) {
+  const mapping::LabeledMesh mesh = flat_mesh(40, 0.01);  // 1 cm cells
+  auto region_over = [&](const Aabb& box) {
+    std::vector<std::uint8_t> selected(mesh.size(), 0);
+    for (std::size_t t = 0; t < mesh.size(); ++t)
+      selected[t] = box.contains(mesh.info[t].centroid_m.cast<double>());
+    const std::vector<MeshRegion> regions = connected_regions(mesh, selected, 0.0);
+    EXPECT_EQ(regions.size(), 1u);
+    return regions.front();
+  };
+  // 1 cm x 30 cm, 2 cm x 30 cm, 10 cm x 20 cm.
+  EXPECT_NEAR(region_width_m(mesh, region_over(rect(0.05, 0.05, 0.06, 0.35))), 0.01, 0.001);
+  EXPECT_NEAR(region_width_m(mesh, region_over(rect(0.05, 0.05, 0.07, 0.35))), 0.02, 0.001);
+  EXPECT_NEAR(region_width_m(mesh, region_over(rect(0.05, 0.05, 0.15, 0.25))), 0.10, 0.002);
+  // A diagonal strip is as narrow as an axis-aligned one, whatever its bounding box.
+  std::vector<std::uint8_t> diagonal(mesh.size(), 0);
+  for (std::size_t t = 0; t < mesh.size(); ++t) {
+    const auto& c = mesh.info[t].centroid_m;
+    diagonal[t] = std::abs(c.x() - c.y()) < 0.01f;
+  }
+  const std::vector<MeshRegion> strip = connected_regions(mesh, diagonal, 0.0);
+  ASSERT_EQ(strip.size(), 1u);
+  EXPECT_LT(region_width_m(mesh, strip[0]), 0.03);
+  EXPECT_GT(strip[0].bounds_m.max_m.x() - strip[0].bounds_m.min_m.x(), 0.3);
+}
+
 TEST(SegmentationConfig, RejectsOutOfRangeValues) {
   SegmentationConfig c;
   c.likely_changed_probability = 1.0;
@@ -236,6 +263,9 @@ TEST(SegmentationConfig, RejectsOutOfRangeValues) {
   EXPECT_THROW(c.validate(), std::invalid_argument);
   c = {};
   c.min_background_clearance_voxels = 4.5;
+  EXPECT_THROW(c.validate(), std::invalid_argument);
+  c = {};
+  c.min_removed_width_voxels = -0.5;
   EXPECT_THROW(c.validate(), std::invalid_argument);
 }
 

@@ -97,6 +97,7 @@ void read_object_modeling(YamlReader& r, ObjectModelingRunConfig& o) {
   read_probability("likely_changed_probability", s.likely_changed_probability);
   r.read("min_object_area_m2", s.min_object_area_m2, Range::non_negative());
   r.read("min_background_clearance_voxels", s.min_background_clearance_voxels, Range{0.0, 4.0});
+  r.read("min_removed_width_voxels", s.min_removed_width_voxels, Range{0.0, 8.0});
   r.read("attribution_voxels", o.component.models.attribution_voxels, Range{0, 8});
   r.read("geodesic_max_distance_m", o.geodesic_max_distance_m, Range::positive());
   r.finish();

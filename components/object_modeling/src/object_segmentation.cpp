@@ -1,5 +1,7 @@
 #include "vantage/object_modeling/object_segmentation.hpp"
 
+#include <Eigen/Eigenvalues>
+
 #include <algorithm>
 #include <cmath>
 #include <map>
@@ -18,6 +20,8 @@ void SegmentationConfig::validate() const {
   if (!(min_background_clearance_voxels >= 0.0 && min_background_clearance_voxels <= 4.0))
     throw std::invalid_argument(
         "min_background_clearance_voxels: expected a number in [0, 4] (voxels)");
+  if (!(min_removed_width_voxels >= 0.0 && min_removed_width_voxels <= 8.0))
+    throw std::invalid_argument("min_removed_width_voxels: expected a number in [0, 8] (voxels)");
 }
 
 namespace {
@@ -83,6 +87,26 @@ std::vector<MeshRegion> connected_regions(const mapping::LabeledMesh& mesh,
     regions.push_back(std::move(r));
   }
   return regions;
+}
+
+double region_width_m(const mapping::LabeledMesh& mesh, const MeshRegion& region) {
+  if (region.area_m2 <= 0.0) return 0.0;
+  Mat3 covariance = Mat3::Zero();
+  // The covariance of the surface as a uniform density: each triangle's own (about its centroid,
+  // (1/12) of its vertices' scatter) plus its centroid's offset.
+  for (std::uint32_t t : region.triangles) {
+    const Vec3 g = mesh.info[t].centroid_m.cast<double>();
+    Mat3 own = Mat3::Zero();
+    for (std::uint32_t v : mesh.triangles[t]) {
+      const Vec3 e = mesh.vertices_m[v].cast<double>() - g;
+      own += e * e.transpose();
+    }
+    const Vec3 d = g - region.centroid_m;
+    covariance += mesh.info[t].area_m2 * (own / 12.0 + d * d.transpose());
+  }
+  covariance /= region.area_m2;
+  const Eigen::SelfAdjointEigenSolver<Mat3> eigen(covariance, Eigen::EigenvaluesOnly);
+  return std::sqrt(12.0 * std::max(0.0, eigen.eigenvalues()(1)));  // ascending: the middle one
 }
 
 mapping::LabeledMesh submesh(const mapping::LabeledMesh& mesh,
@@ -267,7 +291,13 @@ std::vector<MeshRegion> ObjectSegmenter::removed_regions(
     const auto sdf = current_map.sdf_at(c);
     removed[t] = measured && sdf && *sdf > voxel;
   }
-  return connected_regions(background_mesh, removed, config_.min_object_area_m2);
+  std::vector<MeshRegion> regions =
+      connected_regions(background_mesh, removed, config_.min_object_area_m2);
+  const double min_width_m = config_.min_removed_width_voxels * background_map.voxel_size_m();
+  std::erase_if(regions, [&](const MeshRegion& r) {
+    return region_width_m(background_mesh, r) < min_width_m;
+  });
+  return regions;
 }
 
 }  // namespace vantage::object_modeling

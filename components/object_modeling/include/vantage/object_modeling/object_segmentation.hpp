@@ -25,8 +25,10 @@
 //   truncation behind the voxel at the centroid or a face neighbour: not the closed band under a
 //   thin top that only rays from above made), and where the current map now holds known free
 //   space (the signed distance at the centroid more than a voxel: rays crossed where the surface
-//   was), with at least min_object_area_m2. Per-pixel evidence alone is fooled where the
-//   background map placed a thin part a voxel off, or inferred a surface it never measured.
+//   was), with at least min_object_area_m2 and at least min_removed_width_voxels across (the
+//   region's second principal width, region_width_m). Per-pixel evidence alone is fooled where
+//   the background map placed a thin part a voxel off, or inferred a surface it never measured;
+//   a strip narrower than two voxels along a table leg is the background's own error.
 //
 // Frames: world W, metres. Thread safety: an ObjectSegmenter is used by one thread at a time
 // (it keeps the previous objects for the ids); results are plain values.
@@ -48,6 +50,8 @@ struct SegmentationConfig {
   // How far in front of the background's surface (background voxels, by its signed distance) a
   // likely-changed triangle's centroid must lie.
   double min_background_clearance_voxels = 1.0;
+  // Removed regions narrower than this (background voxels, region_width_m) are not removals.
+  double min_removed_width_voxels = 2.0;
   // Throws std::invalid_argument naming the field when a value is out of range.
   void validate() const;
 };
@@ -81,6 +85,11 @@ struct Segmentation {
 std::vector<MeshRegion> connected_regions(const mapping::LabeledMesh& mesh,
                                           const std::vector<std::uint8_t>& selected,
                                           double min_area_m2);
+
+// How wide a region is across its length (m): sqrt(12 λ2), λ2 the second largest eigenvalue of
+// the covariance of its surface (uniform density): a strip of width w gives w, a rectangle its
+// smaller side.
+double region_width_m(const mapping::LabeledMesh& mesh, const MeshRegion& region);
 
 // The submesh of `triangles` (their vertices renumbered in order of first use).
 mapping::LabeledMesh submesh(const mapping::LabeledMesh& mesh,
