@@ -179,11 +179,7 @@ ChangeIntegrationStats ChangeGrid::integrate(const DepthFrame& frame, const Chan
     return v.x >= min_voxel_.x && v.y >= min_voxel_.y && v.z >= min_voxel_.z &&
            v.x <= max_voxel_.x && v.y <= max_voxel_.y && v.z <= max_voxel_.z;
   };
-  auto voxel_of = [&](const Vec3& p) {
-    return VoxelIndex{static_cast<std::int32_t>(std::floor(p.x() / vs)),
-                      static_cast<std::int32_t>(std::floor(p.y() / vs)),
-                      static_cast<std::int32_t>(std::floor(p.z() / vs))};
-  };
+  auto voxel_of = [&](const Vec3& p) { return mapping::cell_of(p, vs); };
   // Band half-width in z-depth (m) of evaluated pixel k.
   auto band_z = [&](std::size_t k, double ray_per_z) {
     return std::max(config_.band_sigmas * image.sigma_m[k], half_diagonal) / ray_per_z;

@@ -24,12 +24,6 @@ mapping::MapConfig model_map_config(mapping::MapConfig c) {
   return c;
 }
 
-VoxelIndex voxel_of(const Vec3& p, double voxel_size_m) {
-  return {static_cast<std::int32_t>(std::floor(p.x() / voxel_size_m)),
-          static_cast<std::int32_t>(std::floor(p.y() / voxel_size_m)),
-          static_cast<std::int32_t>(std::floor(p.z() / voxel_size_m))};
-}
-
 }  // namespace
 
 bool ObjectModelMap::VoxelMask::contains(const VoxelIndex& v) const {
@@ -59,7 +53,7 @@ ObjectModelMap::VoxelMask ObjectModelMap::mask_of(const mapping::LabeledMesh& ma
   m.lo = {big, big, big};
   m.hi = {-big, -big, -big};
   for (const mapping::TriangleInfo& t : map_mesh.info) {
-    const VoxelIndex v = voxel_of(t.centroid_m.cast<double>(), voxel_size_m_);
+    const VoxelIndex v = mapping::cell_of(t.centroid_m.cast<double>(), voxel_size_m_);
     voxels.push_back(v);
     m.lo = {std::min(m.lo.x, v.x), std::min(m.lo.y, v.y), std::min(m.lo.z, v.z)};
     m.hi = {std::max(m.hi.x, v.x), std::max(m.hi.y, v.y), std::max(m.hi.z, v.z)};
@@ -76,8 +70,7 @@ ObjectModelMap::VoxelMask ObjectModelMap::mask_of(const mapping::LabeledMesh& ma
   for (const VoxelIndex& v : voxels) m.bits[at(v.x - m.lo.x, v.y - m.lo.y, v.z - m.lo.z)] = 1;
   // Dilation by r in the Chebyshev metric: separable, one axis at a time.
   std::vector<std::uint8_t> line;
-  auto dilate_axis = [&](int n_axis, auto index) {
-    const int n_a = n_axis;
+  auto dilate_axis = [&](int n_a, auto index) {
     line.resize(static_cast<std::size_t>(n_a));
     const int n_other = static_cast<int>(m.bits.size()) / n_a;
     for (int o = 0; o < n_other; ++o) {
@@ -99,7 +92,6 @@ ObjectModelMap::VoxelMask ObjectModelMap::mask_of(const mapping::LabeledMesh& ma
 
 std::size_t ObjectModelMap::integrate(const DepthFrame& frame, const ChangeImage& image) {
   const CameraIntrinsics& K = frame.intrinsics;
-  stats_.attributed_pixels = 0;
   if (frame.depth_m.size() != K.pixel_count() || image.width <= 0 || image.height <= 0) return 0;
   attributed_.intrinsics = K;
   attributed_.T_W_C = frame.T_W_C;
@@ -116,14 +108,10 @@ std::size_t ObjectModelMap::integrate(const DepthFrame& frame, const ChangeImage
   auto point_of = [&](int u, int v, float z) {
     return Vec3(frame.T_W_C * (z * Vec3((u - K.cx_px) / K.fx_px, (v - K.cy_px) / K.fy_px, 1.0)));
   };
-  auto block_of = [&](const Vec3& p) {
-    return mapping::BlockIndex{static_cast<std::int32_t>(std::floor(p.x() / block_m)),
-                               static_cast<std::int32_t>(std::floor(p.y() / block_m)),
-                               static_cast<std::int32_t>(std::floor(p.z() / block_m))};
-  };
+  auto block_of = [&](const Vec3& p) { return mapping::cell_of(p, block_m); };
   std::size_t count = 0;
   // Pixels with added-evidence (the evaluated pixel nearest each), and the blocks they stand in.
-  for (int v = 0; v < H; ++v) {
+  for (int v = 0; v < H && image.added_pixels > 0; ++v) {
     const int j = std::min(image.height - 1, (v + s / 2) / s);
     for (int u = 0; u < W; ++u) {
       const int i = std::min(image.width - 1, (u + s / 2) / s);
@@ -184,7 +172,7 @@ std::size_t ObjectModelMap::integrate(const DepthFrame& frame, const ChangeImage
         const float z = frame.depth_m[k];
         if ((attributed_.depth_m[k] != 0.0f && !free_only_[k]) || !valid(z)) continue;
         attributed_.depth_m[k] = z;
-        if (m.contains(voxel_of(point_of(u, v, z), voxel_size_m_))) {
+        if (m.contains(mapping::cell_of(point_of(u, v, z), voxel_size_m_))) {
           free_only_[k] = 0;
           ++count;
         } else {
@@ -198,7 +186,6 @@ std::size_t ObjectModelMap::integrate(const DepthFrame& frame, const ChangeImage
       for (std::int32_t by = blo.y; by <= bhi.y; ++by)
         for (std::int32_t bx = blo.x; bx <= bhi.x; ++bx) blocks_.insert({bx, by, bz});
   }
-  stats_.attributed_pixels = count;
   if (count > 0) {
     block_list_.assign(blocks_.begin(), blocks_.end());
     // The hash set's order is not the map's concern, but the integration's candidates follow it:
@@ -209,7 +196,6 @@ std::size_t ObjectModelMap::integrate(const DepthFrame& frame, const ChangeImage
               });
     (void)map_.integrate(attributed_, {.free_only = free_only_, .blocks = block_list_});
   }
-  stats_.model_blocks = map_.block_count();
   return count;
 }
 
@@ -223,7 +209,7 @@ void ObjectModelMap::update_models(std::vector<ObjectModel>& objects) {
   for (std::size_t t = 0; t < mesh.size(); ++t) {
     const mapping::TriangleInfo& info = mesh.info[t];
     if (info.label != mapping::TriangleLabel::kSurface) continue;
-    const VoxelIndex v = voxel_of(info.centroid_m.cast<double>(), voxel_size_m_);
+    const VoxelIndex v = mapping::cell_of(info.centroid_m.cast<double>(), voxel_size_m_);
     for (std::size_t o = 0; o < n; ++o)
       if (masks_[o].contains(v)) {
         triangles[o].push_back(static_cast<std::uint32_t>(t));

@@ -44,7 +44,7 @@ bool ObjectModelingComponent::step(runtime::Context& context) {
   snapshot->evidence_pixels = image.evidence_pixels;
   const auto t2 = std::chrono::steady_clock::now();
   // The pixels of the objects found after the previous frame (and of what is new in this one).
-  snapshot->attributed_pixels = models_.integrate(*frame, image);
+  (void)models_.integrate(*frame, image);
   if (map_) {
     const mapping::LabeledMesh& mesh = mesher_.update(*map_);
     Segmentation s = segmenter_.segment(mesh, snapshot->grid, detector_.background().map());

@@ -41,12 +41,6 @@ struct DisjointSets {
   }
 };
 
-mapping::VoxelIndex voxel_of(const Eigen::Vector3f& p, double voxel_size_m) {
-  return {static_cast<std::int32_t>(std::floor(p.x() / voxel_size_m)),
-          static_cast<std::int32_t>(std::floor(p.y() / voxel_size_m)),
-          static_cast<std::int32_t>(std::floor(p.z() / voxel_size_m))};
-}
-
 }  // namespace
 
 std::vector<MeshRegion> connected_regions(const mapping::LabeledMesh& mesh,
@@ -217,7 +211,7 @@ Segmentation ObjectSegmenter::segment(const mapping::LabeledMesh& mesh,
   for (std::size_t r = 0; r < regions.size(); ++r) {
     std::map<std::uint32_t, std::size_t> counts;
     for (std::uint32_t t : regions[r].triangles) {
-      const mapping::VoxelIndex v = voxel_of(mesh.info[t].centroid_m, vs);
+      const mapping::VoxelIndex v = mapping::cell_of(mesh.info[t].centroid_m.cast<double>(), vs);
       region_voxels[r].push_back(v);
       if (auto it = previous_voxels_.find(v); it != previous_voxels_.end()) ++counts[it->second];
     }

@@ -16,6 +16,7 @@
 #pragma once
 
 #include <array>
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <functional>
@@ -81,6 +82,15 @@ inline constexpr int kBlockVoxels = kBlockSide * kBlockSide * kBlockSide;
 // floor(a / b) for b > 0.
 constexpr std::int32_t floor_div(std::int32_t a, std::int32_t b) {
   return a >= 0 ? a / b : -((-a + b - 1) / b);
+}
+
+// The cell holding point p (m) in a grid of cells of `cell_m` with a corner at the origin:
+// floor(p / cell_m) per axis (voxels with the voxel size, blocks with the block size).
+template <class Point>
+inline Index3 cell_of(const Point& p, double cell_m) {
+  return {static_cast<std::int32_t>(std::floor(p.x() / cell_m)),
+          static_cast<std::int32_t>(std::floor(p.y() / cell_m)),
+          static_cast<std::int32_t>(std::floor(p.z() / cell_m))};
 }
 
 inline BlockIndex block_of_voxel(const VoxelIndex& v) {

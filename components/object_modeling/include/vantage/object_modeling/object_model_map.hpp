@@ -44,11 +44,6 @@ struct ObjectModelConfig {
   void validate() const;
 };
 
-struct ObjectModelStats {
-  std::size_t attributed_pixels = 0;  // last frame's
-  std::size_t model_blocks = 0;       // blocks of the model map
-};
-
 class ObjectModelMap {
  public:
   // map_config: the grid of the map and the background (voxel size, truncation, bounds); the
@@ -67,7 +62,6 @@ class ObjectModelMap {
   void update_models(std::vector<ObjectModel>& objects);
 
   const mapping::LabeledMesh& mesh() const { return mesher_.mesh(); }
-  const ObjectModelStats& stats() const { return stats_; }
 
  private:
   // An object's voxels, dilated by attribution_voxels, as a bitmap over their bounding box.
@@ -89,7 +83,6 @@ class ObjectModelMap {
   std::vector<std::uint8_t> free_only_;
   std::unordered_set<mapping::BlockIndex, mapping::Index3Hash> blocks_;
   std::vector<mapping::BlockIndex> block_list_;
-  ObjectModelStats stats_;
 };
 
 }  // namespace vantage::object_modeling

@@ -44,7 +44,6 @@ struct ObjectSnapshot {
   std::size_t added_pixels = 0;
   std::size_t removed_pixels = 0;
   std::size_t evidence_pixels = 0;
-  std::size_t attributed_pixels = 0;  // last frame's pixels integrated in the object models
   // Wall time of this frame's change detection, fusion, and re-meshing with segmentation and the
   // object models, s.
   double detect_s = 0.0;
