@@ -168,20 +168,39 @@ TEST_F(SimRobotTest, ServesTheCameraAndFollowsTrajectoriesUntilTheyStop) {
       10.0))
       << log();
 
-  // Sent once: the robot moves for about command_timeout_s (0.1 m at 0.1 m/s), then stops.
+  // Sent once: the robot moves for command_timeout_s after it received the trajectory (0.1 m at
+  // 0.1 m/s), then stops by itself and says when. Waits are on the poses' stamps, not on the
+  // clock: the newest pose taken may be older than the newest clock on a loaded machine, and the
+  // trajectory may arrive a while after it was sent.
   const Vec3 second_start = T_W_B.translation();
   poll();
   writer.fill(sim_time_s, io.world_frame, io.body_joint,
               trajectory_to(second_start + Vec3(-0.5, 0, 0), 5.0), msg);
   (void)dds_write(trajectory, &msg);
   const double sent_s = sim_time_s;
-  ASSERT_TRUE(wait_until([&] { return sim_time_s > sent_s + 3.0 * kCommandTimeoutS; }, 10.0));
+  double stop_s = -1.0;
+  const std::string stop_line = "no command for ";
+  ASSERT_TRUE(wait_until(
+      [&] {
+        const std::string out = log();
+        const std::size_t at = out.find(stop_line);
+        if (at == std::string::npos) return false;
+        const std::size_t t_at = out.find("at t = ", at);
+        if (t_at == std::string::npos || out.find(" s: stopped", t_at) == std::string::npos)
+          return false;
+        stop_s = std::stod(out.substr(t_at + 7));
+        return true;
+      },
+      30.0))
+      << log();
+  ASSERT_TRUE(wait_until([&] { return pose_stamp_s > stop_s; }, 10.0)) << log();
   const double moved_m = (T_W_B.translation() - second_start).norm();
+  EXPECT_GT(stop_s - sent_s, kCommandTimeoutS - 1e-9);
   EXPECT_GT(moved_m, 0.05) << log();
-  EXPECT_LT(moved_m, 0.2) << log();
+  EXPECT_LT(moved_m, 0.1 * (stop_s - sent_s) + 0.02) << log();
   const Vec3 stopped = T_W_B.translation();
-  const double stopped_at_s = sim_time_s;
-  ASSERT_TRUE(wait_until([&] { return sim_time_s > stopped_at_s + 1.0; }, 10.0));
+  const double stopped_at_s = pose_stamp_s;
+  ASSERT_TRUE(wait_until([&] { return pose_stamp_s > stopped_at_s + 1.0; }, 10.0));
   EXPECT_TRUE(T_W_B.translation().isApprox(stopped, 1e-12)) << "moved while stopped";
 
   // A trajectory that starts 1 m from the robot is refused: it stays where it is.
@@ -192,7 +211,7 @@ TEST_F(SimRobotTest, ServesTheCameraAndFollowsTrajectoriesUntilTheyStop) {
   writer.fill(sim_time_s, io.world_frame, io.body_joint, {{0.0, away}, {1.0, away_goal}}, msg);
   (void)dds_write(trajectory, &msg);
   const double refused_at_s = sim_time_s;
-  ASSERT_TRUE(wait_until([&] { return sim_time_s > refused_at_s + 1.0; }, 10.0));
+  ASSERT_TRUE(wait_until([&] { return pose_stamp_s > refused_at_s + 1.0; }, 10.0));
   EXPECT_TRUE(T_W_B.translation().isApprox(stopped, 1e-12));
 
   EXPECT_EQ(stop(), 0);
