@@ -142,6 +142,7 @@ class ControllerTest : public ::testing::Test {
     return p.start(args, dir_ / "controller.log");
   }
   YAML::Node metrics() const { return YAML::LoadFile((dir_ / "results/metrics.json").string()); }
+  void kill_and_resume(double back_m, bool expect_restart);
 
   int domain_ = 0;
   std::filesystem::path dir_;
@@ -192,7 +193,11 @@ TEST_F(ControllerTest, TwoProcessesCompleteReducedSimenv1LikeTheInProcessRun) {
   EXPECT_LT(two.iterations, one.metrics.iterations * 3);
 }
 
-TEST_F(ControllerTest, HoldsWhenTheSimRobotDiesAndResumesWhenANewOneStartsFromTheLastState) {
+// The sim robot is killed once the controller has moved it 0.1 m; the controller holds. A new
+// one starts where the first stopped, moved back along the way it came by `back_m` (0: where it
+// stopped), a sim second later; the controller resumes, from the robot's measured state when it
+// is not where execution left it, and drives the robot on.
+void ControllerTest::kill_and_resume(double back_m, bool expect_restart) {
   Observer observer(domain_);
   ChildProcess first, controller;
   ASSERT_TRUE(start_sim_robot(first, "sim_robot_1", kFaultSpeed));
@@ -218,7 +223,8 @@ TEST_F(ControllerTest, HoldsWhenTheSimRobotDiesAndResumesWhenANewOneStartsFromTh
 
   // A new sim robot where and when the first one stopped.
   std::this_thread::sleep_for(std::chrono::milliseconds(100));
-  const Isometry3 last = observer.pose();
+  Isometry3 last = observer.pose();
+  last.translation() += back_m * (start - last.translation()).normalized();
   const robot::Configuration q = robot::FreeFlyer::configuration_from_pose(last);
   std::ostringstream start_arg;
   start_arg.precision(17);
@@ -241,9 +247,24 @@ TEST_F(ControllerTest, HoldsWhenTheSimRobotDiesAndResumesWhenANewOneStartsFromTh
   const YAML::Node m = metrics();
   EXPECT_EQ(m["terminated_because"].as<std::string>(), "interrupted");
   EXPECT_GE(m["holds"].as<int>(), 1);
+  if (expect_restart) {
+    EXPECT_GE(m["restarts"].as<int>(), 1);
+  }
   second.signal(SIGINT);
   ASSERT_TRUE(second.wait(10.0).has_value());
   EXPECT_EQ(second.log().find(" 0 trajectories accepted"), std::string::npos) << second.log();
+}
+
+TEST_F(ControllerTest, HoldsWhenTheSimRobotDiesAndResumesWhenANewOneStartsFromTheLastState) {
+  kill_and_resume(0.0, false);
+}
+
+// 0.3 m back from where it stopped is behind where the run started, where the camera never
+// looked: execution restarts from there, and view selection counts the space the robot's body
+// takes there as free (it turns, sees and moves on) rather than ending the run for want of a
+// plannable frontier, which is what CI saw once (8bcd113) after a restart.
+TEST_F(ControllerTest, ResumesFromAMeasuredStateWhereTheMapHasNotLooked) {
+  kill_and_resume(0.3, true);
 }
 
 TEST_F(ControllerTest, TheSimRobotStopsWithinItsCommandTimeoutWhenTheControllerDies) {

@@ -119,8 +119,21 @@ TEST(TsdfMap, BallQueryUnseenCountsAsOccupiedExceptInTheCarve) {
   EXPECT_EQ(snap.state_at(Vec3(-0.1, 0.0, 0.0)), VoxelState::kFree);
   EXPECT_TRUE(snap.is_ball_free(Vec3(-0.05, 0.0, 0.0), 0.1));
   EXPECT_FALSE(snap.is_ball_free(Vec3(-0.3, 0.0, 0.0), 0.1));
+  // A region the caller knows empty counts like the carve, for the voxels whose centres it holds
+  // (a sphere of the ball's own radius misses the cells it only grazes), but never for what was
+  // seen: the wall stays.
+  FreeRegion body;
+  body.spheres.push_back({Vec3(-0.3, 0.0, 0.0), 0.1});
+  EXPECT_FALSE(snap.is_ball_free(Vec3(-0.3, 0.0, 0.0), 0.1, true, &body));
+  body.spheres[0].radius_m = 0.1 + 0.5 * std::sqrt(3.0) * c.voxel_size_m;
+  EXPECT_TRUE(snap.is_ball_free(Vec3(-0.3, 0.0, 0.0), 0.1, true, &body));
+  EXPECT_FALSE(snap.is_ball_free(Vec3(-0.3, 0.0, 0.0), 0.1, false, &body));
+  body.spheres.push_back({Vec3(kWallX, 0.0, 0.0), 0.5});
+  EXPECT_FALSE(snap.is_ball_free(Vec3(kWallX - 0.1, 0.0, 0.0), 0.2, true, &body));
   // Outside the bounds is never free.
   EXPECT_FALSE(snap.is_ball_free(Vec3(-1.5, 0.0, 0.0), 0.1));
+  body.spheres.push_back({Vec3(-1.5, 0.0, 0.0), 0.5});
+  EXPECT_FALSE(snap.is_ball_free(Vec3(-1.5, 0.0, 0.0), 0.1, true, &body));
 }
 
 TEST(TsdfMap, InvalidDepthsCarryNoInformation) {

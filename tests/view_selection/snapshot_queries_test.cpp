@@ -57,6 +57,33 @@ TEST(SnapshotQueriesTest, ChangedRegionsCoverEveryVoxelThatChanged) {
   EXPECT_TRUE(regions.empty());
 }
 
+// The region known empty (the robot's body at a restart) frees the unseen voxels it holds, and
+// the changed regions between queries with different regions are unknown (a free-space grid
+// cached under one must be rebuilt under the other).
+TEST(SnapshotQueriesTest, ARegionKnownEmptyFreesWhatItHoldsAndIsPartOfTheGrid) {
+  const testing::SmallWorld& w = testing::small_world();
+  const auto snapshot = w.snapshots.back();
+  // An unseen voxel's centre (the grid's corner cell is outside every view).
+  const double vs = snapshot->voxel_size_m();
+  const Vec3 corner = snapshot->config().bounds_m.min_m + Vec3::Constant(1.5 * vs);
+  ASSERT_EQ(snapshot->state_at(corner), mapping::VoxelState::kUnseen);
+  const SnapshotQueries plain(snapshot);
+  auto body = std::make_shared<mapping::FreeRegion>();
+  body->spheres.push_back({corner, 2.0 * vs});
+  const SnapshotQueries with_body(snapshot, body);
+  EXPECT_FALSE(plain.is_ball_free(corner, 0.5 * vs));
+  EXPECT_TRUE(with_body.is_ball_free(corner, 0.5 * vs));
+  EXPECT_TRUE(with_body.retain()->is_ball_free(corner, 0.5 * vs));
+  std::vector<Aabb> regions;
+  EXPECT_FALSE(with_body.changed_regions_since(plain, regions));
+  EXPECT_FALSE(plain.changed_regions_since(with_body, regions));
+  EXPECT_TRUE(with_body.changed_regions_since(*with_body.retain(), regions));
+  EXPECT_TRUE(regions.empty());
+  // An empty region is no region.
+  EXPECT_TRUE(SnapshotQueries(snapshot, std::make_shared<mapping::FreeRegion>())
+                  .changed_regions_since(plain, regions));
+}
+
 // A 4 cm leg seen once from +x and once from +y. At the vertical edge between the two measured
 // faces, a target's normal is diagonal and the voxel in front of it lies off both faces, where no
 // ray ends: it counts as measured through its face neighbours (as the mesher labels it). The -x

@@ -179,8 +179,8 @@ RayCastResult MapSnapshot::cast_ray(const Vec3& origin_W, const Vec3& direction_
   return r;
 }
 
-bool MapSnapshot::is_ball_free(const Vec3& center_W, double radius_m,
-                               bool carve_counts_free) const {
+bool MapSnapshot::is_ball_free(const Vec3& center_W, double radius_m, bool carve_counts_free,
+                               const FreeRegion* also_free) const {
   if (!center_W.allFinite() || !(radius_m >= 0.0)) return false;
   const double vs = config_.voxel_size_m;
   const VoxelIndex lo = voxel_index(center_W - Vec3::Constant(radius_m));
@@ -207,7 +207,10 @@ bool MapSnapshot::is_ball_free(const Vec3& center_W, double radius_m,
         }
         const TsdfVoxel* vox = cached ? &cached->voxels[local_linear(v)] : nullptr;
         if (!vox || vox->weight <= 0.0f) {
-          if (carve_counts_free && carve_.contains(voxel_center(v))) continue;
+          if (carve_counts_free && (carve_.contains(voxel_center(v)) ||
+                                    (also_free && also_free->contains(voxel_center(v))))) {
+            continue;
+          }
           return false;
         }
         if (vox->sdf_m >= trunc) continue;

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 
 namespace vantage::view_selection {
 
@@ -41,6 +42,17 @@ bool ViewSelectionComponent::step(runtime::Context& context) {
     restarts_seen_ = fb.restarts;
     plan_end_ = fb.configuration;
     last_update_planned_ = true;
+    auto body = std::make_shared<mapping::FreeRegion>(body_at_restarts_ ? *body_at_restarts_
+                                                                        : mapping::FreeRegion{});
+    // Grown by half a voxel's diagonal: every voxel whose cell a sphere touches has its centre
+    // inside (MapSnapshot::is_ball_free checks cells, the region centres).
+    const double grow_m = 0.5 * std::sqrt(3.0) * snapshot_->voxel_size_m();
+    std::vector<robot::CollisionSphere> spheres;
+    robot_->collision_spheres(fb.configuration, spheres);
+    for (std::size_t i = robot_->fixed_sphere_count(); i < spheres.size(); ++i) {
+      body->spheres.push_back({spheres[i].center_W, spheres[i].radius_m + grow_m});
+    }
+    body_at_restarts_ = std::move(body);
   }
   const std::uint64_t pending = plans_pushed_ - fb.plans_finished;
   if (pending >= static_cast<std::uint64_t>(config_.plan_queue_k)) return false;
@@ -67,7 +79,7 @@ bool ViewSelectionComponent::step(runtime::Context& context) {
   const double d_planmax =
       std::max(runtime::plan_length_limit(t_plan_.estimate_s(), config_.t_map_s, config_.d_map_me),
                config_.d_map_me);
-  SnapshotQueries queries(snapshot_);
+  SnapshotQueries queries(snapshot_, body_at_restarts_);
   // The robot came to rest when it reported idle with every pushed plan finished; a frame
   // stamped at or after that moment shows the map from where it rests.
   if (pending == 0 && fb.idle) {

@@ -96,9 +96,11 @@ class MapSnapshot {
 
   // Whether every voxel whose cell intersects the ball is free for collision: state free, or near
   // surface with signed distance >= one voxel. Unseen voxels count as occupied, except (when
-  // carve_counts_free) those whose centre lies inside the initial carve. Outside the bounds counts
-  // as occupied.
-  bool is_ball_free(const Vec3& center_W, double radius_m, bool carve_counts_free = true) const;
+  // carve_counts_free) those whose centre lies inside the initial carve or inside also_free (a
+  // region the caller knows to be empty, e.g. the robot's body where it was measured to be).
+  // Outside the bounds counts as occupied.
+  bool is_ball_free(const Vec3& center_W, double radius_m, bool carve_counts_free = true,
+                    const FreeRegion* also_free = nullptr) const;
 
   // Blocks whose contents differ from `older` (block pointer identity; a block absent in older
   // counts as changed). Cost: O(blocks).

@@ -1,4 +1,7 @@
 // MapQueries over a mapping::MapSnapshot: how the closed loop's view selection reads the map.
+// Optionally with a region known to be empty that the map has not seen (the robot's body where
+// execution restarted from a measured state: nothing solid can be where the robot is), whose
+// unseen voxels count as free for collision like those of the initial carve.
 // Thread safety: immutable; holds the snapshot alive for as long as it exists.
 #pragma once
 
@@ -13,8 +16,9 @@ namespace vantage::view_selection {
 
 class SnapshotQueries final : public MapQueries {
  public:
-  explicit SnapshotQueries(std::shared_ptr<const mapping::MapSnapshot> snapshot)
-      : snapshot_(std::move(snapshot)) {}
+  explicit SnapshotQueries(std::shared_ptr<const mapping::MapSnapshot> snapshot,
+                           std::shared_ptr<const mapping::FreeRegion> also_free = nullptr)
+      : snapshot_(std::move(snapshot)), also_free_(std::move(also_free)) {}
 
   double voxel_size_m() const override { return snapshot_->voxel_size_m(); }
   Aabb bounds_m() const override { return snapshot_->config().bounds_m; }
@@ -35,7 +39,7 @@ class SnapshotQueries final : public MapQueries {
     return !snapshot_->face_neighbour_has_front_band(f);
   }
   bool is_ball_free(const Vec3& center_W, double radius_m) const override {
-    return snapshot_->is_ball_free(center_W, radius_m);
+    return snapshot_->is_ball_free(center_W, radius_m, true, also_free_.get());
   }
   SegmentHit cast_segment(const Vec3& from_W, const Vec3& to_W) const override {
     const Vec3 d = to_W - from_W;
@@ -62,13 +66,16 @@ class SnapshotQueries final : public MapQueries {
     return SegmentHit::kSurface;
   }
   std::shared_ptr<const MapQueries> retain() const override {
-    return std::make_shared<SnapshotQueries>(snapshot_);
+    return std::make_shared<SnapshotQueries>(snapshot_, also_free_);
   }
   // The boxes of the blocks that differ (by pointer: the map copies a block before changing it)
-  // from an older snapshot on the same grid with the same initial carve.
+  // from an older snapshot on the same grid with the same initial carve and region known empty.
   bool changed_regions_since(const MapQueries& older, std::vector<Aabb>& regions) const override {
     const auto* o = dynamic_cast<const SnapshotQueries*>(&older);
-    if (o == nullptr || !same_grid(*o->snapshot_, *snapshot_)) return false;
+    if (o == nullptr || !same_grid(*o->snapshot_, *snapshot_) ||
+        !same_region(o->also_free_.get(), also_free_.get())) {
+      return false;
+    }
     const double block_m = mapping::kBlockSide * snapshot_->config().voxel_size_m;
     for (const mapping::BlockIndex& b : snapshot_->changed_blocks_since(*o->snapshot_)) {
       const Vec3 lo(b.x * block_m, b.y * block_m, b.z * block_m);
@@ -79,22 +86,29 @@ class SnapshotQueries final : public MapQueries {
   const mapping::MapSnapshot& snapshot() const { return *snapshot_; }
 
  private:
-  static bool same_grid(const mapping::MapSnapshot& a, const mapping::MapSnapshot& b) {
-    const mapping::MapConfig &ca = a.config(), &cb = b.config();
-    const mapping::FreeRegion &fa = a.initial_carve(), &fb = b.initial_carve();
-    auto same_box = [](const Aabb& x, const Aabb& y) {
-      return x.min_m == y.min_m && x.max_m == y.max_m;
-    };
-    return ca.voxel_size_m == cb.voxel_size_m && ca.truncation_voxels == cb.truncation_voxels &&
-           same_box(ca.bounds_m, cb.bounds_m) &&
-           std::equal(fa.boxes.begin(), fa.boxes.end(), fb.boxes.begin(), fb.boxes.end(),
+  static bool same_box(const Aabb& x, const Aabb& y) {
+    return x.min_m == y.min_m && x.max_m == y.max_m;
+  }
+  static bool same_region(const mapping::FreeRegion& fa, const mapping::FreeRegion& fb) {
+    return std::equal(fa.boxes.begin(), fa.boxes.end(), fb.boxes.begin(), fb.boxes.end(),
                       same_box) &&
            std::equal(fa.spheres.begin(), fa.spheres.end(), fb.spheres.begin(), fb.spheres.end(),
                       [](const mapping::Sphere& x, const mapping::Sphere& y) {
                         return x.center_m == y.center_m && x.radius_m == y.radius_m;
                       });
   }
+  // Absent and empty are the same region.
+  static bool same_region(const mapping::FreeRegion* a, const mapping::FreeRegion* b) {
+    const mapping::FreeRegion none;
+    return same_region(a ? *a : none, b ? *b : none);
+  }
+  static bool same_grid(const mapping::MapSnapshot& a, const mapping::MapSnapshot& b) {
+    const mapping::MapConfig &ca = a.config(), &cb = b.config();
+    return ca.voxel_size_m == cb.voxel_size_m && ca.truncation_voxels == cb.truncation_voxels &&
+           same_box(ca.bounds_m, cb.bounds_m) && same_region(a.initial_carve(), b.initial_carve());
+  }
   std::shared_ptr<const mapping::MapSnapshot> snapshot_;
+  std::shared_ptr<const mapping::FreeRegion> also_free_;  // may be null
 };
 
 }  // namespace vantage::view_selection

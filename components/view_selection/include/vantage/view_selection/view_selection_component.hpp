@@ -124,6 +124,10 @@ class ViewSelectionComponent final : public runtime::Component {
   runtime::DurationEstimator t_plan_;
   robot::Configuration plan_end_;    // where the robot will be when every pushed plan is done
   std::uint64_t restarts_seen_ = 0;  // PlanFeedback::restarts
+  // The robot's collision spheres at each restart's measured configuration: empty space, seen or
+  // not (the collision queries' SnapshotQueries region), so that a robot measured where the map
+  // has not looked can still turn and move off. Null before the first restart.
+  std::shared_ptr<const mapping::FreeRegion> body_at_restarts_;
   std::uint64_t plans_pushed_ = 0;
   static constexpr std::uint64_t kNotIdle = ~std::uint64_t{0};
   std::uint64_t idle_since_plans_ = kNotIdle;  // plans_finished when the robot came to rest
