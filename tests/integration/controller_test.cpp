@@ -181,13 +181,10 @@ TEST_F(ControllerTest, TwoProcessesCompleteReducedSimenv1LikeTheInProcessRun) {
       m["runtime_wall_s"].as<double>(), static_cast<unsigned long long>(one.metrics.iterations),
       one.metrics.surface_coverage, one.metrics.free_space_completeness,
       one.metrics.distance_traveled_m, one.metrics.terminated_because.c_str());
-  // Stated tolerance (docs/robot_io.md). On this reduced config coverage is path-dependent:
-  // in-process runs perturbed by a hair (initial_free_cube_m 0.35 / 0.45, d_map_me 0.019 /
-  // 0.021, robot_radius_m 0.11) end between 0.964 and 0.984, the 4 cm table tops and legs in
-  // 5 cm voxels being hit or missed, and two-process runs between 0.963 and 0.984. So: at
-  // least 0.95, within 0.03 of the in-process run; free space within 0.01.
-  EXPECT_GE(two.surface_coverage, 0.95);
-  EXPECT_NEAR(two.surface_coverage, one.metrics.surface_coverage, 0.03);
+  // Stated tolerance (docs/robot_io.md; the runs behind it in docs/results.md): issue 15's 0.98,
+  // within 0.015 of the in-process run; free space within 0.01.
+  EXPECT_GE(two.surface_coverage, 0.98);
+  EXPECT_NEAR(two.surface_coverage, one.metrics.surface_coverage, 0.015);
   EXPECT_NEAR(two.free_space_completeness, one.metrics.free_space_completeness, 0.01);
   EXPECT_GT(two.iterations, one.metrics.iterations / 3);
   EXPECT_LT(two.iterations, one.metrics.iterations * 3);

@@ -1,4 +1,4 @@
-# SIMENV1 reduced for CI (5 cm voxels, 160 x 120 camera), served by `vantage sim_robot` and
+# SIMENV1 reduced for CI (2.5 cm voxels, 160 x 120 camera), served by `vantage sim_robot` and
 # driven by vantage_controller in two processes over DDS (tests/integration/controller_test.cpp).
 # The controller reads no scene: its map's bounds are SIMENV1's, given here; sim_robot reads the
 # scene. `vantage run` of this file is the in-process run the two-process one is compared with.
@@ -7,7 +7,7 @@ valuation: distance-to-cam
 executor: stepped
 seed: 3
 map:
-  voxel_size_m: 0.05
+  voxel_size_m: 0.025   # 5 cm left the 4 cm table tops and legs path-dependent (docs/results.md)
   truncation_voxels: 2   # the full-size config's: the space under the table tops stays frontier
   bounds_min_m: [-1.0, -1.0, 0.0]
   bounds_max_m: [1.0, 1.0, 2.0]
