@@ -201,8 +201,8 @@ void ControllerTest::kill_and_resume(double back_m, bool expect_restart) {
   ASSERT_TRUE(start_controller(controller));
   ASSERT_TRUE(eventually([&] { return observer.seen(); }, 20.0)) << first.log();
   const Vec3 start = observer.pose().translation();
-  ASSERT_TRUE(
-      eventually([&] { return (observer.pose().translation() - start).norm() > 0.1; }, 30.0))
+  ASSERT_TRUE(eventually([&] { return (observer.pose().translation() - start).norm() > 0.1; },
+                         30.0 * testing::kSanitizerSlowdown))
       << "the controller does not drive the robot: " << controller.log();
 
   first.signal(SIGKILL);
@@ -230,11 +230,12 @@ void ControllerTest::kill_and_resume(double back_m, bool expect_restart) {
   ASSERT_TRUE(start_sim_robot(
       second, "sim_robot_2", kFaultSpeed,
       {"--start-time", std::to_string(observer.time_s() + 1.0), "--start", start_arg.str()}));
-  ASSERT_TRUE(
-      eventually([&] { return controller.log().find("resumed") != std::string::npos; }, 20.0))
+  ASSERT_TRUE(eventually([&] { return controller.log().find("resumed") != std::string::npos; },
+                         20.0 * testing::kSanitizerSlowdown))
       << controller.log();
-  ASSERT_TRUE(eventually(
-      [&] { return (observer.pose().translation() - last.translation()).norm() > 0.05; }, 30.0))
+  ASSERT_TRUE(
+      eventually([&] { return (observer.pose().translation() - last.translation()).norm() > 0.05; },
+                 30.0 * testing::kSanitizerSlowdown))
       << "the robot does not move again: " << controller.log() << second.log();
 
   controller.signal(SIGINT);
@@ -271,8 +272,8 @@ TEST_F(ControllerTest, TheSimRobotStopsWithinItsCommandTimeoutWhenTheControllerD
   ASSERT_TRUE(start_controller(controller));
   ASSERT_TRUE(eventually([&] { return observer.seen(); }, 20.0)) << sim.log();
   const Vec3 start = observer.pose().translation();
-  ASSERT_TRUE(
-      eventually([&] { return (observer.pose().translation() - start).norm() > 0.1; }, 30.0))
+  ASSERT_TRUE(eventually([&] { return (observer.pose().translation() - start).norm() > 0.1; },
+                         30.0 * testing::kSanitizerSlowdown))
       << controller.log();
   controller.signal(SIGKILL);
   ASSERT_TRUE(controller.wait(5.0).has_value());
