@@ -144,6 +144,27 @@ TEST_P(RobotModelConformance, InverseKinematicsFromAnotherSeed) {
   EXPECT_GE(solved, static_cast<int>(qs.size()) - 2);
 }
 
+TEST_P(RobotModelConformance, ViewDistanceIsWhatReachingTheViewCosts) {
+  // view_distance_me (what distance valuations rank candidate views by) is zero for the pose
+  // the camera has, and is eq. 1 to the camera pose that IK reaches for the view, within IK's
+  // tolerances: the free-flyer takes the view's roll, an arm keeps its own (the roll is free).
+  const auto qs = samples(20, 31);
+  int solved = 0;
+  for (std::size_t i = 0; i + 1 < qs.size(); ++i) {
+    const Isometry3 T_a = model_->camera_pose(qs[i]);
+    const Isometry3 T_b = model_->camera_pose(qs[i + 1]);
+    EXPECT_NEAR(model_->view_distance_me(T_a, T_a), 0.0, 1e-7);
+    const double d = model_->view_distance_me(T_a, T_b);
+    EXPECT_GE(d, (T_a.translation() - T_b.translation()).norm() - 1e-12);
+    EXPECT_LE(d, pose_distance_me(T_a, T_b) + 1e-12);
+    const auto q = model_->configuration_for_camera_pose(T_b, qs[i]);
+    if (!q) continue;
+    ++solved;
+    EXPECT_LE(d, pose_distance_me(T_a, model_->camera_pose(*q)) + 1e-3);
+  }
+  EXPECT_GE(solved, static_cast<int>(qs.size()) - 3);
+}
+
 TEST_P(RobotModelConformance, PathLengthAndParameterAtAreConsistent) {
   const auto qs = samples(15, 25);
   for (std::size_t i = 0; i + 1 < qs.size(); ++i) {

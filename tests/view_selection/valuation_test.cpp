@@ -5,11 +5,13 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
 #include <limits>
 
 #include "analytic_map.hpp"
 #include "valuation_test_util.hpp"
 #include "vantage/robot/free_flyer.hpp"
+#include "vantage/robot/serial_arm.hpp"
 
 namespace vantage::view_selection {
 namespace {
@@ -45,6 +47,31 @@ TEST_F(ValuationTest, DistanceToCamIsEquation1) {
   const auto values = evaluate(v, nullptr);
   for (std::size_t i = 0; i < poses.size(); ++i)
     EXPECT_NEAR(values[i], std::exp(-pose_distance(i)), 1e-12) << i;
+}
+
+// An arm's IK leaves the roll about the optical axis free (it keeps the camera's own), so eq. 1
+// to a view counts no roll: a view rolled by pi but 0.3 m away is nearer than an upright one
+// 0.4 m away. The free-flyer, which takes the view's roll, ranks them the other way.
+TEST_F(ValuationTest, DistanceToCamCountsTheRollOnlyForARobotThatTakesIt) {
+  robot::SerialArmConfig config;
+  config.T_W_base = make_pose(Vec3(0.0, 0.0, 0.5), Vec3::Zero());
+  const auto arm = robot::SerialArm::from_urdf(
+      std::filesystem::path(VANTAGE_SOURCE_DIR) / "config/robots/wam7.urdf", "camera", config);
+  const Isometry3 T_W_C = camera_at(Vec3(-0.5, 0.0, 1.0), Vec3::UnitX());
+  Isometry3 rolled = T_W_C;
+  rolled.translation() += Vec3(0.0, 0.3, 0.0);
+  rolled.linear() = T_W_C.linear() * Eigen::AngleAxisd(M_PI, Vec3::UnitZ()).toRotationMatrix();
+  Isometry3 upright = T_W_C;
+  upright.translation() += Vec3(0.0, -0.4, 0.0);
+  const std::vector<Isometry3> views = {rolled, upright};
+  DistanceToCamValuation v;
+  std::vector<double> arm_values(2, -1.0), flyer_values(2, -1.0);
+  v.evaluate(case_.input(map, views, T_W_C, *arm, nullptr, &start), arm_values);
+  EXPECT_NEAR(arm_values[0], std::exp(-0.3), 1e-9);
+  EXPECT_NEAR(arm_values[1], std::exp(-0.4), 1e-9);
+  v.evaluate(case_.input(map, views, T_W_C, robot, nullptr, &start), flyer_values);
+  EXPECT_NEAR(flyer_values[0], std::exp(-0.3 - 0.5 * M_PI), 1e-9);
+  EXPECT_NEAR(flyer_values[1], std::exp(-0.4), 1e-9);
 }
 
 TEST_F(ValuationTest, CombinedIsEquation5WithTheGeodesicDistanceToWhatChanged) {

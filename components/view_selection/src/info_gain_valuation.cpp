@@ -238,7 +238,8 @@ void InfoGainValuation::evaluate(const ValuationInput& input, std::span<double> 
         for (std::size_t t = range.begin(); t < range.end(); ++t) {
           double d = std::numeric_limits<double>::infinity();
           for (std::uint32_t c = input.candidate_begin[t]; c < input.candidate_begin[t + 1]; ++c) {
-            d = std::min(d, pose_distance_me(input.T_W_C_start, input.candidates[c].T_W_C));
+            d = std::min(
+                d, input.robot.view_distance_me(input.T_W_C_start, input.candidates[c].T_W_C));
           }
           nearest_me_[t] = d;
         }

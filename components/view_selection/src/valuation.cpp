@@ -30,15 +30,16 @@ std::uint64_t bits_of(double v) {
   return b;
 }
 
-// min over target i's poses of pose_distance_me from the start: the rotation term (an atan2 of a
-// matrix product) only for poses whose translation alone is below the best so far. +inf: none.
+// min over target i's poses of the robot's view_distance_me from the start: the rotation term (an
+// atan2 of a matrix product) only for poses whose translation alone is below the best so far. +inf:
+// none.
 double nearest_pose_distance_me(const ValuationInput& input, std::size_t i) {
   double best = std::numeric_limits<double>::infinity();
   const Vec3& here = input.T_W_C_start.translation();
   for (std::uint32_t c = input.candidate_begin[i]; c < input.candidate_begin[i + 1]; ++c) {
     const Isometry3& T = input.candidates[c].T_W_C;
     if ((T.translation() - here).norm() >= best) continue;
-    best = std::min(best, pose_distance_me(input.T_W_C_start, T));
+    best = std::min(best, input.robot.view_distance_me(input.T_W_C_start, T));
   }
   return best;
 }

@@ -96,6 +96,12 @@ class RobotModel {
   // unreachable (an expected outcome, not an error). The result is within_bounds.
   virtual std::optional<Configuration> configuration_for_camera_pose(
       const Isometry3& T_W_C, const Configuration& seed) const = 0;
+  // Eq. 1 from the optical pose T_W_C_from to the pose the robot takes for the view T_W_C_view
+  // (what distance valuations rank by): the whole pose for a robot that takes T_W_C_view as
+  // given; the optical axes' angle alone for one whose IK leaves the roll free.
+  virtual double view_distance_me(const Isometry3& T_W_C_from, const Isometry3& T_W_C_view) const {
+    return pose_distance_me(T_W_C_from, T_W_C_view, 0.5);
+  }
 
   // Collision geometry at q, world frame; `out` is cleared and refilled (no allocation once it
   // has capacity).

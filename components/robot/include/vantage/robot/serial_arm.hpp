@@ -127,6 +127,10 @@ class SerialArm final : public RobotModel {
   // self-collision when config.ik_avoids_self_collision; nullopt otherwise.
   std::optional<Configuration> configuration_for_camera_pose(
       const Isometry3& T_W_C, const Configuration& seed) const override;
+  // The roll is free (IK solves for the position and optical axis): vantage::view_distance_me.
+  double view_distance_me(const Isometry3& T_W_C_from, const Isometry3& T_W_C_view) const override {
+    return vantage::view_distance_me(T_W_C_from, T_W_C_view, 0.5);
+  }
   // Every link's spheres in the world at q (link order). No allocation once `out` has capacity.
   void collision_spheres(const Configuration& q, std::vector<CollisionSphere>& out) const override;
   // The base link's spheres (the first ones): the base is mounted and does not move.
