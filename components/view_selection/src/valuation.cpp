@@ -30,10 +30,9 @@ std::uint64_t bits_of(double v) {
   return b;
 }
 
-// min over target i's poses of the robot's view_distance_me from the start: the rotation term (an
-// atan2 of a matrix product) only for poses whose translation alone is below the best so far. +inf:
-// none.
-double nearest_pose_distance_me(const ValuationInput& input, std::size_t i) {
+// min over target i's poses of the robot's view_distance_me from the start, the rotation term only
+// for poses whose translation alone is below the best so far. +inf: none.
+double nearest_view_distance_me(const ValuationInput& input, std::size_t i) {
   double best = std::numeric_limits<double>::infinity();
   const Vec3& here = input.T_W_C_start.translation();
   for (std::uint32_t c = input.candidate_begin[i]; c < input.candidate_begin[i + 1]; ++c) {
@@ -171,7 +170,7 @@ double DistanceToCamValuation::value_bound(const ValuationInput&, std::uint32_t,
 }
 
 double DistanceToCamValuation::value_of(const ValuationInput& input, std::uint32_t i) const {
-  const double best = nearest_pose_distance_me(input, i);
+  const double best = nearest_view_distance_me(input, i);
   return std::isfinite(best) ? std::exp(-best) : 0.0;
 }
 
@@ -212,7 +211,7 @@ double CombinedChdetCamdistValuation::value_bound(const ValuationInput& input, s
 }
 
 double CombinedChdetCamdistValuation::value_of(const ValuationInput& input, std::uint32_t i) const {
-  const double best = nearest_pose_distance_me(input, i);
+  const double best = nearest_view_distance_me(input, i);
   return std::isfinite(best) ? std::exp(-changed_distance(input, i) - kPoseWeight * best) : 0.0;
 }
 
